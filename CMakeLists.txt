@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.25)
+project(ears_renderer LANGUAGES CXX)
+
+# Release by default: this is a renderer, a Debug build is 10x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EARS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(EARS_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+
+# --- dependencies (Debian 12 packages; see scripts/install-deps.sh) ---------------------
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# OpenVDB ships only a find-module; it lives in its own cmake folder.
+file(GLOB _openvdb_module_dirs /usr/lib/*/cmake/OpenVDB /usr/lib/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
+list(APPEND CMAKE_MODULE_PATH ${_openvdb_module_dirs})
+find_package(OpenVDB REQUIRED)
+
+set(EARS_WARNINGS -Wall -Wextra)
+
+# Every room is a static library; sources are picked up by folder so that adding a file
+# needs no edit here.
+function(ears_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${EARS_WARNINGS})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+file(GLOB EARS_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+ears_library(ears_core SOURCES ${EARS_CORE_SOURCES}
+             DEPS OpenEXR::OpenEXR PkgConfig::STB TBB::tbb)
+
+# media/: algorithms only (media, phase functions, grids, tracking). Files ending in
+# _factory.cpp build media from scene-file properties and belong to the scene library.
+file(GLOB_RECURSE EARS_MEDIA_SOURCES CONFIGURE_DEPENDS media/*.cpp)
+set(EARS_MEDIA_FACTORY_SOURCES ${EARS_MEDIA_SOURCES})
+list(FILTER EARS_MEDIA_SOURCES EXCLUDE REGEX "_factory\\.cpp$")
+list(FILTER EARS_MEDIA_FACTORY_SOURCES INCLUDE REGEX "_factory\\.cpp$")
+ears_library(ears_media SOURCES ${EARS_MEDIA_SOURCES} DEPS ears_core OpenVDB::openvdb)
+
+file(GLOB_RECURSE EARS_SCENE_SOURCES CONFIGURE_DEPENDS src/scene/*.cpp)
+ears_library(ears_scene SOURCES ${EARS_SCENE_SOURCES} ${EARS_MEDIA_FACTORY_SOURCES}
+             DEPS ears_core ears_media embree pugixml::pugixml tinyobjloader::tinyobjloader ZLIB::ZLIB)
+
+file(GLOB_RECURSE EARS_RRS_SOURCES CONFIGURE_DEPENDS rrs/*.cpp)
+ears_library(ears_rrs SOURCES ${EARS_RRS_SOURCES} DEPS ears_core TBB::tbb)
+
+file(GLOB_RECURSE EARS_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+ears_library(ears_render SOURCES ${EARS_RENDER_SOURCES}
+             DEPS ears_scene ears_media ears_rrs TBB::tbb nlohmann_json::nlohmann_json)
+
+file(GLOB EARS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(ears ${EARS_APP_SOURCES})
+target_compile_options(ears PRIVATE ${EARS_WARNINGS})
+target_link_libraries(ears PRIVATE ears_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(EARS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

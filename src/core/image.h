@@ -1,0 +1,47 @@
+// RGB float images and their file formats: OpenEXR (read/write, extra layers),
+// PNG/JPEG (read through stb_image), sRGB PNG previews (write through stb_image_write).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/rgb.h"
+
+namespace ears {
+
+class Image {
+public:
+    Image() = default;
+    Image(int width, int height) : width_(width), height_(height), pixels_(size_t(width) * height) {}
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    bool empty() const { return pixels_.empty(); }
+    Rgb& at(int x, int y) { return pixels_[size_t(y) * width_ + x]; }
+    const Rgb& at(int x, int y) const { return pixels_[size_t(y) * width_ + x]; }
+    std::vector<Rgb>& pixels() { return pixels_; }
+    const std::vector<Rgb>& pixels() const { return pixels_; }
+
+private:
+    int width_ = 0, height_ = 0;
+    std::vector<Rgb> pixels_;
+};
+
+// Reads an EXR (RGB or Y channels, any pixel type) or an 8-bit PNG/JPEG (converted from
+// sRGB to linear unless `linear` is set). Throws InputError naming the path on failure.
+Image readImage(const std::string& path, bool linear = false);
+
+// A named extra layer of an EXR file, e.g. {"albedo", image}. Channels are written as
+// "<name>.R", "<name>.G", "<name>.B".
+using ImageLayer = std::pair<std::string, const Image*>;
+
+// Writes 32-bit float RGB with optional extra layers. Throws on I/O failure.
+void writeExr(const std::string& path, const Image& rgb, const std::vector<ImageLayer>& layers = {});
+// Writes an 8-bit sRGB PNG (values clamped to [0,1] after exposure scaling).
+void writePng(const std::string& path, const Image& rgb, float exposureScale = 1.0f);
+
+float srgbToLinear(float v);
+float linearToSrgb(float v);
+
+}  // namespace ears

@@ -1,0 +1,63 @@
+// PCG32 random number generator (O'Neill 2014, pcg-random.org, "XSH RR" variant).
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+#include "core/vec.h"
+
+namespace ears {
+
+class Pcg32 {
+public:
+    Pcg32() { seed(0x853c49e6748fea9bULL, 0xda3e39cb94b95bdbULL); }
+    Pcg32(uint64_t initState, uint64_t sequence) { seed(initState, sequence); }
+
+    void seed(uint64_t initState, uint64_t sequence) {
+        state_ = 0u;
+        inc_ = (sequence << 1u) | 1u;
+        nextUint();
+        state_ += initState;
+        nextUint();
+    }
+
+    uint32_t nextUint() {
+        const uint64_t old = state_;
+        state_ = old * 6364136223846793005ULL + inc_;
+        const auto xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
+        const auto rot = static_cast<uint32_t>(old >> 59u);
+        return (xorshifted >> rot) | (xorshifted << ((~rot + 1u) & 31u));
+    }
+
+    // Uniform float in [0, 1): 23 random mantissa bits.
+    float nextFloat() {
+        const float v = static_cast<float>(nextUint() >> 8) * 0x1p-24f;
+        return v < kOneMinusEpsilon ? v : kOneMinusEpsilon;
+    }
+    double nextDouble() {
+        const uint64_t hi = nextUint();
+        const uint64_t lo = nextUint();
+        return static_cast<double>(((hi << 32) | lo) >> 11) * 0x1p-53;
+    }
+    Vec2 next2D() {
+        const float a = nextFloat();
+        return {a, nextFloat()};
+    }
+
+private:
+    uint64_t state_ = 0;
+    uint64_t inc_ = 0;
+};
+
+// Stateless 64-bit mix (SplitMix64 finalizer): derives independent per-pixel seeds so that
+// an image does not depend on which thread rendered which tile.
+inline uint64_t mixBits(uint64_t v) {
+    v ^= v >> 31;
+    v *= 0x7fb5d329728ea185ULL;
+    v ^= v >> 27;
+    v *= 0x81dadef4bc2dd44dULL;
+    v ^= v >> 33;
+    return v;
+}
+
+}  // namespace ears

@@ -1,0 +1,70 @@
+// A loaded scene: shapes on one Embree scene, emitters with a selection distribution,
+// the camera and the settings the file asked for.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/distribution.h"
+#include "scene/camera.h"
+#include "scene/emitter.h"
+#include "scene/settings.h"
+#include "scene/shape.h"
+
+namespace ears {
+
+class Medium;
+
+class Scene {
+public:
+    Scene();
+    ~Scene();
+    Scene(const Scene&) = delete;
+    Scene& operator=(const Scene&) = delete;
+
+    // --- filled by the loader ---
+    std::string sourceFile;
+    std::vector<ShapeRef> shapes;
+    std::vector<EmitterRef> emitters;  // every emitter, area lights included
+    std::vector<std::shared_ptr<const Medium>> media;
+    CameraDesc cameraDesc;
+    const Medium* cameraMedium = nullptr;
+    FilmSettings film;
+    SamplerSettings sampler;
+    IntegratorSettings integrator;
+
+    // Builds the Embree scene, binds area lights to shapes and prepares light sampling.
+    // Call once after loading (the loader does).
+    void build();
+
+    // Closest hit along the ray within [tMin, tMax].
+    bool intersect(const Ray& ray, SurfaceInteraction& si) const;
+    // Any hit strictly before tMax.
+    bool occluded(const Ray& ray) const;
+
+    const Camera& camera() const { return camera_; }
+    const Bounds3& bounds() const { return bounds_; }
+    bool hasMedia() const { return !media.empty(); }
+
+    // Light selection (proportional to a per-light weight, see scene.cpp).
+    const Emitter* sampleEmitter(float u, float* pmf) const;
+    float emitterPmf(const Emitter* emitter) const;
+    const std::vector<const Emitter*>& infiniteEmitters() const { return infinite_; }
+    size_t emitterCount() const { return lights_.size(); }
+
+private:
+    RTCDevice device_ = nullptr;
+    RTCScene rtcScene_ = nullptr;
+    std::vector<const Shape*> shapeByGeomId_;
+    std::vector<const Emitter*> lights_;
+    std::vector<const Emitter*> infinite_;
+    std::vector<float> lightPmf_;
+    Distribution1D lightDistribution_;
+    Camera camera_;
+    Bounds3 bounds_;
+};
+
+}  // namespace ears

@@ -1,0 +1,34 @@
+// Render settings read from the scene file (and overridden on the command line).
+#pragma once
+
+#include <string>
+
+namespace ears {
+
+struct FilmSettings {
+    int width = 768, height = 576;
+    // Crop window in pixels of the full film; cropWidth == 0 means the full film.
+    int cropX = 0, cropY = 0, cropWidth = 0, cropHeight = 0;
+    std::string filter = "box";  // what the file asked for; box filtering is always used
+    int regionWidth() const { return cropWidth > 0 ? cropWidth : width; }
+    int regionHeight() const { return cropHeight > 0 ? cropHeight : height; }
+};
+
+struct SamplerSettings {
+    int sampleCount = 4;
+    unsigned long long seed = 0;
+};
+
+struct IntegratorSettings {
+    std::string type = "path";   // path | volpath | volpathmis | recursive_path
+    int maxDepth = -1;           // Mitsuba semantics: -1 unlimited, 1 = directly visible emitters
+    int rrDepth = 5;             // first depth at which classic RR may terminate paths
+    std::string rrsStrategy = "classic";
+    float budgetSeconds = 0;     // recursive_path's `budget`; 0 = not given
+    float splittingMin = 0.05f, splittingMax = 20.0f;
+    int outlierRejection = 10;
+    bool hideEmitters = false;
+    bool typeWasDefaulted = true;  // true when the scene did not name an integrator
+};
+
+}  // namespace ears

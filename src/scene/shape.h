@@ -1,0 +1,55 @@
+// Shape interface: geometry registered with Embree, surface queries for hits, and
+// sampling for area lights. Triangle meshes (obj, ply, serialized, rectangle, cube) and
+// analytic spheres and disks (Embree user geometry).
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/transform.h"
+#include "core/vec.h"
+#include "scene/bsdf.h"
+#include "scene/emitter.h"
+#include "scene/interaction.h"
+
+namespace ears {
+
+class Medium;
+
+struct ShapeSample {
+    Vec3 p;          // sampled point
+    Vec3 n;          // surface normal there (outward)
+    Vec2 uv;
+    float pdf = 0;   // solid-angle density as seen from the reference point
+};
+
+class Shape {
+public:
+    virtual ~Shape() = default;
+
+    // Registers the geometry in `scene` and returns its Embree geometry id.
+    virtual unsigned addToEmbree(RTCDevice device, RTCScene scene) const = 0;
+    // Fills the interaction for a hit found by Embree.
+    virtual void fillInteraction(const Ray& ray, float t, unsigned primId, float u, float v,
+                                 SurfaceInteraction& si) const = 0;
+    virtual Bounds3 bounds() const = 0;
+    virtual float surfaceArea() const = 0;
+
+    // Samples a point on the shape as seen from `ref` (density in solid angle).
+    virtual std::optional<ShapeSample> sampleFrom(const Vec3& ref, Vec2 u) const = 0;
+    // Solid-angle density of sampleFrom(ref) producing the point `hit`.
+    virtual float pdfFrom(const Vec3& ref, const SurfaceInteraction& hit) const = 0;
+
+    std::string name;        // id or file name, for messages
+    BsdfRef bsdf;            // never null after loading (defaults to a white diffuse)
+    EmitterRef emitter;      // area light or null
+    const Medium* interior = nullptr;
+    const Medium* exterior = nullptr;
+};
+
+using ShapeRef = std::shared_ptr<Shape>;
+
+}  // namespace ears
