@@ -54,6 +54,8 @@ public:
     float emitterPmf(const Emitter* emitter) const;
     const std::vector<const Emitter*>& infiniteEmitters() const { return infinite_; }
     size_t emitterCount() const { return lights_.size(); }
+    // True if some surface has a `null` BSDF: shadow rays must then pass through them.
+    bool hasNullSurfaces() const { return hasNullSurfaces_; }
 
 private:
     RTCDevice device_ = nullptr;
@@ -65,6 +67,7 @@ private:
     Distribution1D lightDistribution_;
     Camera camera_;
     Bounds3 bounds_;
+    bool hasNullSurfaces_ = false;
 };
 
 }  // namespace ears

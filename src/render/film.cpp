@@ -1,0 +1,82 @@
+#include "render/film.h"
+
+namespace ears {
+
+Film::Film(int width, int height, bool auxiliary)
+    : width_(width), height_(height), auxiliary_(auxiliary) {
+    const size_t n = size_t(width) * size_t(height);
+    sum_.assign(3 * n, 0.0);
+    sumSq_.assign(3 * n, 0.0);
+    count_.assign(n, 0);
+    if (auxiliary) {
+        albedo_.assign(3 * n, 0.0f);
+        normal_.assign(3 * n, 0.0f);
+    }
+}
+
+void Film::addSample(int x, int y, const Rgb& L) {
+    const size_t i = index(x, y);
+    for (int c = 0; c < 3; ++c) {
+        sum_[3 * i + c] += L[c];
+        sumSq_[3 * i + c] += double(L[c]) * L[c];
+    }
+    count_[i]++;
+}
+
+void Film::addAuxiliary(int x, int y, const Rgb& albedo, const Vec3& normal) {
+    const size_t i = index(x, y);
+    for (int c = 0; c < 3; ++c) {
+        albedo_[3 * i + c] += albedo[c];
+        normal_[3 * i + c] += normal[c];
+    }
+}
+
+Image Film::mean() const {
+    Image img(width_, height_);
+    for (size_t i = 0; i < count_.size(); ++i) {
+        if (count_[i] == 0) continue;
+        const double inv = 1.0 / double(count_[i]);
+        img.pixels()[i] = Rgb(float(sum_[3 * i] * inv), float(sum_[3 * i + 1] * inv),
+                              float(sum_[3 * i + 2] * inv));
+    }
+    return img;
+}
+
+Image Film::sampleVariance() const {
+    Image img(width_, height_);
+    for (size_t i = 0; i < count_.size(); ++i) {
+        const double n = double(count_[i]);
+        if (n < 2) continue;
+        Rgb v;
+        for (int c = 0; c < 3; ++c) {
+            const double m = sum_[3 * i + c] / n;
+            v[c] = float(std::max(0.0, (sumSq_[3 * i + c] - n * m * m) / (n - 1)));
+        }
+        img.pixels()[i] = v;
+    }
+    return img;
+}
+
+Image Film::albedo() const {
+    Image img(width_, height_);
+    if (!auxiliary_) return img;
+    for (size_t i = 0; i < count_.size(); ++i) {
+        if (count_[i] == 0) continue;
+        const float inv = 1.0f / float(count_[i]);
+        img.pixels()[i] = Rgb(albedo_[3 * i], albedo_[3 * i + 1], albedo_[3 * i + 2]) * inv;
+    }
+    return img;
+}
+
+Image Film::normal() const {
+    Image img(width_, height_);
+    if (!auxiliary_) return img;
+    for (size_t i = 0; i < count_.size(); ++i) {
+        if (count_[i] == 0) continue;
+        const float inv = 1.0f / float(count_[i]);
+        img.pixels()[i] = Rgb(normal_[3 * i], normal_[3 * i + 1], normal_[3 * i + 2]) * inv;
+    }
+    return img;
+}
+
+}  // namespace ears

@@ -1,0 +1,41 @@
+// Per-pixel accumulation of camera samples: running sums in double precision, so that
+// long renders do not lose precision and per-pixel variances come for free.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/image.h"
+#include "core/rgb.h"
+#include "core/vec.h"
+
+namespace ears {
+
+class Film {
+public:
+    Film(int width, int height, bool auxiliary);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    bool hasAuxiliary() const { return auxiliary_; }
+
+    void addSample(int x, int y, const Rgb& L);
+    void addAuxiliary(int x, int y, const Rgb& albedo, const Vec3& normal);
+
+    uint64_t sampleCount(int x, int y) const { return count_[index(x, y)]; }
+    Image mean() const;
+    // Unbiased per-pixel sample variance of one sample (divide by spp for the mean's).
+    Image sampleVariance() const;
+    Image albedo() const;
+    Image normal() const;
+
+private:
+    size_t index(int x, int y) const { return size_t(y) * size_t(width_) + size_t(x); }
+    int width_, height_;
+    bool auxiliary_;
+    std::vector<double> sum_, sumSq_;  // 3 per pixel
+    std::vector<uint64_t> count_;
+    std::vector<float> albedo_, normal_;  // 3 per pixel, summed
+};
+
+}  // namespace ears

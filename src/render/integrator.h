@@ -1,0 +1,54 @@
+// The per-camera-sample estimator interface. The render loop owns pixels, threads and
+// budgets; an integrator turns one camera ray into a radiance estimate (a splitting tree
+// when the RRS policy splits) and reports the tree's cost.
+#pragma once
+
+#include <memory>
+
+#include "core/rgb.h"
+#include "core/rng.h"
+#include "core/vec.h"
+#include "render/render_stats.h"
+
+namespace ears {
+
+class Scene;
+class RrsPolicy;
+
+struct CameraSampleInput {
+    Ray ray;
+    // Per-channel 1 / (pixel estimate + 0.01): turns absolute throughput into the relative
+    // prefix weight T that EARS and ADRRS use. Unused by other policies.
+    Rgb relativeScale{1.0f};
+    bool wantAuxiliary = false;  // fill albedo/normal of the first non-specular hit
+};
+
+struct CameraSampleResult {
+    Rgb radiance;
+    double cost = 0;      // rays traced for this camera sample (the whole tree)
+    Rgb albedo;           // auxiliary features (when requested)
+    Vec3 normal;
+};
+
+struct IntegratorSettings;
+
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+    virtual CameraSampleResult sample(const CameraSampleInput& in, Pcg32& rng,
+                                      RenderCounters& counters) const = 0;
+    virtual const char* name() const = 0;
+};
+
+struct PathSettings {
+    int maxDepth = -1;          // Mitsuba semantics; -1 unlimited
+    bool hideEmitters = false;
+    int workDepthCap = 1000;    // hard bound on path depth when maxDepth is unlimited
+    double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
+};
+
+// Surface-only unidirectional path tracer with NEE and MIS.
+std::unique_ptr<Integrator> makePathIntegrator(const Scene& scene, RrsPolicy& policy,
+                                               const PathSettings& settings);
+
+}  // namespace ears

@@ -1,0 +1,196 @@
+// Unidirectional surface path tracer written as a recursion over scattering vertices, so
+// that a vertex can be continued several times (splitting) or not at all (roulette), and
+// so that each vertex learns its own reflected-radiance estimate and subtree cost.
+#include <cmath>
+
+#include "render/integrator.h"
+#include "render/surface_lighting.h"
+#include "rrs/policy.h"
+#include "rrs/stochastic_rounding.h"
+#include "scene/scene.h"
+
+namespace ears {
+
+namespace {
+
+// What the recursion carries from the camera to a vertex.
+struct PathPrefix {
+    Rgb throughput{1.0f};  // divided by the RRS factors along the way
+    Rgb relativeScale{1.0f};
+    int depth = 1;
+};
+
+struct VertexResult {
+    Rgb reflected;  // the vertex's estimate of reflected radiance (already divided by q)
+    double cost = 0;
+};
+
+// Per-camera-sample bookkeeping shared by the whole splitting tree.
+struct SampleScope {
+    Pcg32& rng;
+    RenderCounters& counters;
+    double raysSoFar = 0;
+};
+
+class PathIntegrator final : public Integrator {
+public:
+    PathIntegrator(const Scene& scene, RrsPolicy& policy, const PathSettings& settings)
+        : scene_(scene), lighting_(scene), policy_(policy), settings_(settings) {
+        maxDepth_ = settings.maxDepth < 0 ? settings.workDepthCap
+                                          : std::min(settings.maxDepth, settings.workDepthCap);
+        unlimited_ = settings.maxDepth < 0;
+        learns_ = policy.learns();
+    }
+
+    const char* name() const override { return "path"; }
+
+    CameraSampleResult sample(const CameraSampleInput& in, Pcg32& rng,
+                              RenderCounters& counters) const override {
+        CameraSampleResult result;
+        SampleScope scope{rng, counters};
+        counters.cameraSamples++;
+        if (maxDepth_ == 0) return result;
+        SurfaceInteraction si;
+        scope.raysSoFar += 1;
+        counters.cameraRays++;
+        const bool hit = lighting_.traceThroughNull(in.ray, si, scope.raysSoFar, counters);
+        if (!hit) {
+            if (!settings_.hideEmitters) result.radiance = lighting_.escapedRadiance(in.ray.d);
+            result.cost = scope.raysSoFar;
+            return result;
+        }
+        if (si.shape->emitter && !settings_.hideEmitters)
+            result.radiance += si.shape->emitter->radianceSurface(si, si.wo);
+        if (in.wantAuxiliary) {
+            result.normal = si.shading.n;
+            result.albedo = si.shape->bsdf->albedo(BsdfQuery{si.uv});
+        }
+        if (maxDepth_ > 1) {
+            PathPrefix prefix;
+            prefix.relativeScale = in.relativeScale;
+            const VertexResult v = scatter(si, prefix, scope);
+            result.radiance += v.reflected;
+        }
+        result.cost = scope.raysSoFar;
+        if (!result.radiance.isFinite()) {
+            counters.nonFiniteSamples++;
+            result.radiance = Rgb();
+        }
+        return result;
+    }
+
+private:
+    // Estimates radiance reflected at `si` towards si.wo: NEE plus one BSDF sample per
+    // continuation, recursing into the next vertex.
+    VertexResult scatter(const SurfaceInteraction& si, const PathPrefix& prefix,
+                         SampleScope& scope) const {
+        const Bsdf& bsdf = *si.shape->bsdf;
+        const BsdfQuery query{si.uv};
+        const Vec3 woLocal = si.shading.toLocal(si.wo);
+        const bool smooth = bsdf.hasSmoothComponent();
+
+        VertexContext ctx;
+        ctx.position = si.p;
+        ctx.direction = -si.wo;
+        ctx.kind = VertexKind::Surface;
+        ctx.depth = prefix.depth;
+        ctx.throughput = prefix.throughput;
+        ctx.relativeWeight = prefix.throughput * prefix.relativeScale;
+        ctx.smooth = smooth;
+
+        float q = 1.0f;
+        if (smooth) {
+            ctx.albedo = bsdf.albedo(query);
+            q = policy_.factor(ctx);
+            // The splitting budget: once a camera sample's tree is large, stop splitting.
+            // Any rule that depends only on the past keeps the estimator unbiased.
+            if (q > 1.0f && scope.raysSoFar > settings_.maxRaysPerSample) q = 1.0f;
+            scope.counters.scatteringVertices++;
+            if (prefix.depth == 1) {
+                scope.counters.primarySplitSum += q;
+                scope.counters.primaryVertices++;
+            }
+        }
+        const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
+        if (n == 0) scope.counters.killedVertices++;
+        if (n > 1) scope.counters.splitVertices++;
+
+        const double raysBefore = scope.raysSoFar;
+        Rgb sum, sumSq;
+        for (int i = 0; i < n; ++i) {
+            const Rgb c = continuation(si, bsdf, query, woLocal, smooth, prefix, q, scope);
+            sum += c;
+            sumSq += c * c;
+        }
+        const double cost = scope.raysSoFar - raysBefore;
+        if (learns_ && smooth) policy_.record(ctx, sum, sumSq, cost, n);
+        VertexResult r;
+        r.reflected = q > 0 ? sum / q : Rgb();
+        r.cost = cost;
+        return r;
+    }
+
+    // One atomic continuation: a light sample and a BSDF sample (power-heuristic MIS), and
+    // the recursion into the vertex the BSDF sample found.
+    Rgb continuation(const SurfaceInteraction& si, const Bsdf& bsdf, const BsdfQuery& query,
+                     const Vec3& woLocal, bool smooth, const PathPrefix& prefix, float q,
+                     SampleScope& scope) const {
+        Rgb contribution;
+        // A path through this vertex and one more segment has depth + 1 segments.
+        const bool mayReachLight = prefix.depth + 1 <= maxDepth_;
+        if (smooth && mayReachLight)
+            contribution += lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng,
+                                                scope.raysSoFar, scope.counters);
+
+        const float uLobe = scope.rng.nextFloat();
+        const Vec2 uDir = scope.rng.next2D();
+        const std::optional<BsdfSample> bs = bsdf.sample(query, woLocal, uLobe, uDir);
+        if (!bs || bs->weight.isBlack() || !mayReachLight) return contribution;
+        const Vec3 wi = si.shading.toWorld(bs->wi);
+        // Reject samples whose geometric side disagrees with the shading side: they would
+        // leak light through the surface.
+        if (dot(wi, si.ng) * bs->wi.z <= 0 && !(bs->lobe & kLobeNull)) return contribution;
+
+        SurfaceInteraction next;
+        scope.raysSoFar += 1;
+        scope.counters.continuationRays++;
+        const Ray ray = si.spawnRay(wi);
+        const bool hit = lighting_.traceThroughNull(ray, next, scope.raysSoFar, scope.counters);
+        const bool useMis = !bs->isDelta();
+        if (!hit) {
+            contribution += bs->weight * lighting_.escapedRadianceMis(si.p, wi, bs->pdf, useMis);
+            return contribution;
+        }
+        if (next.shape->emitter)
+            contribution += bs->weight * lighting_.hitRadianceMis(si.p, next, bs->pdf, useMis);
+
+        if (prefix.depth + 1 < maxDepth_) {
+            PathPrefix nextPrefix;
+            nextPrefix.throughput = prefix.throughput * bs->weight / q;
+            nextPrefix.relativeScale = prefix.relativeScale;
+            nextPrefix.depth = prefix.depth + 1;
+            const VertexResult sub = scatter(next, nextPrefix, scope);
+            contribution += bs->weight * sub.reflected;
+        } else if (unlimited_) {
+            scope.counters.depthCapHits++;
+        }
+        return contribution;
+    }
+
+    const Scene& scene_;
+    SurfaceLighting lighting_;
+    RrsPolicy& policy_;
+    PathSettings settings_;
+    int maxDepth_ = 0;
+    bool unlimited_ = true;
+    bool learns_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> makePathIntegrator(const Scene& scene, RrsPolicy& policy,
+                                               const PathSettings& settings) {
+    return std::make_unique<PathIntegrator>(scene, policy, settings);
+}
+
+}  // namespace ears

@@ -1,0 +1,113 @@
+#include "render/render_loop.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+#include "core/rng.h"
+#include "scene/scene.h"
+
+namespace ears {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+struct TileCounters {
+    RenderCounters counters;
+    double costSum = 0;
+};
+
+}  // namespace
+
+RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& film,
+                       const RenderBudget& budget, const PassOptions& options,
+                       const std::atomic<bool>* cancel, const ProgressCallback& progress) {
+    const int width = film.width(), height = film.height();
+    const int offsetX = scene.film.cropWidth > 0 ? scene.film.cropX : 0;
+    const int offsetY = scene.film.cropHeight > 0 ? scene.film.cropY : 0;
+    const int tile = std::max(4, options.tileSize);
+    const int tilesX = (width + tile - 1) / tile, tilesY = (height + tile - 1) / tile;
+    const Camera& camera = scene.camera();
+
+    tbb::enumerable_thread_specific<TileCounters> perThread;
+    const auto start = Clock::now();
+    RenderRun run;
+    std::atomic<bool> outOfTime{false};
+
+    auto stopRequested = [&]() {
+        if (cancel && cancel->load(std::memory_order_relaxed)) return true;
+        if (budget.seconds > 0 && secondsSince(start) >= budget.seconds) {
+            outOfTime.store(true, std::memory_order_relaxed);
+            return true;
+        }
+        return outOfTime.load(std::memory_order_relaxed);
+    };
+
+    for (int pass = 0; budget.spp <= 0 || pass < budget.spp; ++pass) {
+        if (budget.spp <= 0 && budget.seconds <= 0) break;  // no budget: nothing to do
+        if (stopRequested()) break;
+        const uint64_t sampleIndex = options.firstSampleIndex + uint64_t(pass);
+        bool passComplete = true;
+        std::atomic<bool> aborted{false};
+        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
+            TileCounters& local = perThread.local();
+            for (int t = r.begin(); t != r.end(); ++t) {
+                if (stopRequested()) {
+                    aborted.store(true, std::memory_order_relaxed);
+                    return;
+                }
+                const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+                const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        const int fx = offsetX + x, fy = offsetY + y;
+                        // The random sequence depends only on (seed, pixel, sample index),
+                        // never on the thread or the tile order.
+                        const uint64_t pixelId = uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
+                        Pcg32 rng(mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId), sampleIndex);
+                        CameraSampleInput in;
+                        const Vec2 u = rng.next2D();
+                        in.ray = camera.generateRay(Vec2(float(fx) + u.x, float(fy) + u.y));
+                        in.wantAuxiliary = options.auxiliary;
+                        if (options.pixelEstimate) {
+                            const Rgb e = options.pixelEstimate->at(x, y);
+                            in.relativeScale = Rgb(1.0f / (std::max(e.r, 0.0f) + 0.01f),
+                                                   1.0f / (std::max(e.g, 0.0f) + 0.01f),
+                                                   1.0f / (std::max(e.b, 0.0f) + 0.01f));
+                        }
+                        const CameraSampleResult s = integrator.sample(in, rng, local.counters);
+                        film.addSample(x, y, s.radiance);
+                        if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
+                        local.costSum += s.cost;
+                    }
+            }
+        });
+        if (aborted.load()) passComplete = false;
+        if (passComplete) run.passes++;
+        if (progress) {
+            PassProgress p;
+            p.passesDone = run.passes;
+            p.passesPlanned = budget.spp;
+            p.seconds = secondsSince(start);
+            p.budgetSeconds = budget.seconds;
+            progress(p);
+        }
+        if (!passComplete) break;
+    }
+    run.seconds = secondsSince(start);
+    run.interrupted = cancel && cancel->load();
+    for (const TileCounters& c : perThread) {
+        run.counters += c.counters;
+        run.costSum += c.costSum;
+    }
+    return run;
+}
+
+}  // namespace ears

@@ -1,0 +1,57 @@
+// The render loop: full-image passes of one sample per pixel, in parallel over tiles,
+// until the sample or time budget is used or the render is cancelled (Ctrl-C).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+
+#include "core/image.h"
+#include "render/film.h"
+#include "render/integrator.h"
+#include "render/render_stats.h"
+
+namespace ears {
+
+class Scene;
+
+struct RenderBudget {
+    int spp = 0;               // samples per pixel; 0 = no spp limit
+    double seconds = 0;        // wall-clock limit; 0 = no time limit
+};
+
+struct PassOptions {
+    uint64_t seed = 0;
+    int tileSize = 32;
+    bool auxiliary = false;
+    // Pixel estimate for the relative prefix weight (null: 1 everywhere).
+    const Image* pixelEstimate = nullptr;
+    // Index of the first sample: lets iterations continue one pixel's random sequence.
+    uint64_t firstSampleIndex = 0;
+};
+
+struct PassProgress {
+    int passesDone = 0;
+    int passesPlanned = 0;     // 0 when time-limited
+    double seconds = 0;
+    double budgetSeconds = 0;
+};
+
+using ProgressCallback = std::function<void(const PassProgress&)>;
+
+struct RenderRun {
+    RenderCounters counters;
+    double seconds = 0;
+    int passes = 0;            // complete passes
+    bool interrupted = false;  // cancelled by the user
+    double costSum = 0;        // sum of per-sample costs (rays)
+};
+
+// Renders passes into `film` until the budget is spent. A pass interrupted by the time
+// limit or cancellation leaves some pixels with one sample more: each pixel's mean stays
+// an unbiased estimate (the film keeps per-pixel counts).
+RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& film,
+                       const RenderBudget& budget, const PassOptions& options,
+                       const std::atomic<bool>* cancel, const ProgressCallback& progress);
+
+}  // namespace ears

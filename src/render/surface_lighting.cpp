@@ -1,0 +1,107 @@
+#include "render/surface_lighting.h"
+
+#include <cmath>
+
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace ears {
+
+namespace {
+// Null surfaces crossed by one segment before giving up (a guard against degenerate
+// stacks of coincident index-matched surfaces).
+constexpr int kMaxNullCrossings = 256;
+}  // namespace
+
+SurfaceLighting::SurfaceLighting(const Scene& scene)
+    : scene_(scene), hasNull_(scene.hasNullSurfaces()) {}
+
+bool SurfaceLighting::traceThroughNull(Ray ray, SurfaceInteraction& si, double& rays,
+                                       RenderCounters& counters) const {
+    for (int crossing = 0; crossing < kMaxNullCrossings; ++crossing) {
+        if (!scene_.intersect(ray, si)) return false;
+        if (!hasNull_ || !si.shape->bsdf->isNull() || si.shape->emitter) return true;
+        const float remaining = ray.tMax - si.t;
+        ray.o = si.spawnOrigin(ray.d);
+        ray.tMin = 0;
+        ray.tMax = remaining;
+        rays += 1;
+        counters.continuationRays++;
+    }
+    return false;
+}
+
+bool SurfaceLighting::visible(Ray ray, double& rays, RenderCounters& counters) const {
+    if (!hasNull_) return !scene_.occluded(ray);
+    SurfaceInteraction si;
+    for (int crossing = 0; crossing < kMaxNullCrossings; ++crossing) {
+        if (!scene_.intersect(ray, si)) return true;
+        if (!si.shape->bsdf->isNull()) return false;
+        const float remaining = ray.tMax - si.t;
+        ray.o = si.spawnOrigin(ray.d);
+        ray.tMax = remaining;
+        rays += 1;
+        counters.shadowRays++;
+    }
+    return false;
+}
+
+Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
+                               const BsdfQuery& query, const Vec3& woLocal, Pcg32& rng,
+                               double& rays, RenderCounters& counters) const {
+    // Random numbers are drawn even when there is no light, so that the sample stream
+    // of a vertex has a fixed layout.
+    const float uLight = rng.nextFloat();
+    const Vec2 uPoint = rng.next2D();
+    float pmf = 0;
+    const Emitter* emitter = scene_.sampleEmitter(uLight, &pmf);
+    if (!emitter) return {};
+    // The shadow ray is counted even when the sample is rejected: the EARS cost model
+    // charges one light sample per continuation.
+    rays += 1;
+    counters.shadowRays++;
+    const std::optional<EmitterSample> es = emitter->sample(si.p, uPoint);
+    if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
+    const Vec3 wiLocal = si.shading.toLocal(es->wi);
+    // Light arriving from the geometric back side must not pass through the surface
+    // (unless the BSDF transmits, which eval() decides).
+    if (dot(es->wi, si.ng) * wiLocal.z <= 0) return {};
+    const Rgb f = bsdf.eval(query, woLocal, wiLocal);
+    if (f.isBlack()) return {};
+    Ray shadow = es->dist < kInfinity ? si.spawnRayTo(es->p) : si.spawnRay(es->wi);
+    if (!visible(shadow, rays, counters)) return {};
+    const float lightPdf = es->pdf * pmf;
+    float weight = 1.0f;
+    if (!es->delta) weight = powerHeuristic(lightPdf, bsdf.pdf(query, woLocal, wiLocal));
+    return f * es->radiance * (weight / lightPdf);
+}
+
+Rgb SurfaceLighting::escapedRadiance(const Vec3& d) const {
+    Rgb L;
+    for (const Emitter* e : scene_.infiniteEmitters()) L += e->radianceEscaped(d);
+    return L;
+}
+
+Rgb SurfaceLighting::escapedRadianceMis(const Vec3& from, const Vec3& d, float bsdfPdf,
+                                        bool useMis) const {
+    Rgb L;
+    for (const Emitter* e : scene_.infiniteEmitters()) {
+        const Rgb Le = e->radianceEscaped(d);
+        if (Le.isBlack()) continue;
+        const float w =
+            useMis ? powerHeuristic(bsdfPdf, scene_.emitterPmf(e) * e->pdfEscaped(from, d)) : 1.0f;
+        L += Le * w;
+    }
+    return L;
+}
+
+Rgb SurfaceLighting::hitRadianceMis(const Vec3& from, const SurfaceInteraction& hit,
+                                    float bsdfPdf, bool useMis) const {
+    const Emitter* e = hit.shape->emitter.get();
+    const Rgb Le = e->radianceSurface(hit, hit.wo);
+    if (Le.isBlack() || !useMis) return Le;
+    const float lightPdf = scene_.emitterPmf(e) * e->pdfSurface(from, hit);
+    return Le * powerHeuristic(bsdfPdf, lightPdf);
+}
+
+}  // namespace ears
