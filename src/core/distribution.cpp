@@ -15,10 +15,8 @@ Distribution1D::Distribution1D(std::vector<float> weights) {
     total_ = cdf_[n];
     pmf_.assign(n, 0.0f);
     if (total_ > 0) {
-        for (size_t i = 0; i < n; ++i) {
-            pmf_[i] = static_cast<float>((cdf_[i + 1] - cdf_[i]) / total_);
-            cdf_[i + 1] /= total_;
-        }
+        for (size_t i = 0; i < n; ++i) pmf_[i] = static_cast<float>((cdf_[i + 1] - cdf_[i]) / total_);
+        for (size_t i = 1; i <= n; ++i) cdf_[i] /= total_;
         cdf_[n] = 1.0;
     }
 }
