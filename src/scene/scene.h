@@ -45,6 +45,9 @@ public:
     // Any hit strictly before tMax.
     bool occluded(const Ray& ray) const;
 
+    // The Embree scene itself, for benchmarks that time raw traversal.
+    RTCScene embreeScene() const { return rtcScene_; }
+
     const Camera& camera() const { return camera_; }
     const Bounds3& bounds() const { return bounds_; }
     bool hasMedia() const { return !media.empty(); }

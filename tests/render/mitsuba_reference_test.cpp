@@ -1,0 +1,71 @@
+// Outside check: Mitsuba 3's own render tests, compared per pixel with Mitsuba's
+// reference mean and variance images exactly as Mitsuba's test suite does
+// (../shared/scenes/README.md). Skips when the shared scenes are absent.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/image.h"
+#include "render/render_session.h"
+#include "scene/loader.h"
+#include "support/statistics.h"
+
+namespace ears {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kMediaTests = fs::path(EARS_SHARED_DIR) / "scenes/mitsuba3/tests/scenes/participating_media";
+
+struct ReferenceCase {
+    const char* scene;      // file name in participating_media/
+    const char* reference;  // <base> of refs/<base>_ref_rgb.exr
+    const char* integrator; // value for -D integrator=...
+};
+
+// Mitsuba's criterion: spp = 2,000,000 / 2,304 at 48x48; per pixel-channel
+// z = |mean - ref| sqrt(spp / max(var, 1e-4)), p = 2 (1 - Phi(z)); the scene passes when
+// at least 99.75 % of pixel-channels have p above the Sidak level for alpha = 0.01.
+void runReferenceCase(const ReferenceCase& c) {
+    const fs::path scenePath = kMediaTests / c.scene;
+    if (!fs::exists(scenePath)) GTEST_SKIP() << "shared Mitsuba 3 scenes not found at " << kMediaTests;
+    const Image ref = readImage((kMediaTests / "refs" / (std::string(c.reference) + "_ref_rgb.exr")).string());
+    const Image refVar = readImage((kMediaTests / "refs" / (std::string(c.reference) + "_ref_rgb_var.exr")).string());
+
+    LoadOptions load;
+    load.defines = {{"integrator", c.integrator}, {"res", "48"}};
+    auto scene = loadScene(scenePath.string(), load);
+    const int spp = 2000000 / 2304;
+    SessionOptions options;
+    options.spp = spp;
+    options.seed = 1;
+    const SessionResult r = runRenderSession(*scene, options, nullptr);
+    const Image mean = r.film->mean();
+    ASSERT_EQ(mean.width(), ref.width());
+    ASSERT_EQ(mean.height(), ref.height());
+
+    const double alpha = 0.01;
+    const double level = test::sidakLevel(alpha, double(ref.width()) * ref.height());
+    int passed = 0, total = 0;
+    double worstZ = 0;
+    for (int y = 0; y < ref.height(); ++y)
+        for (int x = 0; x < ref.width(); ++x)
+            for (int k = 0; k < 3; ++k) {
+                const double z = std::fabs(double(mean.at(x, y)[k]) - ref.at(x, y)[k]) *
+                                 std::sqrt(spp / std::max(double(refVar.at(x, y)[k]), 1e-4));
+                const double p = 2.0 * (1.0 - 0.5 * std::erfc(-z / std::sqrt(2.0)));
+                passed += p > level;
+                ++total;
+                worstZ = std::max(worstZ, z);
+            }
+    const double fraction = double(passed) / total;
+    EXPECT_GE(fraction, 0.9975) << c.scene << ": " << passed << " of " << total
+                                << " pixel-channels pass (worst z " << worstZ << ")";
+}
+
+TEST(MitsubaReference, SurfaceAreaLight) {
+    runReferenceCase({"test_surf_area_light_volpath.xml", "test_surf_area_light", "path"});
+}
+
+}  // namespace
+}  // namespace ears

@@ -1,0 +1,57 @@
+// Helpers for render tests: load an inline scene, render it, and compare pixels with an
+// analytic value by a per-pixel z-test at a Sidak-corrected level.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "render/render_session.h"
+#include "scene/loader.h"
+#include "support/statistics.h"
+
+namespace ears::test {
+
+inline std::unique_ptr<Scene> sceneFromXml(const std::string& xml,
+                                           const std::map<std::string, std::string>& defines = {}) {
+    LoadOptions options;
+    options.defines = defines;
+    return loadSceneFromString(xml, ".", options, "<test scene>");
+}
+
+inline SessionResult renderScene(const Scene& scene, int spp, const std::string& rrs = "",
+                                 uint64_t seed = 1) {
+    SessionOptions options;
+    options.spp = spp;
+    if (!rrs.empty()) options.rrs = rrs;
+    options.seed = seed;
+    return runRenderSession(scene, options, nullptr);
+}
+
+// Every pixel-channel's mean must agree with `expected` (per channel) given its sample
+// variance; the level is Sidak-corrected over all pixel-channels so that a correct
+// renderer fails with probability `alpha` in total.
+inline void expectPixelsMatch(const Film& film, const Rgb& expected, double alpha = 1e-3) {
+    const Image mean = film.mean();
+    const Image var = film.sampleVariance();
+    const double tests = 3.0 * film.width() * film.height();
+    const double level = sidakLevel(alpha, tests);
+    int failures = 0;
+    for (int y = 0; y < film.height(); ++y)
+        for (int x = 0; x < film.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double m = mean.at(x, y)[c];
+                ASSERT_TRUE(std::isfinite(m)) << "pixel " << x << "," << y << " is not finite";
+                const double n = double(film.sampleCount(x, y));
+                const double se = std::sqrt(std::max(double(var.at(x, y)[c]), 1e-12) / n);
+                const double p = twoSidedNormalP((m - expected[c]) / se);
+                if (p < level && failures++ < 5)
+                    ADD_FAILURE() << "pixel (" << x << "," << y << ") channel " << c << ": mean " << m
+                                  << " expected " << expected[c] << " (standard error " << se
+                                  << ", p = " << p << ", level " << level << ")";
+            }
+    EXPECT_EQ(failures, 0);
+}
+
+}  // namespace ears::test
