@@ -3,6 +3,34 @@
 // continuation's contribution by q. Learning policies also receive, per vertex, the sum
 // and sum of squares of the continuations' reflected-radiance estimates and the cost of
 // the vertex's subtree (`record`), and rebuild their decision data between iterations.
+//
+// Call sequence a render loop must follow (rrs/policy_factory.h builds the policy):
+//
+//   policy = createRrsPolicy(name, params);          // params.sceneBounds = scene bounds
+//   ImageStatistics stats(params.outlierRejection);  // only if policy->learns()
+//   IterationMerger merger(policy->learns());        // weight by 1/V only when learning
+//   pixelEstimate = constant 0.5                     // only if policy->needsPixelEstimate()
+//   for iteration i = 0, 1, ...:
+//       policy->beginIteration(i);                   // single-threaded; selects pre-training
+//       stats.beginIteration();
+//       for each 1-spp pass of the iteration:
+//           parallel over tiles, one ImageStatistics::Accumulator per tile/thread:
+//               per camera sample: ctx.relativeWeight = throughput / (pixelEstimate + 0.01);
+//                   at every scattering vertex: q = policy->factor(ctx) (const, thread-safe);
+//                   n = stochasticRound(q, xi); trace n atomic continuations (NEE + BSDF),
+//                   each continuation's prefix divided by q; if policy->learns():
+//                   policy->record(ctx, sum Lr, sum Lr^2, subtree cost, n) (thread-safe);
+//               acc.add(sample value L, pixelEstimate, camera-sample cost)
+//               stats.merge(acc)                     // once per tile, takes a mutex
+//           stats.endPass();                         // drops the K largest errors of the pass
+//       estimate = stats.endIteration();             // V, C, imageFactor = sqrt(C / V)
+//       merger.add(iteration mean image, spp of the iteration, estimate.variance);
+//       policy->endIteration(estimate.imageFactor);  // rebuild the cache; off the ray path
+//       pixelEstimate = denoise(merger.merged(), albedo, normal, variance)
+//
+// factor() and record() may be called concurrently from any number of threads between
+// beginIteration() and endIteration(); the hooks themselves must not overlap a pass.
+// Policies that do not learn (none, classic) ignore the hooks, so a loop may skip them.
 #pragma once
 
 #include <memory>
@@ -12,6 +40,8 @@
 #include "rrs/vertex_context.h"
 
 namespace ears {
+
+class StatisticsCache;
 
 class RrsPolicy {
 public:
@@ -35,6 +65,18 @@ public:
                         double cost, int n) {
         (void)ctx, (void)lrSum, (void)lrSumSq, (void)cost, (void)n;
     }
+
+    // Called before the first pass of iteration `iteration` (0-based). Learning policies
+    // use classic RR during the first RrsParams::pretrainIterations iterations.
+    virtual void beginIteration(int iteration) { (void)iteration; }
+    // Called after the last pass of an iteration with the image factor sqrt(C / V) of that
+    // iteration (ImageStatistics). Learning policies rebuild their decision data here.
+    virtual void endIteration(double imageFactor) { (void)imageFactor; }
+    // True while the policy delegates to classic RR (the pre-training iterations).
+    virtual bool pretraining() const { return false; }
+    // The learning policies' cache, for per-render statistics (nodes, memory); nullptr for
+    // policies without one.
+    virtual const StatisticsCache* statisticsCache() const { return nullptr; }
 };
 
 // No roulette, no splitting: q = 1 everywhere.

@@ -45,10 +45,16 @@ struct PathSettings {
     bool hideEmitters = false;
     int workDepthCap = 1000;    // hard bound on path depth when maxDepth is unlimited
     double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
+    uint64_t maxMediumCollisions = 1000000;  // work bound per camera sample in media
 };
 
 // Surface-only unidirectional path tracer with NEE and MIS.
 std::unique_ptr<Integrator> makePathIntegrator(const Scene& scene, RrsPolicy& policy,
                                                const PathSettings& settings);
+
+// Volumetric path tracer (null-scattering path integral with spectral MIS, NEE through
+// media and null boundaries). Only chosen for scenes that contain media.
+std::unique_ptr<Integrator> makeVolPathIntegrator(const Scene& scene, RrsPolicy& policy,
+                                                  const PathSettings& settings);
 
 }  // namespace ears

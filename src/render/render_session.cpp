@@ -41,7 +41,17 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     PathSettings ps;
     ps.maxDepth = options.maxDepth.value_or(is.maxDepth);
     ps.hideEmitters = is.hideEmitters;
-    std::unique_ptr<Integrator> integrator = makePathIntegrator(scene, *policy, ps);
+    // A scene without media never runs medium code: the surface integrator serves it even
+    // when the file asks for volpath. Media force the volumetric integrator, whatever the
+    // file says (a surface integrator would silently ignore them).
+    const std::string requested = lower(options.integrator.value_or(is.type));
+    if (requested != "path" && requested != "volpath" && requested != "volpathmis" &&
+        requested != "recursive_path")
+        throw InputError("unknown integrator '" + requested +
+                         "' (expected path, volpath, volpathmis or recursive_path)");
+    std::unique_ptr<Integrator> integrator = scene.hasMedia()
+                                                 ? makeVolPathIntegrator(scene, *policy, ps)
+                                                 : makePathIntegrator(scene, *policy, ps);
 
     RenderBudget budget;
     if (options.seconds) budget.seconds = *options.seconds;

@@ -48,8 +48,8 @@ public:
         return {};
     }
 
-    // Infinite lights: radiance arriving from world direction -d along a ray of direction d
-    // that escapes the scene, and the solid-angle density of sample() producing -d.
+    // Infinite lights: for a ray of direction d that escapes the scene, the radiance
+    // arriving back along it, and the solid-angle density of sample() returning wi == d.
     virtual Rgb radianceEscaped(const Vec3& d) const {
         (void)d;
         return {};

@@ -1,0 +1,49 @@
+#include "media/dense_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ears {
+
+DenseGrid::DenseGrid(int nx, int ny, int nz, int channels, std::vector<float> data)
+    : nx_(nx), ny_(ny), nz_(nz), channels_(channels), data_(std::move(data)) {
+    if (nx <= 0 || ny <= 0 || nz <= 0) throw std::invalid_argument("grid resolution must be > 0");
+    if (channels != 1 && channels != 3)
+        throw std::invalid_argument("grids hold 1 or 3 channels, not " + std::to_string(channels));
+    if (data_.size() != voxelCount() * size_t(channels))
+        throw std::invalid_argument("grid data size does not match its resolution");
+    max_ = Rgb(-kInfinity);
+    min_ = Rgb(kInfinity);
+    for (int z = 0; z < nz_; ++z)
+        for (int y = 0; y < ny_; ++y)
+            for (int x = 0; x < nx_; ++x) {
+                const Rgb v = voxel(x, y, z);
+                for (int c = 0; c < 3; ++c) {
+                    max_[c] = std::max(max_[c], v[c]);
+                    min_[c] = std::min(min_[c], v[c]);
+                }
+            }
+}
+
+Rgb DenseGrid::lookup(const Vec3& index) const {
+    const int res[3] = {nx_, ny_, nz_};
+    int i0[3], i1[3];
+    float w[3];
+    for (int a = 0; a < 3; ++a) {
+        const float p = clampValue(index[a], 0.0f, float(res[a] - 1));
+        const float f = std::floor(p);
+        i0[a] = std::min(int(f), res[a] - 1);
+        i1[a] = std::min(i0[a] + 1, res[a] - 1);
+        w[a] = p - f;
+    }
+    const auto lerpRgb = [](const Rgb& a, const Rgb& b, float t) { return a * (1 - t) + b * t; };
+    const Rgb c00 = lerpRgb(voxel(i0[0], i0[1], i0[2]), voxel(i1[0], i0[1], i0[2]), w[0]);
+    const Rgb c10 = lerpRgb(voxel(i0[0], i1[1], i0[2]), voxel(i1[0], i1[1], i0[2]), w[0]);
+    const Rgb c01 = lerpRgb(voxel(i0[0], i0[1], i1[2]), voxel(i1[0], i0[1], i1[2]), w[0]);
+    const Rgb c11 = lerpRgb(voxel(i0[0], i1[1], i1[2]), voxel(i1[0], i1[1], i1[2]), w[0]);
+    return lerpRgb(lerpRgb(c00, c10, w[1]), lerpRgb(c01, c11, w[1]), w[2]);
+}
+
+}  // namespace ears

@@ -1,0 +1,45 @@
+// A dense 3D array of voxel values (1 or 3 channels, x fastest) with trilinear lookup.
+// Every grid format (.vol, OpenVDB, test-made arrays) is converted into this at load time:
+// read-only afterwards, so lookups are thread-safe without per-thread accessors.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/rgb.h"
+#include "core/vec.h"
+
+namespace ears {
+
+class DenseGrid {
+public:
+    // `data` holds nx * ny * nz * channels floats, channel fastest, then x, y, z.
+    // Throws std::invalid_argument on inconsistent sizes or channels other than 1 and 3.
+    DenseGrid(int nx, int ny, int nz, int channels, std::vector<float> data);
+
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
+    int nz() const { return nz_; }
+    int channels() const { return channels_; }
+    size_t voxelCount() const { return size_t(nx_) * ny_ * nz_; }
+    const std::vector<float>& data() const { return data_; }
+
+    // Voxel value; a single channel is replicated into all three.
+    Rgb voxel(int x, int y, int z) const {
+        const size_t i = ((size_t(z) * ny_ + y) * nx_ + x) * channels_;
+        return channels_ == 1 ? Rgb(data_[i]) : Rgb(data_[i], data_[i + 1], data_[i + 2]);
+    }
+    // Trilinear interpolation at continuous index coordinates (voxel centres at integers),
+    // clamped to the edge voxels.
+    Rgb lookup(const Vec3& index) const;
+
+    Rgb maxValue() const { return max_; }
+    Rgb minValue() const { return min_; }
+
+private:
+    int nx_, ny_, nz_, channels_;
+    std::vector<float> data_;
+    Rgb max_, min_;
+};
+
+}  // namespace ears

@@ -1,0 +1,47 @@
+#include "media/heterogeneous_medium.h"
+
+#include <stdexcept>
+
+namespace ears {
+
+HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
+    : Medium(desc.phase), desc_(std::move(desc)) {
+    if (!desc_.phase) throw std::invalid_argument("heterogeneous medium without phase function");
+    if (!(desc_.scale >= 0.0f) || !std::isfinite(desc_.scale))
+        throw std::invalid_argument("heterogeneous medium scale must be finite and >= 0");
+    const Rgb lo = desc_.density.minValue();
+    if (lo.r < 0 || lo.g < 0 || lo.b < 0)
+        throw std::invalid_argument("density grid has negative values");
+    if (!desc_.density.maxValue().isFinite())
+        throw std::invalid_argument("density grid has non-finite values");
+    scaleRgb_ = Rgb(desc_.scale);
+    const Rgb e = desc_.emission.maxValue();
+    emissive_ = desc_.emissionScale > 0 && (e.r > 0 || e.g > 0 || e.b > 0);
+    if (!desc_.density.isConstant()) majorantGrid_ = MajorantGrid(desc_.density,
+                                                                  desc_.majorantResolution);
+    bounds_ = desc_.density.worldBounds();
+}
+
+MediumSample HeterogeneousMedium::at(const Vec3& p) const {
+    MediumSample s;
+    const Rgb sigmaT = desc_.density.eval(p) * desc_.scale;
+    if (sigmaT.isBlack()) return s;  // empty space: skip the albedo and emission lookups
+    Rgb a = desc_.albedo.eval(p);
+    for (int c = 0; c < 3; ++c) a[c] = clampValue(a[c], 0.0f, 1.0f);
+    s.sigmaS = sigmaT * a;
+    s.sigmaA = sigmaT - s.sigmaS;
+    for (int c = 0; c < 3; ++c) s.sigmaA[c] = std::max(s.sigmaA[c], 0.0f);
+    if (emissive_) s.Le = desc_.emission.eval(p) * desc_.emissionScale;
+    return s;
+}
+
+MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, float tMax) const {
+    if (desc_.density.isConstant()) {
+        const Rgb sigma = desc_.density.maxValue() * desc_.scale;
+        return MajorantIterator::single(tMin, tMax, sigma, sigma);
+    }
+    return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnit(), ray, tMin, tMax,
+                                 scaleRgb_);
+}
+
+}  // namespace ears

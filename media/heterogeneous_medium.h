@@ -1,0 +1,49 @@
+// A grid medium: sigma_t(p) = scale * density(p) (density with 1 or 3 channels),
+// sigma_s = albedo(p) * sigma_t, sigma_a = sigma_t - sigma_s, optional emitted radiance
+// Le(p) = emissionScale * emission(p). All fields are already placed in world space (the
+// factory composes the volume's and the medium's/shape's to_world). Free-flight sampling
+// walks a MajorantGrid of the density; a constant density needs no grid at all.
+#pragma once
+
+#include <memory>
+
+#include "media/grid_field.h"
+#include "media/majorant_grid.h"
+#include "media/medium.h"
+
+namespace ears {
+
+struct HeterogeneousMediumDesc {
+    GridField density;                             // values must be >= 0
+    float scale = 1.0f;                            // multiplies density into sigma_t
+    GridField albedo = GridField::constant(Rgb(1.0f));  // clamped to [0, 1] per lookup
+    GridField emission;                            // radiance; the zero field = not emissive
+    float emissionScale = 1.0f;
+    PhaseRef phase;
+    int majorantResolution = 0;                    // cells per axis; 0 = adaptive
+};
+
+class HeterogeneousMedium final : public Medium {
+public:
+    // Throws std::invalid_argument for negative densities / scale or a missing phase.
+    explicit HeterogeneousMedium(HeterogeneousMediumDesc desc);
+
+    std::string typeName() const override { return "heterogeneous"; }
+    bool isHomogeneous() const override { return false; }
+    bool isEmissive() const override { return emissive_; }
+    MediumSample at(const Vec3& p) const override;
+    MajorantIterator majorants(const Ray& ray, float tMin, float tMax) const override;
+    Bounds3 bounds() const override { return bounds_; }
+
+    const MajorantGrid& majorantGrid() const { return majorantGrid_; }
+    const HeterogeneousMediumDesc& desc() const { return desc_; }
+
+private:
+    HeterogeneousMediumDesc desc_;
+    MajorantGrid majorantGrid_;
+    Rgb scaleRgb_;
+    bool emissive_ = false;
+    Bounds3 bounds_;
+};
+
+}  // namespace ears

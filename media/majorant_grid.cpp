@@ -1,0 +1,149 @@
+#include "media/majorant_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ears {
+
+MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
+    const DenseGrid* g = field.grid();
+    const int voxels[3] = {g ? g->nx() : 1, g ? g->ny() : 1, g ? g->nz() : 1};
+    for (int a = 0; a < 3; ++a)
+        res_[a] = resolution > 0 ? resolution : std::clamp((voxels[a] + 3) / 4, 1, 64);
+    const size_t n = size_t(res_[0]) * res_[1] * res_[2];
+    max_.assign(n, Rgb(0.0f));
+    min_.assign(n, Rgb(0.0f));
+    if (!g) {
+        std::fill(max_.begin(), max_.end(), field.maxValue());
+        std::fill(min_.begin(), min_.end(), field.minValue());
+        return;
+    }
+    for (int z = 0; z < res_[2]; ++z)
+        for (int y = 0; y < res_[1]; ++y)
+            for (int x = 0; x < res_[0]; ++x) {
+                // Index-space extent of the cell; the trilinear filter at any point in it
+                // reads voxels floor(lo) .. ceil(hi) (clamped to the edge, as lookup does).
+                const int cell[3] = {x, y, z};
+                int lo[3], hi[3];
+                for (int a = 0; a < 3; ++a) {
+                    Vec3 u0(0.0f), u1(0.0f);
+                    u0[a] = float(cell[a]) / res_[a];
+                    u1[a] = float(cell[a] + 1) / res_[a];
+                    const float i0 = field.unitToIndex(u0)[a];
+                    const float i1 = field.unitToIndex(u1)[a];
+                    // One voxel of slack on each side guards against float rounding in
+                    // the world-to-unit transform of a lookup near a cell face.
+                    lo[a] = std::clamp(int(std::floor(i0)) - 1, 0, voxels[a] - 1);
+                    hi[a] = std::clamp(int(std::ceil(i1)) + 1, 0, voxels[a] - 1);
+                }
+                Rgb mx(-kInfinity), mn(kInfinity);
+                for (int k = lo[2]; k <= hi[2]; ++k)
+                    for (int j = lo[1]; j <= hi[1]; ++j)
+                        for (int i = lo[0]; i <= hi[0]; ++i) {
+                            const Rgb v = g->voxel(i, j, k);
+                            for (int c = 0; c < 3; ++c) {
+                                mx[c] = std::max(mx[c], v[c]);
+                                mn[c] = std::min(mn[c], v[c]);
+                            }
+                        }
+                for (int c = 0; c < 3; ++c) {
+                    mx[c] = std::max(mx[c], 0.0f);
+                    mn[c] = std::max(mn[c], 0.0f);
+                }
+                max_[index(x, y, z)] = mx;
+                min_[index(x, y, z)] = mn;
+            }
+}
+
+void MajorantGrid::cellOf(const Vec3& u, int cell[3]) const {
+    for (int a = 0; a < 3; ++a)
+        cell[a] = std::clamp(int(std::floor(u[a] * res_[a])), 0, res_[a] - 1);
+}
+
+MajorantIterator MajorantIterator::single(float tMin, float tMax, const Rgb& sigmaMaj,
+                                          const Rgb& sigmaMin) {
+    MajorantIterator it;
+    it.single_ = true;
+    it.tCur_ = tMin;
+    it.tEnd_ = tMax;
+    it.maj_ = sigmaMaj;
+    it.min_ = sigmaMin;
+    return it;
+}
+
+MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Transform& worldToUnit,
+                                       const Ray& ray, float tMin, float tMax,
+                                       const Rgb& scale) {
+    MajorantIterator it;
+    const Vec3 o = worldToUnit.applyPoint(ray.o);
+    const Vec3 d = worldToUnit.applyVector(ray.d);
+    // Clip [tMin, tMax] to the unit cube (slab test). The direction is not normalized in
+    // unit space, so t stays the world ray parameter.
+    float t0 = tMin, t1 = tMax;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0f) {
+            if (o[a] < 0.0f || o[a] > 1.0f) return it;
+            continue;
+        }
+        const float inv = 1.0f / d[a];
+        float tNear = (0.0f - o[a]) * inv, tFar = (1.0f - o[a]) * inv;
+        if (tNear > tFar) std::swap(tNear, tFar);
+        t0 = std::max(t0, tNear);
+        t1 = std::min(t1, tFar);
+        if (!(t0 < t1)) return it;
+    }
+    it.grid_ = &grid;
+    it.tCur_ = t0;
+    it.tEnd_ = t1;
+    it.maj_ = scale;
+    int cell[3];
+    grid.cellOf(o + d * t0, cell);
+    for (int a = 0; a < 3; ++a) {
+        const int n = grid.res(a);
+        it.cell_[a] = cell[a];
+        if (d[a] == 0.0f) {
+            it.nextT_[a] = kInfinity;
+            it.deltaT_[a] = kInfinity;
+            it.step_[a] = 0;
+            it.stop_[a] = -2;
+        } else if (d[a] > 0.0f) {
+            it.nextT_[a] = (float(cell[a] + 1) / n - o[a]) / d[a];
+            it.deltaT_[a] = 1.0f / (n * d[a]);
+            it.step_[a] = 1;
+            it.stop_[a] = n;
+        } else {
+            it.nextT_[a] = (float(cell[a]) / n - o[a]) / d[a];
+            it.deltaT_[a] = -1.0f / (n * d[a]);
+            it.step_[a] = -1;
+            it.stop_[a] = -1;
+        }
+        // Rounding can place the first crossing behind the entry point.
+        it.nextT_[a] = std::max(it.nextT_[a], t0);
+    }
+    return it;
+}
+
+bool MajorantIterator::next(MajorantSegment& seg) {
+    if (!(tCur_ < tEnd_)) return false;
+    if (single_) {
+        seg = {tCur_, tEnd_, maj_, min_};
+        tCur_ = tEnd_;
+        return true;
+    }
+    if (!grid_) return false;
+    int axis = 0;
+    if (nextT_[1] < nextT_[axis]) axis = 1;
+    if (nextT_[2] < nextT_[axis]) axis = 2;
+    const float tExit = std::min(nextT_[axis], tEnd_);
+    seg.tMin = tCur_;
+    seg.tMax = tExit;
+    seg.sigmaMaj = grid_->maxAt(cell_[0], cell_[1], cell_[2]) * maj_;
+    seg.sigmaMin = grid_->minAt(cell_[0], cell_[1], cell_[2]) * maj_;
+    tCur_ = tExit;
+    cell_[axis] += step_[axis];
+    if (cell_[axis] == stop_[axis]) tCur_ = tEnd_;
+    nextT_[axis] += deltaT_[axis];
+    return true;
+}
+
+}  // namespace ears

@@ -1,0 +1,53 @@
+// Adjoint-driven RR and splitting (Vorba & Krivanek 2016), the authors' baseline: the
+// expected contribution of the continuation relative to the pixel, r = mean_c(T_c E_c)
+// with E the cached mean reflected radiance of the vertex's bin, is kept inside a weight
+// window around 1 by roulette (below) or splitting (above).
+#pragma once
+
+#include "rrs/fixed_point.h"
+#include "rrs/policy.h"
+#include "rrs/rrs_params.h"
+#include "rrs/statistics_cache.h"
+
+namespace ears {
+
+// Weight window of ratio s = 5 around the expected value 1: [2/(1+s), 2s/(1+s)].
+struct WeightWindow {
+    double lower = 2.0 / 6.0;
+    double upper = 10.0 / 6.0;
+};
+
+// r < lower -> r / lower (roulette), r > upper -> r / upper (splitting), else 1; then
+// clamped (and capped at 1 without splitting). Non-finite r gives the neutral 1.
+float adrrsFactor(double relativeContribution, const WeightWindow& window, bool allowSplitting,
+                  const RrsClamp& clamp);
+
+class AdrrsPolicy final : public RrsPolicy {
+public:
+    // allowSplitting = true: "adrrs"; false: "adrr".
+    AdrrsPolicy(const RrsParams& params, bool allowSplitting);
+
+    std::string name() const override { return allowSplitting_ ? "adrrs" : "adrr"; }
+    float factor(const VertexContext& ctx) const override;
+    bool learns() const override { return true; }
+    bool needsPixelEstimate() const override { return true; }
+    void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
+                int n) override;
+    void beginIteration(int iteration) override;
+    void endIteration(double imageFactor) override;
+    bool pretraining() const override { return pretraining_; }
+
+    const StatisticsCache* statisticsCache() const override { return &cache_; }
+    const StatisticsCache& cache() const { return cache_; }
+
+private:
+    RrsParams params_;
+    bool allowSplitting_;
+    RrsClamp clamp_;
+    WeightWindow window_;
+    ClassicRrPolicy classic_;
+    StatisticsCache cache_;
+    bool pretraining_ = true;
+};
+
+}  // namespace ears

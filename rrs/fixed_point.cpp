@@ -1,0 +1,117 @@
+#include "rrs/fixed_point.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ears {
+
+float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
+                 double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
+    const double hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
+    const double lo = std::min<double>(clamp.minFactor, hi);
+    const auto clamped = [&](double q) { return static_cast<float>(std::clamp(q, lo, hi)); };
+
+    double sumS = 0, sumR = 0;
+    for (int c = 0; c < 3; ++c) {
+        const double t2 = double(relativeWeight[c]) * double(relativeWeight[c]);
+        // A channel whose local factor is zero contributes nothing, whatever its weight
+        // (avoids 0 * inf for an infinite weight in an unlit channel).
+        if (factorS[c] != 0) sumS += t2 * double(factorS[c]);
+        if (factorR[c] != 0) sumR += t2 * double(factorR[c]);
+    }
+    const double qS = std::sqrt(sumS / 3.0) * imageFactor;
+    const double qR = std::sqrt(sumR / 3.0) * imageFactor;
+    if (std::isnan(qS) || std::isnan(qR) || !(imageFactor >= 0)) return clamped(1.0);
+    return clamped(combineRrs(qS, qR, allowSplitting));
+}
+
+double toyIntegral(const ToyProblem& problem) {
+    double integral = 0;
+    for (const ToyStratum& s : problem.strata)
+        integral += s.probability * s.prefixWeight * s.suffixMean;
+    return integral;
+}
+
+namespace {
+
+// Variance of the prefix estimator with the exact nested value, V_X (Eq. 17).
+double prefixVariance(const ToyProblem& problem) {
+    double second = 0;
+    for (const ToyStratum& s : problem.strata)
+        second += s.probability * sqr(s.prefixWeight * s.suffixMean);
+    return second - sqr(toyIntegral(problem));
+}
+
+double splitTerm(const ToyStratum& s) { return sqr(s.prefixWeight) * s.suffixVariance; }
+double rouletteTerm(const ToyStratum& s) {
+    return sqr(s.prefixWeight) * (s.suffixVariance + sqr(s.suffixMean));
+}
+
+}  // namespace
+
+double toyVariance(const ToyProblem& problem, const std::vector<double>& factors, RrsMode mode) {
+    double v = prefixVariance(problem);
+    for (size_t k = 0; k < problem.strata.size(); ++k) {
+        const ToyStratum& s = problem.strata[k];
+        const bool split = mode == RrsMode::Splitting || (mode == RrsMode::Joint && factors[k] > 1);
+        if (split)
+            v += s.probability * splitTerm(s) / factors[k];
+        else
+            v +=
+                s.probability * (rouletteTerm(s) / factors[k] - sqr(s.prefixWeight * s.suffixMean));
+    }
+    return v;
+}
+
+double toyCost(const ToyProblem& problem, const std::vector<double>& factors) {
+    double c = problem.prefixCost;
+    for (size_t k = 0; k < problem.strata.size(); ++k)
+        c += problem.strata[k].probability * factors[k] * problem.strata[k].suffixCost;
+    return c;
+}
+
+std::vector<double> toyFixedPointStep(const ToyProblem& problem, const std::vector<double>& factors,
+                                      RrsMode mode) {
+    const double global =
+        std::sqrt(toyCost(problem, factors) / toyVariance(problem, factors, mode));
+    std::vector<double> next(factors.size());
+    for (size_t k = 0; k < factors.size(); ++k) {
+        const ToyStratum& s = problem.strata[k];
+        const double gammaS = std::sqrt(splitTerm(s) / s.suffixCost) * global;
+        const double gammaR = std::sqrt(rouletteTerm(s) / s.suffixCost) * global;
+        switch (mode) {
+            case RrsMode::Splitting:
+                next[k] = gammaS;
+                break;
+            case RrsMode::RussianRoulette:
+                next[k] = combineRrs(gammaS, gammaR, false);
+                break;
+            case RrsMode::Joint:
+                next[k] = combineRrs(gammaS, gammaR, true);
+                break;
+        }
+    }
+    return next;
+}
+
+ToyIterationResult iterateToyFixedPoint(const ToyProblem& problem, std::vector<double> initial,
+                                        RrsMode mode, int maxIterations, double tolerance) {
+    ToyIterationResult result;
+    result.factors = std::move(initial);
+    for (int i = 0; i < maxIterations; ++i) {
+        std::vector<double> next = toyFixedPointStep(problem, result.factors, mode);
+        double change = 0;
+        for (size_t k = 0; k < next.size(); ++k)
+            change = std::max(change, std::fabs(next[k] - result.factors[k]) /
+                                          std::max(std::fabs(next[k]), 1e-300));
+        result.factors = std::move(next);
+        result.iterations = i + 1;
+        if (change < tolerance) {
+            result.converged = true;
+            break;
+        }
+    }
+    return result;
+}
+
+}  // namespace ears

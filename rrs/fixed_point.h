@@ -1,0 +1,79 @@
+// The efficiency-aware RRS factor: one step of the fixed-point iteration of Rath et al.
+// 2022 (Sec. 4, Eqs. 21, 24, 27, 29, 32), and the paper's 2D toy problem (Sec. 4, Fig. 2)
+// on which the iteration can be checked against a brute-force minimizer.
+#pragma once
+
+#include <vector>
+
+#include "core/rgb.h"
+
+namespace ears {
+
+// Allowed range of a learned factor (paper Sec. 5.1: (0.05, 20)).
+struct RrsClamp {
+    float minFactor = 0.05f;
+    float maxFactor = 20.0f;
+};
+
+// Eq. 27: take the splitting value when it asks for splitting, otherwise the roulette
+// value capped at one (q = 1 covers "neither RR nor splitting is optimal"). Without
+// splitting (the RR-only variants) only the roulette branch exists.
+inline double combineRrs(double gammaSplit, double gammaRoulette, bool allowSplitting) {
+    if (allowSplitting && gammaSplit > 1.0) return gammaSplit;
+    return gammaRoulette < 1.0 ? gammaRoulette : 1.0;
+}
+
+// Eq. 32 with the authors' per-bin factors: factorS_c = Var[Lr_c] / E[cost] and
+// factorR_c = E[Lr_c^2] / E[cost] (per continuation), T_c the relative prefix weight
+// throughput_c / (pixel estimate_c + 0.01), imageFactor = sqrt(C / V) of the image.
+//   qS = sqrt(mean_c T_c^2 factorS_c) * imageFactor, qR the same with factorR,
+//   q = qS if qS > 1 (and splitting allowed), else min(qR, 1); then clamped.
+// Evaluated in double so that huge prefix weights do not overflow. Inputs that carry no
+// decision (NaN anywhere, or 0 * inf) give the neutral factor 1 clamped to the range.
+float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
+                 double imageFactor, bool allowSplitting, const RrsClamp& clamp);
+
+// --- the 2D toy problem -----------------------------------------------------------------
+// I = int g(x) int h(x, y) dy dx with the prefix domain cut into strata on which the
+// prefix weight g/p and the suffix statistics are constant. Each stratum k has
+// probability p_k under the prefix density, prefix weight w_k = g/p, suffix estimator
+// <H> with mean H_k, variance sigma_k^2 and cost c_k per suffix sample. A prefix costs c0.
+struct ToyStratum {
+    double probability = 1;
+    double prefixWeight = 1;
+    double suffixMean = 0;
+    double suffixVariance = 0;
+    double suffixCost = 1;
+};
+
+struct ToyProblem {
+    std::vector<ToyStratum> strata;
+    double prefixCost = 1;
+};
+
+enum class RrsMode { Splitting, RussianRoulette, Joint };
+
+// The integral sum_k p_k w_k H_k.
+double toyIntegral(const ToyProblem& problem);
+// Variance of the estimator with real factors s_k (Eqs. 16, 22, 25-26): splitting
+// V_X + E[w^2 sigma^2 / s]; roulette V_X + E[w^2 (sigma^2 + H^2) / s - (w H)^2]; joint
+// uses the splitting branch where s > 1 and the roulette branch elsewhere.
+double toyVariance(const ToyProblem& problem, const std::vector<double>& factors, RrsMode mode);
+// Expected cost c0 + E[s c] (Eq. 19).
+double toyCost(const ToyProblem& problem, const std::vector<double>& factors);
+// One fixed-point step for every stratum, all evaluated at the current factors (Eqs. 21,
+// 24, 27 with the global factor sqrt(C / V) of Eq. 42c).
+std::vector<double> toyFixedPointStep(const ToyProblem& problem, const std::vector<double>& factors,
+                                      RrsMode mode);
+
+struct ToyIterationResult {
+    std::vector<double> factors;
+    int iterations = 0;
+    bool converged = false;
+};
+// Iterates the step from `initial` until the largest relative change is below `tolerance`.
+ToyIterationResult iterateToyFixedPoint(const ToyProblem& problem, std::vector<double> initial,
+                                        RrsMode mode, int maxIterations = 1000,
+                                        double tolerance = 1e-12);
+
+}  // namespace ears

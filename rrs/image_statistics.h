@@ -1,0 +1,105 @@
+// The global estimates of EARS (Rath et al. 2022, Sec. 5.2): the image's mean relative
+// variance V and mean cost per camera sample C, estimated against the pixel estimate,
+// with outlier rejection, giving the image factor sqrt(C / V) of the fixed point.
+#pragma once
+
+#include <cstddef>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "core/image.h"
+#include "core/rgb.h"
+
+namespace ears {
+
+// Squared relative error of one camera sample: mean_c ((L_c - I~_c) / (I~_c + 0.01))^2.
+double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate);
+
+struct IterationEstimate {
+    double variance = 0;     // V: mean squared relative error per camera sample
+    double cost = 0;         // C: mean cost per camera sample
+    double imageFactor = 1;  // sqrt(C / V); 1 when undefined (no samples)
+    size_t samples = 0;      // camera samples kept after outlier rejection
+    size_t rejected = 0;
+};
+
+class ImageStatistics {
+public:
+    // A per-thread (or per-tile) accumulator: no synchronisation while adding samples.
+    // Keeps the `keep` samples with the largest squared errors apart from the sums of all
+    // others, so the exact K largest of a pass can be dropped after merging without
+    // subtracting (and cancelling) huge values.
+    class Accumulator {
+    public:
+        explicit Accumulator(int keep = 10) : keep_(keep < 0 ? 0 : size_t(keep)) {}
+        void add(const Rgb& value, const Rgb& pixelEstimate, double cost);
+        void addError(double squaredError, double cost);
+        void clear();
+        size_t count() const { return count_; }
+
+    private:
+        friend class ImageStatistics;
+        size_t keep_;
+        double errorSum_ = 0, costSum_ = 0;
+        size_t count_ = 0;
+        void push(double squaredError, double cost);
+
+        std::vector<std::pair<double, double>> largest_;  // min-heap of (error, cost)
+    };
+
+    explicit ImageStatistics(int outlierRejection = 10);
+
+    Accumulator makeAccumulator() const { return Accumulator(outlierRejection_); }
+    // Thread-safe (a mutex; call once per tile, not per sample). Clears `acc`.
+    void merge(Accumulator& acc);
+    // Ends a 1-spp pass: drops the outlierRejection samples of the pass with the largest
+    // squared error from both V and C (all of them if the pass has fewer).
+    void endPass();
+    void beginIteration();
+    // Finishes the iteration (ending an open pass) and returns its estimates; the image
+    // factor is kept for imageFactor() until the next iteration ends.
+    IterationEstimate endIteration();
+
+    double imageFactor() const { return last_.imageFactor; }
+    const IterationEstimate& lastIteration() const { return last_; }
+    int outlierRejection() const { return outlierRejection_; }
+
+private:
+    int outlierRejection_;
+    std::mutex mutex_;
+    Accumulator pass_;
+    double errorSum_ = 0, costSum_ = 0;
+    size_t count_ = 0, rejected_ = 0;
+    IterationEstimate last_;
+};
+
+// The final image as an inverse-variance combination of iterations (paper Sec. 5, the
+// authors' merge): final = sum_i w_i img_i / sum_i w_i, w_i = spp_i / V_i for the learning
+// methods, w_i = spp_i otherwise. Iteration 0 (rendered against the constant initial pixel
+// estimate, so its V is meaningless) gets w_0 = spp_0 / V_1 once V_1 exists.
+class IterationMerger {
+public:
+    explicit IterationMerger(bool weightByVariance) : weightByVariance_(weightByVariance) {}
+
+    // `mean` is the iteration's per-pixel mean over its `spp` samples; all iterations must
+    // have the same resolution.
+    void add(const Image& mean, double spp, double variance);
+    // Empty before the first add().
+    Image merged() const;
+    // The weight currently given to every iteration added so far (iteration 0 first).
+    std::vector<double> weights() const;
+    int iterations() const { return int(weights_.size()); }
+
+private:
+    double weightOf(double spp, double variance) const;
+
+    bool weightByVariance_;
+    std::vector<double> sum_;  // sum over iterations >= 1 of w_i img_i (per channel)
+    double weightSum_ = 0;     // sum over iterations >= 1 of w_i
+    Image first_;              // iteration 0, kept apart until V_1 is known
+    double firstSpp_ = 0;
+    std::vector<double> weights_;  // weights as assigned (w_0 updated when V_1 arrives)
+};
+
+}  // namespace ears

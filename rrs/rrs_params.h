@@ -1,0 +1,35 @@
+// Parameters shared by every RRS policy (the scene's `rrsStrategy` integrator settings and
+// the CLI's --rrs options map onto these).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/vec.h"
+
+namespace ears {
+
+struct RrsParams {
+    // Start depth of classic RR, both for the `classic` method and for the classic RR that
+    // the learning methods use while pre-training (Mitsuba's rrDepth; the paper uses 5).
+    int rrDepth = 5;
+    float classicMaxSurvival = 0.95f;
+    // First depth at which the learning methods decide (the authors: EARS 1, ADRRS 2).
+    int earsStartDepth = 1;
+    int adrrsStartDepth = 2;
+    // Clamp of every learned factor (paper Sec. 5.1).
+    float splittingMin = 0.05f;
+    float splittingMax = 20.0f;
+    // Camera samples with the largest squared relative error dropped per 1-spp pass.
+    int outlierRejection = 10;
+    // Iterations that use classic RR while the cache is being filled.
+    int pretrainIterations = 3;
+
+    // Statistics cache (rrs/statistics_cache.h).
+    Bounds3 sceneBounds;  // invalid bounds -> unit cube
+    size_t memoryCapBytes = size_t(24) << 20;
+    uint64_t usableThreshold = 40000;
+    uint64_t splitThreshold = 20000;
+};
+
+}  // namespace ears

@@ -1,0 +1,211 @@
+#include "rrs/statistics_cache.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+namespace ears {
+
+namespace {
+
+constexpr std::memory_order kRelaxed = std::memory_order_relaxed;
+
+// Decision factors are stored as floats; a huge ratio (e.g. a zero cost) must not become
+// inf, so that products with a zero prefix weight stay defined.
+float toFiniteFloat(double v) { return static_cast<float>(std::min(v, double(FLT_MAX))); }
+
+// A continuation traces at least one ray; a recorded cost below this is treated as this.
+constexpr double kMinMeanCost = 1e-6;
+
+BinEstimate deriveEstimate(const BinTotals& t, int depth) {
+    BinEstimate e;
+    e.depth = depth;
+    e.count = t.count;
+    if (!(t.count > 0)) return e;
+    e.valid = true;
+    const double meanCost = std::max(t.cost / t.count, kMinMeanCost);
+    e.meanCost = toFiniteFloat(meanCost);
+    for (int c = 0; c < 3; ++c) {
+        const double mean = t.sum[c] / t.count;
+        const double second = t.sumSq[c] / t.count;
+        e.mean[c] = toFiniteFloat(mean);
+        e.factorR[c] = toFiniteFloat(std::max(second, 0.0) / meanCost);
+        e.factorS[c] = toFiniteFloat(std::max(second - mean * mean, 0.0) / meanCost);
+    }
+    return e;
+}
+
+}  // namespace
+
+StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
+    Bounds3 bounds = params.bounds;
+    if (!bounds.valid() || !isFinite(bounds.lo) || !isFinite(bounds.hi))
+        bounds = Bounds3{Vec3(0.0f), Vec3(1.0f)};
+    params_.bounds = bounds;
+    for (int k = 0; k < kKindCount; ++k) {
+        nodes_.emplace_back();
+        nodes_.back().bounds = bounds;
+        firstChild_.push_back(-1);
+    }
+    // Uniform pre-split: breadth-first so that leaves of one level are contiguous.
+    for (int level = 0; level < params_.presplitDepth; ++level) {
+        std::vector<int> leaves;
+        for (int k = 0; k < kKindCount; ++k) collectLeaves(k, leaves);
+        for (int leaf : leaves) split(leaf);
+    }
+    rebuild();
+}
+
+int StatisticsCache::directionBin(const Vec3& d) {
+    constexpr int res = kDirectionResolution;
+    const float u = (clampValue(d.z, -1.0f, 1.0f) + 1.0f) * 0.5f;
+    float v = std::atan2(d.y, d.x) * kInvTwoPi;
+    if (v < 0) v += 1.0f;
+    const int iu = clampValue(static_cast<int>(u * res), 0, res - 1);
+    const int iv = clampValue(static_cast<int>(v * res), 0, res - 1);
+    return iu * res + iv;
+}
+
+int StatisticsCache::childIndex(int node, const Vec3& p) const {
+    const Vec3 c = nodes_[node].bounds.center();
+    return (p.x >= c.x ? 1 : 0) | (p.y >= c.y ? 2 : 0) | (p.z >= c.z ? 4 : 0);
+}
+
+int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
+    int node = root(kind);
+    while (firstChild_[node] >= 0) node = firstChild_[node] + childIndex(node, p);
+    return node;
+}
+
+void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& direction,
+                            const Rgb& sum, const Rgb& sumSq, double cost, int n) {
+    if (n <= 0) return;
+    // A non-finite sample would poison the bin for the rest of the render.
+    if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
+    TrainingBin& bin = nodes_[findLeaf(kind, position)].training[directionBin(direction)];
+    bin.count.fetch_add(uint64_t(n), kRelaxed);
+    for (int c = 0; c < 3; ++c) {
+        bin.sum[c].fetch_add(double(sum[c]), kRelaxed);
+        bin.sumSq[c].fetch_add(double(sumSq[c]), kRelaxed);
+    }
+    bin.cost.fetch_add(cost, kRelaxed);
+}
+
+BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position,
+                                    const Vec3& direction) const {
+    const int bin = directionBin(direction);
+    const double usable = double(params_.usableThreshold);
+    int node = root(kind);
+    const BinEstimate* best = nullptr;
+    while (firstChild_[node] >= 0) {
+        node = firstChild_[node] + childIndex(node, position);
+        const BinEstimate& e = nodes_[node].estimates[bin];
+        // The root's children are the coarsest level used, whatever their count.
+        if (best == nullptr || e.count >= usable) best = &e;
+    }
+    return best != nullptr ? *best : nodes_[node].estimates[bin];
+}
+
+void StatisticsCache::accumulate(int node) {
+    Node& n = nodes_[node];
+    for (int b = 0; b < kBinCount; ++b) {
+        const TrainingBin& tb = n.training[b];
+        BinTotals& t = n.totals[b];
+        t.count = double(tb.count.load(kRelaxed));
+        for (int c = 0; c < 3; ++c) {
+            t.sum[c] = tb.sum[c].load(kRelaxed);
+            t.sumSq[c] = tb.sumSq[c].load(kRelaxed);
+        }
+        t.cost = tb.cost.load(kRelaxed);
+    }
+    if (firstChild_[node] >= 0) {
+        for (int i = 0; i < 8; ++i) {
+            accumulate(firstChild_[node] + i);
+            const Node& child = nodes_[firstChild_[node] + i];
+            for (int b = 0; b < kBinCount; ++b) {
+                BinTotals& t = n.totals[b];
+                const BinTotals& ct = child.totals[b];
+                t.count += ct.count;
+                for (int c = 0; c < 3; ++c) {
+                    t.sum[c] += ct.sum[c];
+                    t.sumSq[c] += ct.sumSq[c];
+                }
+                t.cost += ct.cost;
+            }
+        }
+    }
+    for (int b = 0; b < kBinCount; ++b) n.estimates[b] = deriveEstimate(n.totals[b], n.depth);
+}
+
+void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
+    if (firstChild_[node] < 0) {
+        leaves.push_back(node);
+        return;
+    }
+    for (int i = 0; i < 8; ++i) collectLeaves(firstChild_[node] + i, leaves);
+}
+
+bool StatisticsCache::canSplit() const {
+    return (nodes_.size() + 8) * nodeBytes() <= params_.memoryCapBytes;
+}
+
+void StatisticsCache::split(int node) {
+    const Bounds3 b = nodes_[node].bounds;
+    const Vec3 c = b.center();
+    const int depth = nodes_[node].depth + 1;
+    firstChild_[node] = static_cast<int32_t>(nodes_.size());
+    for (int i = 0; i < 8; ++i) {
+        Node& child = nodes_.emplace_back();
+        child.depth = depth;
+        child.bounds.lo = Vec3(i & 1 ? c.x : b.lo.x, i & 2 ? c.y : b.lo.y, i & 4 ? c.z : b.lo.z);
+        child.bounds.hi = Vec3(i & 1 ? b.hi.x : c.x, i & 2 ? b.hi.y : c.y, i & 4 ? b.hi.z : c.z);
+        firstChild_.push_back(-1);
+    }
+}
+
+void StatisticsCache::rebuild() {
+    for (int k = 0; k < kKindCount; ++k) accumulate(k);
+
+    // Leaves whose busiest bin passed the split threshold; the busiest split first, so that
+    // the memory cap, when it bites, keeps the resolution where the samples are.
+    std::vector<std::pair<double, int>> candidates;
+    std::vector<int> leaves;
+    for (int k = 0; k < kKindCount; ++k) collectLeaves(k, leaves);
+    for (int leaf : leaves) {
+        if (nodes_[leaf].depth >= params_.maxDepth) continue;
+        double busiest = 0;
+        for (const BinTotals& t : nodes_[leaf].totals) busiest = std::max(busiest, t.count);
+        if (busiest >= double(params_.splitThreshold)) candidates.emplace_back(busiest, leaf);
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [count, leaf] : candidates) {
+        if (!canSplit()) break;
+        split(leaf);
+    }
+    // New children start empty (count 0, invalid), so lookups fall back to their parent.
+}
+
+BinTotals StatisticsCache::totals(VertexKind kind, const Vec3& position, const Vec3& direction,
+                                  int depth) const {
+    int node = root(kind);
+    while (firstChild_[node] >= 0 && nodes_[node].depth < depth)
+        node = firstChild_[node] + childIndex(node, position);
+    return nodes_[node].totals[directionBin(direction)];
+}
+
+int StatisticsCache::leafDepth(VertexKind kind, const Vec3& position) const {
+    return nodes_[findLeaf(kind, position)].depth;
+}
+
+size_t StatisticsCache::leafCount(VertexKind kind) const {
+    std::vector<int> leaves;
+    collectLeaves(root(kind), leaves);
+    return leaves.size();
+}
+
+size_t StatisticsCache::nodeBytes() { return sizeof(Node) + sizeof(int32_t); }
+
+size_t StatisticsCache::memoryBytes() const { return nodes_.size() * nodeBytes(); }
+
+}  // namespace ears

@@ -1,0 +1,128 @@
+// The EARS "5D" statistics cache (Rath et al. 2022, Sec. 5.3): an octree over the scene
+// bounds whose every node holds a 4 x 4 histogram over the arriving direction. Each bin
+// accumulates, over all iterations, the count, the RGB first and second moments of the
+// reflected-radiance estimate Lr of a single continuation, and the continuations' cost.
+//
+// Concurrency: splat() is called from every render thread during a pass. The tree shape is
+// frozen during a pass (only rebuild() changes it), so a splat is a lock-free descent plus
+// relaxed atomic adds into one 64-byte bin. rebuild(), between iterations, sums the
+// subtrees, derives the per-bin decision factors and splits leaves; lookups read only
+// those derived values, so decisions of iteration i use the statistics up to i - 1, as
+// the fixed-point scheme requires.
+//
+// Medium vertices: kept in a second octree with its own root (VertexKind), so surface and
+// medium statistics never mix, sharing one memory budget. Their directional bins use the
+// same world-frame arriving-direction binning as surfaces: phase functions are symmetric
+// about the arriving direction, so the arriving direction already carries the anisotropy
+// of the in-scattered radiance; a medium has no normal to build a local frame from anyway.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "core/rgb.h"
+#include "core/vec.h"
+#include "rrs/vertex_context.h"
+
+namespace ears {
+
+struct CacheParams {
+    Bounds3 bounds;                            // scene bounds; invalid -> unit cube
+    uint64_t usableThreshold = 40000;          // samples before a bin is used for decisions
+    uint64_t splitThreshold = 20000;           // a leaf splits when one of its bins has this many
+    size_t memoryCapBytes = size_t(24) << 20;  // no split beyond it
+    int presplitDepth = 3;                     // initial uniform 8^3 grid of leaves
+    int maxDepth = 24;
+};
+
+// Sums of one bin (double accumulators).
+struct BinTotals {
+    double count = 0;
+    std::array<double, 3> sum{};
+    std::array<double, 3> sumSq{};
+    double cost = 0;
+};
+
+// What a decision needs from a bin, derived at rebuild() time (the authors' per-bin
+// factors): E = M1/n, factorR = (M2/n)/(cost/n), factorS = max(M2/n - E^2, 0)/(cost/n).
+struct BinEstimate {
+    bool valid = false;  // the bin has samples
+    double count = 0;
+    Rgb mean;     // E[Lr]
+    Rgb factorR;  // E[Lr^2] / E[cost]
+    Rgb factorS;  // Var[Lr] / E[cost]
+    float meanCost = 0;
+    int depth = -1;  // octree depth of the node the estimate comes from
+};
+
+class StatisticsCache {
+public:
+    static constexpr int kDirectionResolution = 4;
+    static constexpr int kBinCount = kDirectionResolution * kDirectionResolution;
+    static constexpr int kKindCount = 2;
+
+    explicit StatisticsCache(const CacheParams& params);
+
+    // Cylindrical equal-area world-frame bin of a direction: u = (z + 1) / 2,
+    // v = atan2(y, x) / (2 pi) wrapped to [0, 1); bin = 4 * int(4u) + int(4v).
+    static int directionBin(const Vec3& direction);
+
+    // Thread-safe. `sum`/`sumSq` are sums over `n` continuations, `cost` their total cost.
+    void splat(VertexKind kind, const Vec3& position, const Vec3& direction, const Rgb& sum,
+               const Rgb& sumSq, double cost, int n);
+
+    // The estimate of the deepest node on the position's path whose bin has at least
+    // usableThreshold samples; the root's children are always accepted as a fallback.
+    // Thread-safe against other lookups and splats (not against rebuild()).
+    BinEstimate lookup(VertexKind kind, const Vec3& position, const Vec3& direction) const;
+
+    // Single-threaded, between passes: subtree sums, derived estimates, leaf splits.
+    void rebuild();
+
+    // Inspection (tests, statistics output). `depth` selects the node on the path at that
+    // depth (or the leaf if the path is shallower); totals are as of the last rebuild().
+    BinTotals totals(VertexKind kind, const Vec3& position, const Vec3& direction, int depth) const;
+    int leafDepth(VertexKind kind, const Vec3& position) const;
+    size_t nodeCount() const { return nodes_.size(); }
+    size_t leafCount(VertexKind kind) const;
+    size_t memoryBytes() const;
+    static size_t nodeBytes();
+    const CacheParams& params() const { return params_; }
+
+private:
+    struct alignas(64) TrainingBin {
+        std::atomic<uint64_t> count{0};
+        std::array<std::atomic<double>, 3> sum{};
+        std::array<std::atomic<double>, 3> sumSq{};
+        std::atomic<double> cost{0};
+    };
+    struct Node {
+        Bounds3 bounds;
+        int depth = 0;
+        // Samples that arrived while this node was a leaf (never reset: no decay).
+        std::array<TrainingBin, kBinCount> training;
+        // Training of the whole subtree and the derived estimates, as of the last rebuild.
+        std::array<BinTotals, kBinCount> totals;
+        std::array<BinEstimate, kBinCount> estimates;
+    };
+
+    int root(VertexKind kind) const { return kind == VertexKind::Surface ? 0 : 1; }
+    int childIndex(int node, const Vec3& p) const;
+    int findLeaf(VertexKind kind, const Vec3& p) const;
+    void split(int node);
+    void accumulate(int node);
+    void collectLeaves(int node, std::vector<int>& leaves) const;
+    bool canSplit() const;
+
+    CacheParams params_;
+    // Node storage never relocates (deque), so concurrent splats may hold references;
+    // firstChild_[i] is the index of node i's first of 8 contiguous children, or -1.
+    std::deque<Node> nodes_;
+    std::vector<int32_t> firstChild_;
+};
+
+}  // namespace ears

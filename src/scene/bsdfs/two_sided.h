@@ -1,0 +1,26 @@
+// Mitsuba's `twosided` adapter: makes one-sided reflection models usable from both sides.
+// When wo is below the surface, both directions are mirrored to the upper hemisphere and
+// the back BSDF (the front one unless a second was given) is used.
+#pragma once
+
+#include "scene/bsdf.h"
+
+namespace ears {
+
+class TwoSidedBsdf final : public Bsdf {
+public:
+    // `back` may be null: the front BSDF is then used on both sides.
+    TwoSidedBsdf(BsdfRef front, BsdfRef back = nullptr);
+
+    Rgb eval(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
+    float pdf(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
+    std::optional<BsdfSample> sample(const BsdfQuery& q, const Vec3& wo, float uLobe,
+                                     Vec2 u) const override;
+    uint32_t lobes() const override { return front_->lobes() | back_->lobes(); }
+    Rgb albedo(const BsdfQuery& q) const override { return front_->albedo(q); }
+
+private:
+    BsdfRef front_, back_;
+};
+
+}  // namespace ears

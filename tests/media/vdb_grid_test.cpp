@@ -1,0 +1,170 @@
+// OpenVDB grids written by the test itself: a constant-density sphere loads with the
+// file's transform, and every transmittance estimator is unbiased through it. Also the
+// error cases. (The only test file that includes OpenVDB headers.)
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/warp.h"
+#include "media/heterogeneous_medium.h"
+#include "media/tracking.h"
+#include "media/vdb_grid.h"
+#include "media/volume_grid.h"
+#include "media_test_util.h"
+
+namespace ears {
+namespace {
+
+const Vec3 kCentre(1.0f, 2.0f, 3.0f);
+constexpr float kRadius = 0.5f, kVoxel = 0.05f, kDensity = 3.0f;
+
+std::string tempPath(const std::string& name) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return (std::filesystem::temp_directory_path() /
+            ("ears_media_" + std::string(info->name()) + "_" + name))
+        .string();
+}
+
+openvdb::math::Transform::Ptr sphereTransform() {
+    auto xform = openvdb::math::Transform::createLinearTransform(kVoxel);
+    xform->postTranslate(openvdb::Vec3d(kCentre.x, kCentre.y, kCentre.z));
+    return xform;
+}
+
+// A sphere of constant density `value` around kCentre, voxel centres at the index points.
+void writeSphere(const std::string& path, const std::string& gridName, float value) {
+    openvdb::initialize();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName(gridName);
+    grid->setTransform(sphereTransform());
+    auto acc = grid->getAccessor();
+    const int n = int(std::ceil(kRadius / kVoxel)) + 1;
+    for (int k = -n; k <= n; ++k)
+        for (int j = -n; j <= n; ++j)
+            for (int i = -n; i <= n; ++i)
+                if (std::sqrt(float(i * i + j * j + k * k)) * kVoxel <= kRadius)
+                    acc.setValue(openvdb::Coord(i, j, k), value);
+    openvdb::io::File(path).write({grid});
+}
+
+TEST(VdbGrid, ConstantSphereLoadsWithTheFileTransform) {
+    const std::string path = tempPath("sphere.vdb");
+    writeSphere(path, "density", kDensity);
+    const VdbGrid g = loadVdbGrid(path);
+    std::remove(path.c_str());
+    const auto vol = VolumeGrid::makeVdb(g.grid, g.unitToWorld, path);
+    const GridField field = vol->place(Transform(), false);
+    EXPECT_NEAR(g.voxelSize, kVoxel, 1e-6f);
+    EXPECT_FLOAT_EQ(field.eval(kCentre).r, kDensity);
+    EXPECT_FLOAT_EQ(field.eval(kCentre + Vec3(0.3f, -0.2f, 0.1f)).r, kDensity);
+    EXPECT_FLOAT_EQ(field.eval(kCentre + Vec3(0.7f, 0, 0)).r, 0.0f);
+    EXPECT_FLOAT_EQ(field.eval(Vec3(0.0f)).r, 0.0f);
+    const Bounds3 b = field.worldBounds();
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(b.lo[a], kCentre[a] - kRadius - kVoxel, 1.01f * kVoxel);
+        EXPECT_NEAR(b.hi[a], kCentre[a] + kRadius + kVoxel, 1.01f * kVoxel);
+    }
+    // The volume's / shape's to_world compose on top of the file's transform.
+    const GridField moved = vol->place(Transform::translate(Vec3(5, 0, 0)), false);
+    EXPECT_FLOAT_EQ(moved.eval(kCentre + Vec3(5, 0, 0)).r, kDensity);
+    EXPECT_FLOAT_EQ(moved.eval(kCentre).r, 0.0f);
+}
+
+TEST(VdbGrid, TransmittanceEstimatorsAreUnbiasedThroughTheSphere) {
+    const std::string path = tempPath("sphere.vdb");
+    writeSphere(path, "density", kDensity);
+    const VdbGrid g = loadVdbGrid(path);
+    std::remove(path.c_str());
+    HeterogeneousMediumDesc desc;
+    desc.density = VolumeGrid::makeVdb(g.grid, g.unitToWorld, path)->place(Transform(), false);
+    desc.scale = 1.0f;
+    desc.albedo = GridField::constant(Rgb(0.8f, 0.5f, 0.2f));
+    desc.phase = std::make_shared<IsotropicPhase>();
+    const HeterogeneousMedium medium(std::move(desc));
+    Pcg32 rng(51, 3);
+    for (int r = 0; r < 3; ++r) {
+        // Rays through the sphere at different impact parameters.
+        const Vec3 d = squareToUniformSphere(rng.next2D());
+        const Vec3 offset = normalize(cross(d, Vec3(0.3f, 0.5f, 0.8f))) * (0.15f * r);
+        const Ray ray{kCentre + offset - d * 1.0f, d};
+        const float tMax = 2.0f;
+        // Reference optical depth by fine midpoint quadrature of the medium's own lookups.
+        const int steps = 40000;
+        double tau = 0;
+        for (int i = 0; i < steps; ++i)
+            tau += medium.at(ray.at((i + 0.5f) * tMax / steps)).sigmaT().r;
+        tau *= double(tMax) / steps;
+        // ... which is the analytic chord length times the density, up to the filter's
+        // blur of the boundary over about a voxel.
+        const double chord = 2 * std::sqrt(std::max(0.0f, sqr(kRadius) - lengthSquared(offset)));
+        EXPECT_NEAR(tau, kDensity * chord, kDensity * 2 * kVoxel);
+        const double truth = std::exp(-tau);
+        std::vector<double> ratio, residual, spectral;
+        TrackingWork work;
+        for (int i = 0; i < 20000; ++i) {
+            ratio.push_back(ratioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
+            residual.push_back(
+                residualRatioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
+            const SpectralTransmittance st =
+                spectralMisTransmittance(medium, ray, 0, tMax, i % 3, rng, work);
+            spectral.push_back(st.Tray.isBlack() ? 0.0 : st.Tray.r / st.rL.average());
+        }
+        const std::string what = "impact " + std::to_string(0.15f * r);
+        test::expectUnbiased(ratio, truth, "ratio tracking " + what);
+        test::expectUnbiased(residual, truth, "residual ratio tracking " + what);
+        test::expectUnbiased(spectral, truth, "spectral MIS " + what);
+        EXPECT_FALSE(work.limitHit);
+    }
+}
+
+void expectVdbError(const std::string& path, const std::string& grid, const std::string& needle) {
+    try {
+        loadVdbGrid(path, grid);
+        ADD_FAILURE() << "no error for " << path << " grid " << grid;
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path), std::string::npos) << msg;
+        EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    }
+}
+
+TEST(VdbGrid, BadInputGivesClearErrors) {
+    expectVdbError("/nonexistent/dir/cloud.vdb", "density", "cannot read");
+    const std::string named = tempPath("named.vdb");
+    writeSphere(named, "smoke", 1.0f);
+    expectVdbError(named, "density", "smoke");  // lists the grids it has
+    std::remove(named.c_str());
+
+    const std::string vec = tempPath("vec.vdb");
+    {
+        auto grid = openvdb::Vec3SGrid::create();
+        grid->setName("density");
+        grid->getAccessor().setValue(openvdb::Coord(0, 0, 0), openvdb::Vec3s(1, 2, 3));
+        openvdb::io::File(vec).write({grid});
+    }
+    expectVdbError(vec, "density", "float grid");
+    std::remove(vec.c_str());
+
+    const std::string negative = tempPath("negative.vdb");
+    writeSphere(negative, "density", -1.0f);
+    expectVdbError(negative, "density", "negative");
+    std::remove(negative.c_str());
+
+    const std::string garbage = tempPath("garbage.vdb");
+    {
+        std::FILE* f = std::fopen(garbage.c_str(), "wb");
+        std::fputs("not a vdb file", f);
+        std::fclose(f);
+    }
+    expectVdbError(garbage, "density", "cannot read");
+    std::remove(garbage.c_str());
+}
+
+}  // namespace
+}  // namespace ears

@@ -1,0 +1,168 @@
+// Global estimates with outlier rejection, and the inverse-variance iteration merge.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include "core/rng.h"
+#include "rrs/image_statistics.h"
+
+namespace ears {
+namespace {
+
+TEST(ImageStatistics, SquaredRelativeError) {
+    // d = (L - I) / (I + 0.01) per channel, averaged over RGB after squaring.
+    const double e = squaredRelativeError(Rgb(1.0f, 0.0f, 2.0f), Rgb(0.99f, 0.0f, 0.99f));
+    const double d0 = (1.0 - 0.99f) / (0.99f + 0.01), d2 = (2.0 - 0.99f) / (0.99f + 0.01);
+    EXPECT_NEAR(e, (d0 * d0 + d2 * d2) / 3.0, 1e-7);
+    EXPECT_EQ(squaredRelativeError(Rgb(0.0f), Rgb(0.0f)), 0.0);
+}
+
+struct Pass {
+    std::vector<double> errors, costs;
+};
+
+Pass makePass(size_t n, Pcg32& rng) {
+    Pass p;
+    for (size_t i = 0; i < n; ++i) {
+        // Heavy-tailed errors, all distinct, with a cost correlated to the error so that
+        // dropping the wrong samples would show in C too.
+        const double u = rng.nextDouble();
+        p.errors.push_back(0.01 / (u * u + 1e-9));
+        p.costs.push_back(1.0 + std::floor(10 * u) + 1e-6 * double(i));
+    }
+    return p;
+}
+
+// Brute force: sort the pass, drop the K largest errors (with their costs).
+void bruteAdd(const Pass& pass, int k, double& errorSum, double& costSum, size_t& count) {
+    std::vector<size_t> order(pass.errors.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return pass.errors[a] > pass.errors[b]; });
+    for (size_t i = size_t(std::min<size_t>(k, order.size())); i < order.size(); ++i) {
+        errorSum += pass.errors[order[i]];
+        costSum += pass.costs[order[i]];
+        ++count;
+    }
+}
+
+TEST(ImageStatistics, OutlierRejectionDropsExactlyTheKLargestPerPass) {
+    const int k = 10;
+    ImageStatistics stats(k);
+    Pcg32 rng(1, 2);
+    double errorSum = 0, costSum = 0;
+    size_t count = 0;
+    stats.beginIteration();
+    for (int passIndex = 0; passIndex < 3; ++passIndex) {
+        const Pass pass = makePass(5000, rng);
+        bruteAdd(pass, k, errorSum, costSum, count);
+        // Seven "tiles" merged from concurrent threads, each with its own accumulator.
+        const int tiles = 7;
+        std::vector<std::thread> pool;
+        for (int t = 0; t < tiles; ++t)
+            pool.emplace_back([&, t] {
+                ImageStatistics::Accumulator acc = stats.makeAccumulator();
+                for (size_t i = t; i < pass.errors.size(); i += tiles)
+                    acc.addError(pass.errors[i], pass.costs[i]);
+                stats.merge(acc);
+                EXPECT_EQ(acc.count(), 0u);
+            });
+        for (auto& th : pool) th.join();
+        stats.endPass();
+    }
+    const IterationEstimate e = stats.endIteration();
+    EXPECT_EQ(e.samples, count);
+    EXPECT_EQ(e.rejected, 3u * k);
+    EXPECT_NEAR(e.variance, errorSum / count, 1e-12 * errorSum / count);
+    EXPECT_NEAR(e.cost, costSum / count, 1e-12 * costSum / count);
+    EXPECT_NEAR(e.imageFactor, std::sqrt(e.cost / e.variance), 1e-12);
+    EXPECT_DOUBLE_EQ(stats.imageFactor(), e.imageFactor);
+}
+
+TEST(ImageStatistics, NoRejectionAndTinyPasses) {
+    ImageStatistics none(0);
+    ImageStatistics::Accumulator acc = none.makeAccumulator();
+    acc.addError(4.0, 2.0);
+    acc.addError(1e30, 8.0);
+    none.merge(acc);
+    IterationEstimate e = none.endIteration();  // ends the open pass
+    EXPECT_EQ(e.samples, 2u);
+    EXPECT_DOUBLE_EQ(e.variance, (4.0 + 1e30) / 2);
+
+    // A pass smaller than K is dropped entirely; the factor of the last good iteration stays.
+    ImageStatistics stats(10);
+    ImageStatistics::Accumulator a = stats.makeAccumulator();
+    for (int i = 0; i < 100; ++i) a.addError(i < 90 ? 1.0 : 1e6, 4.0);
+    stats.merge(a);
+    e = stats.endIteration();
+    EXPECT_EQ(e.samples, 90u);
+    EXPECT_DOUBLE_EQ(e.variance, 1.0);
+    EXPECT_DOUBLE_EQ(e.imageFactor, 2.0);
+    stats.beginIteration();
+    for (int i = 0; i < 5; ++i) a.addError(3.0, 1.0);
+    stats.merge(a);
+    e = stats.endIteration();
+    EXPECT_EQ(e.samples, 0u);
+    EXPECT_DOUBLE_EQ(e.imageFactor, 2.0);
+}
+
+TEST(ImageStatistics, DegenerateEstimatesStayFinite) {
+    ImageStatistics stats(0);
+    ImageStatistics::Accumulator a = stats.makeAccumulator();
+    a.add(Rgb(0.5f), Rgb(0.5f), 3.0);  // exact estimate: V = 0
+    a.add(Rgb(NAN), Rgb(0.5f), 3.0);   // a NaN sample counts as an infinite outlier
+    stats.merge(a);
+    IterationEstimate e = stats.endIteration();
+    EXPECT_FALSE(std::isnan(e.variance));
+
+    ImageStatistics zero(1);
+    ImageStatistics::Accumulator b = zero.makeAccumulator();
+    b.add(Rgb(NAN), Rgb(0.5f), 3.0);
+    for (int i = 0; i < 10; ++i) b.add(Rgb(0.0f), Rgb(0.0f), 0.0);
+    zero.merge(b);
+    e = zero.endIteration();
+    EXPECT_EQ(e.samples, 10u);
+    EXPECT_TRUE(std::isfinite(e.imageFactor));
+}
+
+Image constantImage(float v) {
+    Image img(2, 1);
+    img.at(0, 0) = Rgb(v);
+    img.at(1, 0) = Rgb(2 * v);
+    return img;
+}
+
+TEST(IterationMerger, InverseVarianceWeightsWithIterationZeroReweighted) {
+    IterationMerger merger(true);
+    merger.add(constantImage(1.0f), 4, 123.0);  // V_0 is ignored
+    EXPECT_FLOAT_EQ(merger.merged().at(0, 0).r, 1.0f);
+    EXPECT_EQ(merger.weights()[0], 0.0);
+    merger.add(constantImage(2.0f), 8, 0.5);
+    std::vector<double> w = merger.weights();
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_DOUBLE_EQ(w[0], 4 / 0.5);  // spp_0 / V_1
+    EXPECT_DOUBLE_EQ(w[1], 8 / 0.5);
+    merger.add(constantImage(4.0f), 16, 0.25);
+    w = merger.weights();
+    EXPECT_DOUBLE_EQ(w[2], 16 / 0.25);
+    const double expected = (w[0] * 1 + w[1] * 2 + w[2] * 4) / (w[0] + w[1] + w[2]);
+    EXPECT_NEAR(merger.merged().at(0, 0).g, expected, 1e-6);
+    EXPECT_NEAR(merger.merged().at(1, 0).b, 2 * expected, 1e-6);
+}
+
+TEST(IterationMerger, SppWeightsForNonLearningMethods) {
+    IterationMerger merger(false);
+    merger.add(constantImage(1.0f), 1, 0.0);
+    merger.add(constantImage(4.0f), 3, 99.0);
+    EXPECT_EQ(merger.weights(), (std::vector<double>{1, 3}));
+    EXPECT_NEAR(merger.merged().at(0, 0).r, (1 * 1.0 + 3 * 4.0) / 4, 1e-6);
+    EXPECT_THROW(merger.add(Image(3, 3), 1, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ears

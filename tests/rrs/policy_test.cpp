@@ -1,0 +1,234 @@
+// The EARS and ADRRS factors and policies, their numerical stability, and the factory.
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "rrs/adrrs_policy.h"
+#include "rrs/ears_policy.h"
+#include "rrs/fixed_point.h"
+#include "rrs/policy_factory.h"
+
+namespace ears {
+namespace {
+
+const RrsClamp kClamp{0.05f, 20.0f};
+
+TEST(EarsFactor, FollowsTheFixedPointFormula) {
+    // qS = sqrt(mean(T^2 factorS)) * imageFactor = sqrt(4) * 1.5 = 3 > 1: split.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(100.0f), Rgb(4.0f), 1.5, true, kClamp), 3.0f);
+    // Colour: only the red channel has weight: mean_c = (2^2 * 3) / 3 = 4 -> qS = 2.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(2, 0, 0), Rgb(9.0f), Rgb(3, 100, 100), 1.0, true, kClamp), 2.0f);
+    // qS < 1, qR = sqrt(0.25) = 0.5: roulette.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(0.25f), Rgb(0.01f), 1.0, true, kClamp), 0.5f);
+    // qS < 1 < qR: neither.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(4.0f), Rgb(0.5f), 1.0, true, kClamp), 1.0f);
+    // RR only: the splitting branch does not exist.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(100.0f), Rgb(4.0f), 1.5, false, kClamp), 1.0f);
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(0.25f), Rgb(4.0f), 1.0, false, kClamp), 0.5f);
+    // Clamping.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(1e6f), Rgb(1e6f), 1.0, true, kClamp), 20.0f);
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(1e-9f), Rgb(0.0f), 1.0, true, kClamp), 0.05f);
+}
+
+TEST(EarsFactor, FiniteAndClampedForExtremeInputs) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<float> weights = {0,     1e-38f,  1e-20f, 1e-6f, 1, 1e6f,
+                                        1e20f, FLT_MAX, inf,    NAN,   -1};
+    const std::vector<float> locals = {0, 1e-38f, 1e-12f, 1, 1e12f, FLT_MAX, inf};
+    const std::vector<double> globals = {0, 1e-12, 1, 1e12, 1e300, INFINITY, NAN};
+    for (bool split : {true, false})
+        for (float t : weights)
+            for (float fr : locals)
+                for (float fs : locals)
+                    for (double g : globals) {
+                        const float q =
+                            earsFactor(Rgb(t, 1, 0), Rgb(fr), Rgb(fs), g, split, kClamp);
+                        ASSERT_TRUE(std::isfinite(q)) << t << " " << fr << " " << fs << " " << g;
+                        ASSERT_GE(q, kClamp.minFactor);
+                        ASSERT_LE(q, split ? kClamp.maxFactor : 1.0f);
+                    }
+}
+
+TEST(AdrrsFactor, WeightWindow) {
+    const WeightWindow w;
+    EXPECT_FLOAT_EQ(adrrsFactor(0.1, w, true, kClamp), 0.3f);  // 3 r
+    EXPECT_FLOAT_EQ(adrrsFactor(1.0, w, true, kClamp), 1.0f);
+    EXPECT_FLOAT_EQ(adrrsFactor(5.0, w, true, kClamp), 3.0f);   // 0.6 r
+    EXPECT_FLOAT_EQ(adrrsFactor(5.0, w, false, kClamp), 1.0f);  // ADRR: no splitting
+    EXPECT_FLOAT_EQ(adrrsFactor(0.0, w, true, kClamp), 0.05f);
+    EXPECT_FLOAT_EQ(adrrsFactor(1e300, w, true, kClamp), 20.0f);
+    EXPECT_FLOAT_EQ(adrrsFactor(INFINITY, w, true, kClamp), 20.0f);
+    EXPECT_FLOAT_EQ(adrrsFactor(NAN, w, true, kClamp), 1.0f);
+}
+
+RrsParams testParams() {
+    RrsParams p;
+    p.sceneBounds = Bounds3{Vec3(0.0f), Vec3(1.0f)};
+    p.usableThreshold = 10;
+    p.splitThreshold = 1000000;
+    return p;
+}
+
+VertexContext vertex(const Vec3& p, int depth, const Rgb& relativeWeight) {
+    VertexContext ctx;
+    ctx.position = p;
+    ctx.direction = Vec3(0, 0, -1);
+    ctx.depth = depth;
+    ctx.throughput = Rgb(0.5f);
+    ctx.relativeWeight = relativeWeight;
+    ctx.albedo = Rgb(0.8f);
+    return ctx;
+}
+
+TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
+    const RrsParams params = testParams();
+    EarsPolicy policy(params, true);
+    ClassicRrPolicy classic(params.rrDepth, params.classicMaxSurvival);
+    EXPECT_TRUE(policy.learns());
+    EXPECT_TRUE(policy.needsPixelEstimate());
+    VertexContext ctx = vertex(Vec3(0.3f), 6, Rgb(1.0f));
+
+    // A noisy bin: Lr in {0, 10} with equal probability, cost 2 per continuation:
+    // E = 5, M2 = 50, Var = 25 -> factorS = 12.5, factorR = 25.
+    for (int iteration = 0; iteration < params.pretrainIterations; ++iteration) {
+        policy.beginIteration(iteration);
+        EXPECT_TRUE(policy.pretraining());
+        EXPECT_EQ(policy.factor(ctx), classic.factor(ctx));
+        for (int i = 0; i < 50; ++i) {
+            policy.record(ctx, Rgb(10.0f), Rgb(100.0f), 2.0, 1);
+            policy.record(ctx, Rgb(0.0f), Rgb(0.0f), 2.0, 1);
+        }
+        policy.endIteration(0.5);
+    }
+    policy.beginIteration(params.pretrainIterations);
+    EXPECT_FALSE(policy.pretraining());
+    // qS = sqrt(12.5) * 0.5 = 1.768.
+    EXPECT_NEAR(policy.factor(ctx), std::sqrt(12.5) * 0.5, 1e-5);
+    // Tiny relative weight: roulette with qR = sqrt(25 * 1e-4) * 0.5 = 0.025 -> clamp 0.05.
+    EXPECT_FLOAT_EQ(policy.factor(vertex(Vec3(0.3f), 6, Rgb(0.01f))), 0.05f);
+    // Delta vertices and empty bins are left alone.
+    VertexContext delta = ctx;
+    delta.smooth = false;
+    EXPECT_EQ(policy.factor(delta), 1.0f);
+    EXPECT_EQ(policy.factor(vertex(Vec3(0.9f), 6, Rgb(1.0f))), 1.0f);
+    // Medium statistics are separate: nothing recorded for media yet.
+    VertexContext medium = ctx;
+    medium.kind = VertexKind::Medium;
+    EXPECT_EQ(policy.factor(medium), 1.0f);
+
+    EarsPolicy rr(params, false);
+    rr.beginIteration(params.pretrainIterations);
+    EXPECT_EQ(rr.name(), "ears-rr");
+    EXPECT_LE(rr.factor(ctx), 1.0f);
+}
+
+// Zero, tiny and huge radiance, zero cost, empty bins and extreme prefix weights (a zero
+// or huge pixel estimate makes T = throughput / (I + 0.01) huge or tiny) for every
+// learning policy.
+void expectFiniteClampedFactors(RrsPolicy& policy, const RrsParams& params) {
+    // 1e18 is the largest decade whose square is still a finite float (1e30 would be dropped).
+    const std::vector<float> values = {0.0f, 1e-30f, 1.0f, 1e18f, 1e30f};
+    const std::vector<double> costs = {0.0, 1e-30, 1.0, 1e30};
+    // Each (value, cost) pair in its own cell of the 8^3 grid.
+    int cell = 0;
+    std::vector<Vec3> points;
+    for (float v : values)
+        for (double c : costs) {
+            const Vec3 p((cell % 8 + 0.5f) / 8, (cell / 8 + 0.5f) / 8, 0.5f / 8);
+            points.push_back(p);
+            for (int i = 0; i < 20; ++i)
+                policy.record(vertex(p, 2, Rgb(1.0f)), Rgb(v), Rgb(v * v), c, 1);
+            ++cell;
+        }
+    policy.endIteration(1.0);
+    points.push_back(Vec3(0.99f));  // an empty bin
+    for (double imageFactor : {0.0, 1e-20, 1.0, 1e20, double(INFINITY), double(NAN)}) {
+        policy.endIteration(imageFactor);
+        policy.beginIteration(1);
+        for (const Vec3& p : points)
+            for (float t : {0.0f, 1e-30f, 1.0f, 1e30f, FLT_MAX, float(INFINITY)}) {
+                const float q = policy.factor(vertex(p, 2, Rgb(t)));
+                ASSERT_TRUE(std::isfinite(q)) << policy.name();
+                ASSERT_GE(q, params.splittingMin) << policy.name();
+                ASSERT_LE(q, params.splittingMax) << policy.name();
+            }
+    }
+}
+
+TEST(LearningPolicies, ExtremeStatisticsGiveFiniteClampedFactors) {
+    RrsParams params = testParams();
+    params.pretrainIterations = 0;
+    EarsPolicy ears(params, true);
+    expectFiniteClampedFactors(ears, params);
+    EarsPolicy ear(params, false);
+    expectFiniteClampedFactors(ear, params);
+    AdrrsPolicy adrrs(params, true);
+    expectFiniteClampedFactors(adrrs, params);
+}
+
+TEST(AdrrsPolicy, UsesTheMeanFromDepthTwo) {
+    RrsParams params = testParams();
+    params.pretrainIterations = 1;
+    AdrrsPolicy policy(params, true);
+    const VertexContext ctx = vertex(Vec3(0.3f), 2, Rgb(1.0f));
+    for (int i = 0; i < 20; ++i) policy.record(ctx, Rgb(4.0f), Rgb(16.0f), 3.0, 1);
+    policy.endIteration(1.0);
+    policy.beginIteration(1);
+    // r = mean(T E) = 4 > 5/3 -> 0.6 r = 2.4.
+    EXPECT_NEAR(policy.factor(ctx), 2.4f, 1e-5);
+    EXPECT_NEAR(policy.factor(vertex(Vec3(0.3f), 2, Rgb(0.05f))), 0.6f, 1e-5);  // 3 r
+    EXPECT_EQ(policy.factor(vertex(Vec3(0.3f), 1, Rgb(1.0f))), 1.0f);
+    AdrrsPolicy adrr(params, false);
+    EXPECT_EQ(adrr.name(), "adrr");
+}
+
+TEST(PolicyFactory, AcceptsAllNamesCaseInsensitively) {
+    const RrsParams params = testParams();
+    setLogSink([](const std::string&, const std::string&) {});
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"none", "none"},         {"noRR", "none"},          {"classic", "classic"},
+        {"classicRR", "classic"}, {"classicRRA", "classic"}, {"ADRR", "adrr"},
+        {"adrr", "adrr"},         {"ADRRS", "adrrs"},        {"Ears-RR", "ears-rr"},
+        {"EAR", "ears-rr"},       {"ears-rrs", "ears-rrs"},  {"EARS", "ears-rrs"},
+        {"eArS", "ears-rrs"}};
+    for (const auto& [name, canonical] : cases) {
+        const auto policy = createRrsPolicy(name, params);
+        ASSERT_NE(policy, nullptr);
+        EXPECT_EQ(policy->name(), canonical) << name;
+        const bool learning = canonical != "none" && canonical != "classic";
+        EXPECT_EQ(policy->learns(), learning) << name;
+        EXPECT_EQ(policy->needsPixelEstimate(), learning) << name;
+    }
+    setLogSink(nullptr);
+}
+
+TEST(PolicyFactory, UnknownNameListsTheValidOnes) {
+    try {
+        createRrsPolicy("ears-rrss", testParams());
+        FAIL() << "no exception";
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("ears-rrss"), std::string::npos);
+        for (const std::string& n : rrsPolicyNames())
+            EXPECT_NE(msg.find(n), std::string::npos) << n;
+        EXPECT_NE(msg.find("EARS"), std::string::npos);
+    }
+}
+
+TEST(PolicyFactory, ClassicUsesTheStartDepth) {
+    RrsParams params = testParams();
+    params.rrDepth = 3;
+    const auto policy = createRrsPolicy("classic", params);
+    VertexContext ctx = vertex(Vec3(0.5f), 2, Rgb(1.0f));
+    EXPECT_EQ(policy->factor(ctx), 1.0f);
+    ctx.depth = 3;
+    EXPECT_FLOAT_EQ(policy->factor(ctx), 0.4f);  // throughput 0.5 x albedo 0.8
+}
+
+}  // namespace
+}  // namespace ears

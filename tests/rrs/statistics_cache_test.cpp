@@ -1,0 +1,310 @@
+// The statistics cache against a brute-force computation over synthetic sample streams,
+// concurrent splatting, octree splits, deepest-usable lookup and the memory cap.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <thread>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/warp.h"
+#include "rrs/statistics_cache.h"
+#include "support/statistics.h"
+
+namespace ears {
+namespace {
+
+const Bounds3 kBounds{Vec3(-1.0f, 0.0f, 2.0f), Vec3(3.0f, 1.0f, 4.0f)};
+
+struct Sample {
+    VertexKind kind;
+    Vec3 p, d;
+    Rgb sum, sumSq;
+    double cost;
+    int n;
+};
+
+std::vector<Sample> makeStream(size_t count, uint64_t seed) {
+    Pcg32 rng(seed, 1);
+    std::vector<Sample> out(count);
+    for (Sample& s : out) {
+        s.kind = rng.nextFloat() < 0.3f ? VertexKind::Medium : VertexKind::Surface;
+        s.p =
+            kBounds.lo + kBounds.extent() * Vec3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+        s.d = squareToUniformSphere(rng.next2D());
+        s.n = 1 + int(rng.nextUint() % 3);
+        for (int c = 0; c < 3; ++c) {
+            float sum = 0, sumSq = 0;
+            for (int j = 0; j < s.n; ++j) {
+                const float v = std::exp(3.0f * rng.nextFloat() - 2.0f) * (c + 1);
+                sum += v;
+                sumSq += v * v;
+            }
+            s.sum[c] = sum;
+            s.sumSq[c] = sumSq;
+        }
+        s.cost = s.n * (1 + rng.nextUint() % 7);
+    }
+    return out;
+}
+
+// Independent re-implementation of the leaf cell of the pre-split 8^3 grid and of the
+// direction bin (from the notes' formula), as the brute-force key.
+int bruteCell(const Vec3& p) {
+    int idx = 0;
+    for (int a = 0; a < 3; ++a) {
+        const double t = (double(p[a]) - kBounds.lo[a]) / (double(kBounds.hi[a]) - kBounds.lo[a]);
+        idx = idx * 8 + std::clamp(int(std::floor(t * 8)), 0, 7);
+    }
+    return idx;
+}
+
+int bruteBin(const Vec3& d) {
+    const double u = (d.z + 1.0) / 2.0;
+    double v = std::atan2(double(d.y), double(d.x)) / (2 * M_PI);
+    if (v < 0) v += 1;
+    return std::min(int(u * 4), 3) * 4 + std::min(int(v * 4), 3);
+}
+
+using Key = std::tuple<int, int, int>;  // kind, cell, bin
+std::map<Key, BinTotals> bruteForce(const std::vector<Sample>& stream) {
+    std::map<Key, BinTotals> m;
+    for (const Sample& s : stream) {
+        BinTotals& t = m[{int(s.kind), bruteCell(s.p), bruteBin(s.d)}];
+        t.count += s.n;
+        for (int c = 0; c < 3; ++c) {
+            t.sum[c] += s.sum[c];
+            t.sumSq[c] += s.sumSq[c];
+        }
+        t.cost += s.cost;
+    }
+    return m;
+}
+
+CacheParams noSplitParams() {
+    CacheParams p;
+    p.bounds = kBounds;
+    p.usableThreshold = 1;
+    p.splitThreshold = uint64_t(1) << 62;
+    return p;
+}
+
+void expectMatchesBruteForce(const StatisticsCache& cache, const std::vector<Sample>& stream) {
+    const auto expected = bruteForce(stream);
+    for (const Sample& s : stream) {
+        const BinTotals& e = expected.at({int(s.kind), bruteCell(s.p), bruteBin(s.d)});
+        const BinTotals t = cache.totals(s.kind, s.p, s.d, 3);
+        ASSERT_EQ(t.count, e.count);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(t.sum[c], e.sum[c], 1e-9 * e.sum[c]);
+            EXPECT_NEAR(t.sumSq[c], e.sumSq[c], 1e-9 * e.sumSq[c]);
+        }
+        EXPECT_NEAR(t.cost, e.cost, 1e-9 * e.cost);
+
+        // Derived per-bin factors (usable threshold 1: the leaf is used).
+        const BinEstimate est = cache.lookup(s.kind, s.p, s.d);
+        ASSERT_TRUE(est.valid);
+        EXPECT_EQ(est.depth, 3);
+        const double meanCost = e.cost / e.count;
+        for (int c = 0; c < 3; ++c) {
+            const double mean = e.sum[c] / e.count, second = e.sumSq[c] / e.count;
+            EXPECT_NEAR(est.mean[c], mean, 1e-5 * mean);
+            EXPECT_NEAR(est.factorR[c], second / meanCost, 1e-5 * second / meanCost);
+            const double var = std::max(second - mean * mean, 0.0) / meanCost;
+            EXPECT_NEAR(est.factorS[c], var, 1e-5 * second / meanCost);
+        }
+    }
+}
+
+TEST(StatisticsCache, DirectionBinsAreEqualAreaAndMatchTheFormula) {
+    Pcg32 rng(5, 9);
+    std::vector<double> counts(16, 0.0);
+    const int n = 160000;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 d = squareToUniformSphere(rng.next2D());
+        const int bin = StatisticsCache::directionBin(d);
+        ASSERT_EQ(bin, bruteBin(d));
+        counts[bin] += 1;
+    }
+    const test::ChiSquareResult r = test::chiSquareTest(counts, std::vector<double>(16, n / 16.0));
+    EXPECT_GT(r.pValue, 1e-4) << r.message;
+    EXPECT_EQ(StatisticsCache::directionBin(Vec3(0, 0, 1)), 15 - 3);  // u = 1 clamps to row 3
+    EXPECT_EQ(StatisticsCache::directionBin(Vec3(0, 0, -1)), 0);
+}
+
+TEST(StatisticsCache, PresplitIsAnEightCubedGrid) {
+    StatisticsCache cache(noSplitParams());
+    EXPECT_EQ(cache.leafCount(VertexKind::Surface), 512u);
+    EXPECT_EQ(cache.leafCount(VertexKind::Medium), 512u);
+    EXPECT_EQ(cache.nodeCount(), 2u * (1 + 8 + 64 + 512));
+    EXPECT_EQ(cache.leafDepth(VertexKind::Surface, kBounds.center()), 3);
+    // Empty bins are reported as such.
+    EXPECT_FALSE(cache.lookup(VertexKind::Surface, kBounds.center(), Vec3(0, 0, 1)).valid);
+}
+
+TEST(StatisticsCache, MomentsAndCostMatchBruteForce) {
+    const std::vector<Sample> stream = makeStream(60000, 21);
+    StatisticsCache cache(noSplitParams());
+    for (const Sample& s : stream) cache.splat(s.kind, s.p, s.d, s.sum, s.sumSq, s.cost, s.n);
+    cache.rebuild();
+    expectMatchesBruteForce(cache, stream);
+
+    // Interior nodes hold the sum of their subtree: the root child of the first sample.
+    const Sample& s0 = stream[0];
+    BinTotals expected;
+    const Vec3 c = kBounds.center();
+    for (const Sample& s : stream) {
+        const bool sameOctant = s.kind == s0.kind && (s.p.x >= c.x) == (s0.p.x >= c.x) &&
+                                (s.p.y >= c.y) == (s0.p.y >= c.y) &&
+                                (s.p.z >= c.z) == (s0.p.z >= c.z) &&
+                                bruteBin(s.d) == bruteBin(s0.d);
+        if (sameOctant) expected.count += s.n, expected.cost += s.cost;
+    }
+    const BinTotals t = cache.totals(s0.kind, s0.p, s0.d, 1);
+    EXPECT_EQ(t.count, expected.count);
+    EXPECT_NEAR(t.cost, expected.cost, 1e-9 * expected.cost);
+}
+
+TEST(StatisticsCache, ConcurrentSplattingMatchesBruteForce) {
+    const std::vector<Sample> stream = makeStream(120000, 33);
+    StatisticsCache cache(noSplitParams());
+    const int threads = 4;
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+        pool.emplace_back([&, t] {
+            // Interleaved slices: threads hit the same bins at the same time.
+            for (size_t i = t; i < stream.size(); i += threads) {
+                const Sample& s = stream[i];
+                cache.splat(s.kind, s.p, s.d, s.sum, s.sumSq, s.cost, s.n);
+            }
+        });
+    for (auto& th : pool) th.join();
+    cache.rebuild();
+    expectMatchesBruteForce(cache, stream);
+}
+
+TEST(StatisticsCache, AccumulatesAcrossIterations) {
+    const std::vector<Sample> stream = makeStream(30000, 41);
+    StatisticsCache cache(noSplitParams());
+    const size_t half = stream.size() / 2;
+    for (size_t i = 0; i < half; ++i) {
+        const Sample& s = stream[i];
+        cache.splat(s.kind, s.p, s.d, s.sum, s.sumSq, s.cost, s.n);
+    }
+    cache.rebuild();
+    for (size_t i = half; i < stream.size(); ++i) {
+        const Sample& s = stream[i];
+        cache.splat(s.kind, s.p, s.d, s.sum, s.sumSq, s.cost, s.n);
+    }
+    cache.rebuild();
+    expectMatchesBruteForce(cache, stream);
+}
+
+TEST(StatisticsCache, IgnoresEmptyAndNonFiniteSplats) {
+    StatisticsCache cache(noSplitParams());
+    const Vec3 p = kBounds.center(), d(0, 1, 0);
+    cache.splat(VertexKind::Surface, p, d, Rgb(1.0f), Rgb(1.0f), 1.0, 0);
+    cache.splat(VertexKind::Surface, p, d, Rgb(NAN), Rgb(1.0f), 1.0, 1);
+    cache.splat(VertexKind::Surface, p, d, Rgb(1.0f), Rgb(INFINITY), 1.0, 1);
+    cache.rebuild();
+    EXPECT_EQ(cache.totals(VertexKind::Surface, p, d, 3).count, 0.0);
+}
+
+// Splats `count` unit samples into one bin at `p`.
+void fill(StatisticsCache& cache, const Vec3& p, const Vec3& d, int count, float value = 1.0f) {
+    for (int i = 0; i < count; ++i)
+        cache.splat(VertexKind::Surface, p, d, Rgb(value), Rgb(value * value), 2.0, 1);
+}
+
+TEST(StatisticsCache, SplitsAtThresholdAndLooksUpDeepestUsable) {
+    CacheParams params = noSplitParams();
+    params.splitThreshold = 100;
+    params.usableThreshold = 200;
+    StatisticsCache cache(params);
+    // A point in the lowest octant of its 8^3 leaf, so that it lands in child 0 later.
+    const Vec3 cell = kBounds.extent() / 8.0f;
+    const Vec3 p = kBounds.lo + cell * 2.1f;
+    const Vec3 d(0, 0, 1);
+
+    fill(cache, p, d, 99);
+    cache.rebuild();
+    EXPECT_EQ(cache.leafDepth(VertexKind::Surface, p), 3) << "split below the threshold";
+
+    fill(cache, p, d, 1);  // 100 in the bin: split
+    cache.rebuild();
+    EXPECT_EQ(cache.leafDepth(VertexKind::Surface, p), 4);
+    EXPECT_EQ(cache.leafCount(VertexKind::Surface), 512u + 7u);
+    EXPECT_EQ(cache.leafCount(VertexKind::Medium), 512u);
+    // Nothing is usable (100 < 200): the root's child is the fallback.
+    BinEstimate e = cache.lookup(VertexKind::Surface, p, d);
+    EXPECT_EQ(e.depth, 1);
+    EXPECT_EQ(e.count, 100.0);
+
+    // 150 more land in the new child; the old leaf (now interior) has 250 >= 200.
+    fill(cache, p, d, 150, 3.0f);
+    cache.rebuild();
+    e = cache.lookup(VertexKind::Surface, p, d);
+    EXPECT_EQ(e.depth, 3);
+    EXPECT_EQ(e.count, 250.0);
+    EXPECT_NEAR(e.mean.r, (100 * 1.0 + 150 * 3.0) / 250.0, 1e-5);
+    // The child split as well (150 >= 100); its own 150 are not usable yet.
+    EXPECT_EQ(cache.leafDepth(VertexKind::Surface, p), 5);
+    fill(cache, p, d, 60, 3.0f);
+    cache.rebuild();
+    e = cache.lookup(VertexKind::Surface, p, d);
+    EXPECT_EQ(e.depth, 4);
+    EXPECT_EQ(e.count, 210.0);
+    EXPECT_NEAR(e.mean.r, 3.0, 1e-5);
+    // Another direction bin in the same nodes is still empty.
+    EXPECT_FALSE(cache.lookup(VertexKind::Surface, p, Vec3(0, 0, -1)).valid);
+}
+
+TEST(StatisticsCache, MemoryCapStopsSplitting) {
+    CacheParams params = noSplitParams();
+    params.splitThreshold = 50;
+    const size_t presplitNodes = 2 * (1 + 8 + 64 + 512);
+    params.memoryCapBytes = (presplitNodes + 3 * 8) * StatisticsCache::nodeBytes();
+    StatisticsCache cache(params);
+    const Vec3 cell = kBounds.extent() / 8.0f;
+    // Ten leaves above the threshold, leaf i with 60 + 10 i samples.
+    std::vector<Vec3> points;
+    for (int i = 0; i < 10; ++i) {
+        points.push_back(kBounds.lo + cell * Vec3(0.5f + i % 8, 0.5f + i / 8, 0.5f));
+        fill(cache, points.back(), Vec3(1, 0, 0), 60 + 10 * i);
+    }
+    cache.rebuild();
+    EXPECT_EQ(cache.nodeCount(), presplitNodes + 24);
+    EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes);
+    // The three busiest leaves got the memory.
+    for (int i = 0; i < 10; ++i)
+        EXPECT_EQ(cache.leafDepth(VertexKind::Surface, points[i]), i >= 7 ? 4 : 3) << i;
+    for (int i = 0; i < 10; ++i) fill(cache, points[i], Vec3(1, 0, 0), 500);
+    cache.rebuild();
+    EXPECT_EQ(cache.nodeCount(), presplitNodes + 24);
+    EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes);
+}
+
+TEST(StatisticsCache, DefaultCapAllowsThousandsOfNodes) {
+    CacheParams params;
+    params.bounds = kBounds;
+    StatisticsCache cache(params);
+    EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes);
+    EXPECT_GT(params.memoryCapBytes / StatisticsCache::nodeBytes(), 4 * cache.nodeCount());
+}
+
+TEST(StatisticsCache, InvalidBoundsFallBackToUnitCube) {
+    CacheParams params = noSplitParams();
+    params.bounds = Bounds3{};
+    StatisticsCache cache(params);
+    cache.splat(VertexKind::Surface, Vec3(0.1f), Vec3(0, 0, 1), Rgb(1.0f), Rgb(1.0f), 1, 1);
+    cache.splat(VertexKind::Surface, Vec3(100.0f), Vec3(0, 0, 1), Rgb(1.0f), Rgb(1.0f), 1, 1);
+    cache.rebuild();
+    EXPECT_EQ(cache.totals(VertexKind::Surface, Vec3(0.1f), Vec3(0, 0, 1), 3).count, 1.0);
+    // Points outside the bounds go to the nearest leaf.
+    EXPECT_EQ(cache.totals(VertexKind::Surface, Vec3(0.99f), Vec3(0, 0, 1), 3).count, 1.0);
+}
+
+}  // namespace
+}  // namespace ears

@@ -1,0 +1,228 @@
+// Mesh files written by the test and read back: PLY (ascii, both binary byte orders),
+// Mitsuba serialized (v3, v4 with several meshes, single and double precision), OBJ; and
+// the built-in rectangle and cube.
+#include <zlib.h>
+
+#include <bit>
+#include <cstring>
+
+#include "loader_fixture.h"
+#include "scene/loader/mesh_io.h"
+#include "scene/mesh_data.h"
+#include "scene/scene.h"
+
+namespace ears::test {
+
+namespace {
+
+// Appends the bytes of `v` in the requested byte order.
+template <typename T>
+void put(std::string& out, T v, bool bigEndian = false) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if (bigEndian == (std::endian::native == std::endian::little))
+        for (size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+    out.append(reinterpret_cast<const char*>(b), sizeof(T));
+}
+
+// A unit square in the z = 0 plane as one quad, with normals and uvs.
+std::string plyHeader(const std::string& format) {
+    return "ply\nformat " + format +
+           " 1.0\ncomment test\nelement vertex 4\nproperty float x\nproperty float y\n"
+           "property double z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+           "property float u\nproperty float v\nelement face 1\n"
+           "property list uchar int vertex_indices\nend_header\n";
+}
+
+const float kQuad[4][8] = {{0, 0, 0, 0, 0, 1, 0, 0},
+                           {1, 0, 0, 0, 0, 1, 1, 0},
+                           {1, 1, 0, 0, 0, 1, 1, 1},
+                           {0, 1, 0, 0, 0, 1, 0, 1}};
+
+std::string binaryPly(bool bigEndian) {
+    std::string s = plyHeader(bigEndian ? "binary_big_endian" : "binary_little_endian");
+    for (const auto& v : kQuad) {
+        put(s, v[0], bigEndian);
+        put(s, v[1], bigEndian);
+        put(s, double(v[2]), bigEndian);
+        for (int k = 3; k < 8; ++k) put(s, v[k], bigEndian);
+    }
+    put(s, uint8_t(4), bigEndian);
+    for (int32_t i : {0, 1, 2, 3}) put(s, i, bigEndian);
+    return s;
+}
+
+void expectUnitQuad(const MeshData& m) {
+    ASSERT_EQ(m.positions.size(), 4u);
+    ASSERT_EQ(m.triangleCount(), 2u);
+    ASSERT_EQ(m.normals.size(), 4u);
+    ASSERT_EQ(m.uvs.size(), 4u);
+    EXPECT_EQ(m.positions[2], Vec3(1, 1, 0));
+    EXPECT_EQ(m.normals[3], Vec3(0, 0, 1));
+    EXPECT_FLOAT_EQ(m.uvs[1].x, 1.0f);
+    EXPECT_FLOAT_EQ(m.uvs[3].y, 1.0f);
+    // The fan keeps the polygon's winding: both triangles face +z.
+    for (size_t t = 0; t < 2; ++t) {
+        const Vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]],
+                   c = m.positions[m.indices[3 * t + 2]];
+        EXPECT_GT(cross(b - a, c - a).z, 0.0f);
+    }
+}
+
+// One mesh record of a serialized file: header, then the zlib-compressed body.
+std::string serializedMesh(uint16_t version, bool isDouble, const MeshData& m) {
+    std::string body;
+    const uint32_t flags = 0x0001 | 0x0002 | (isDouble ? 0x2000u : 0x1000u);
+    put(body, flags);
+    if (version == 4) body += std::string("mesh") + '\0';
+    put(body, uint64_t(m.positions.size()));
+    put(body, uint64_t(m.triangleCount()));
+    const auto real = [&](float v) {
+        if (isDouble) put(body, double(v));
+        else put(body, v);
+    };
+    for (const Vec3& p : m.positions) real(p.x), real(p.y), real(p.z);
+    for (const Vec3& n : m.normals) real(n.x), real(n.y), real(n.z);
+    for (const Vec2& uv : m.uvs) real(uv.x), real(uv.y);
+    for (uint32_t i : m.indices) put(body, i);
+    uLongf size = compressBound(uLong(body.size()));
+    std::string packed(size, '\0');
+    compress(reinterpret_cast<Bytef*>(packed.data()), &size,
+             reinterpret_cast<const Bytef*>(body.data()), uLong(body.size()));
+    packed.resize(size);
+    std::string out;
+    put(out, uint16_t(0x041C));
+    put(out, version);
+    return out + packed;
+}
+
+MeshData triangleAt(float z) {
+    MeshData m;
+    m.positions = {{0, 0, z}, {2, 0, z}, {0, 2, z}};
+    m.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    m.uvs = {{0, 0}, {1, 0}, {0, 1}};
+    m.indices = {0, 1, 2};
+    return m;
+}
+
+}  // namespace
+
+TEST_F(LoaderTest, PlyAsciiAndBinaryRoundTrip) {
+    std::string ascii = plyHeader("ascii");
+    for (const auto& v : kQuad) {
+        for (float x : v) ascii += std::to_string(x) + " ";
+        ascii += "\n";
+    }
+    ascii += "4 0 1 2 3\n";
+    expectUnitQuad(readPlyMesh(write("a.ply", ascii)));
+    expectUnitQuad(readPlyMesh(write("le.ply", binaryPly(false))));
+    expectUnitQuad(readPlyMesh(write("be.ply", binaryPly(true))));
+    const auto scene = load(R"(<scene version="3.0.0"><shape type="ply">
+        <string name="filename" value="be.ply"/></shape></scene>)");
+    EXPECT_NEAR(scene->shapes[0]->surfaceArea(), 1.0f, 1e-6f);
+}
+
+TEST_F(LoaderTest, PlyTruncatedDataIsAnError) {
+    std::string data = binaryPly(false);
+    data.resize(data.size() - 3);
+    const std::string p = write("cut.ply", data);
+    try {
+        readPlyMesh(p);
+        ADD_FAILURE() << "a truncated PLY must not load";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.ply"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(LoaderTest, SerializedRoundTripWithSeveralMeshes) {
+    // v4 file with three meshes (the middle one in double precision) and its offset table.
+    std::string file;
+    std::vector<uint64_t> offsets;
+    for (int k = 0; k < 3; ++k) {
+        offsets.push_back(file.size());
+        file += serializedMesh(4, k == 1, triangleAt(float(k)));
+    }
+    for (uint64_t o : offsets) put(file, o);
+    put(file, uint32_t(3));
+    const std::string p = write("m.serialized", file);
+    for (int k = 0; k < 3; ++k) {
+        const MeshData m = readSerializedMesh(p, k);
+        ASSERT_EQ(m.positions.size(), 3u);
+        EXPECT_EQ(m.positions[1], Vec3(2, 0, float(k)));
+        EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2}));
+        EXPECT_EQ(m.uvs[2].y, 1.0f);
+        EXPECT_EQ(m.normals[0], Vec3(0, 0, 1));
+    }
+    EXPECT_THROW(readSerializedMesh(p, 3), InputError);
+    const auto scene = load(R"(<scene version="0.5.0"><shape type="serialized">
+        <string name="filename" value="m.serialized"/>
+        <integer name="shapeIndex" value="2"/></shape></scene>)");
+    EXPECT_NEAR(scene->shapes[0]->bounds().lo.z, 2.0f, 1e-6f);
+    EXPECT_NEAR(scene->shapes[0]->surfaceArea(), 2.0f, 1e-5f);
+
+    // Version 3: no name, 32-bit offsets.
+    std::string v3 = serializedMesh(3, false, triangleAt(5));
+    put(v3, uint32_t(0));
+    put(v3, uint32_t(1));
+    EXPECT_EQ(readSerializedMesh(write("v3.serialized", v3), 0).positions[0], Vec3(0, 0, 5));
+}
+
+TEST_F(LoaderTest, SerializedCorruptDataIsAnError) {
+    std::string file = serializedMesh(4, false, triangleAt(0));
+    file.resize(file.size() / 2);
+    EXPECT_THROW(readSerializedMesh(write("bad.serialized", file), 0), InputError);
+    EXPECT_THROW(readSerializedMesh(write("magic.serialized", "not a mesh file"), 0), InputError);
+}
+
+TEST_F(LoaderTest, ObjSplitsVerticesAndTriangulates) {
+    const std::string p = write("q.obj",
+                                "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\n"
+                                "vn 0 0 1\n"
+                                "f 1/1/1 2/2/1 3/3/1 4/4/1\n"
+                                "f 1/5/1 3/3/1 4/4/1\n");
+    const MeshData m = readObjMesh(p);
+    EXPECT_EQ(m.triangleCount(), 3u);
+    // Vertex 1 is used with two different uvs: it is split, the others are shared.
+    EXPECT_EQ(m.positions.size(), 5u);
+    EXPECT_EQ(m.uvs.size(), 5u);
+    EXPECT_EQ(m.normals.size(), 5u);
+    EXPECT_THROW(readObjMesh(path("absent.obj")), InputError);
+}
+
+TEST(LoaderBuiltinMeshes, RectangleAndCubeFaceOutwards) {
+    const MeshData r = makeRectangleMesh();
+    ASSERT_EQ(r.triangleCount(), 2u);
+    float area = 0;
+    for (size_t t = 0; t < r.triangleCount(); ++t) {
+        const Vec3 a = r.positions[r.indices[3 * t]], b = r.positions[r.indices[3 * t + 1]],
+                   c = r.positions[r.indices[3 * t + 2]];
+        const Vec3 n = cross(b - a, c - a);
+        EXPECT_GT(n.z, 0.0f);
+        area += 0.5f * length(n);
+    }
+    EXPECT_FLOAT_EQ(area, 4.0f);
+    EXPECT_EQ(r.uvs[0].x, 0.0f);
+    EXPECT_EQ(r.uvs[2].y, 1.0f);
+
+    const MeshData c = makeCubeMesh();
+    ASSERT_EQ(c.triangleCount(), 12u);
+    area = 0;
+    for (size_t t = 0; t < c.triangleCount(); ++t) {
+        const Vec3 a = c.positions[c.indices[3 * t]], b = c.positions[c.indices[3 * t + 1]],
+                   d = c.positions[c.indices[3 * t + 2]];
+        const Vec3 n = cross(b - a, d - a);
+        const Vec3 centroid = (a + b + d) / 3.0f;
+        EXPECT_GT(dot(n, centroid), 0.0f) << "triangle " << t << " faces inwards";
+        EXPECT_GT(dot(c.normals[c.indices[3 * t]], n), 0.0f);
+        area += 0.5f * length(n);
+        for (const Vec3& p : {a, b, d}) EXPECT_FLOAT_EQ(maxComponent(Vec3(std::fabs(p.x), std::fabs(p.y), std::fabs(p.z))), 1.0f);
+    }
+    EXPECT_FLOAT_EQ(area, 24.0f);
+    for (const Vec2& uv : c.uvs) {
+        EXPECT_GE(uv.x, 0.0f);
+        EXPECT_LE(uv.y, 1.0f);
+    }
+}
+
+}  // namespace ears::test

@@ -1,0 +1,163 @@
+// The media factories behind <medium>, <phase> and <volume>: both Mitsuba dialects, the
+// .vol placement rules, and clear errors. Lives in the scene room because the factories
+// need the loader's Properties (the media algorithms are tested in tests/media/).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "loader_fixture.h"
+#include "media/heterogeneous_medium.h"
+#include "media/homogeneous_medium.h"
+#include "media/medium.h"
+#include "media/phase_function.h"
+#include "media/vol_grid.h"
+#include "scene/scene.h"
+
+namespace ears {
+namespace {
+
+class MediaFactoryTest : public test::LoaderTest {
+protected:
+    // A scene with a triangle whose interior is medium "m", plus `body` at top level.
+    std::string scene(const std::string& version, const std::string& body) const {
+        return "<scene version=\"" + version + "\">" + body +
+               "<shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/>"
+               "<ref name=\"interior\" id=\"m\"/></shape></scene>";
+    }
+    void SetUp() override {
+        LoaderTest::SetUp();
+        write("tri.obj", test::kTriangleObj);
+        // 3 x 2 x 2 grid, value = x index + 1, box [0, 2] x [0, 1] x [0, 1].
+        std::vector<float> data;
+        for (int z = 0; z < 2; ++z)
+            for (int y = 0; y < 2; ++y)
+                for (int x = 0; x < 3; ++x) data.push_back(float(x + 1));
+        Bounds3 box;
+        box.lo = Vec3(0.0f);
+        box.hi = Vec3(2, 1, 1);
+        writeVolFile(path("ramp.vol"), DenseGrid(3, 2, 2, 1, std::move(data)), box);
+    }
+    const Medium& onlyMedium(const Scene& s) {
+        EXPECT_EQ(s.media.size(), 1u);
+        return *s.media.at(0);
+    }
+};
+
+TEST_F(MediaFactoryTest, HomogeneousMitsuba05Names) {
+    const auto s = load(scene("0.5.0", R"(<medium type="homogeneous" id="m">
+        <rgb name="sigmaA" value="0.4 0.3 0.01"/><rgb name="sigmaS" value="1 1 1"/>
+        <float name="scale" value="0.25"/>
+        <phase type="hg"><float name="g" value="0.5"/></phase></medium>)"));
+    const Medium& m = onlyMedium(*s);
+    EXPECT_TRUE(m.isHomogeneous());
+    EXPECT_FALSE(m.isEmissive());
+    EXPECT_NEAR(m.at(Vec3(0.0f)).sigmaA.r, 0.1f, 1e-6f);
+    EXPECT_NEAR(m.at(Vec3(0.0f)).sigmaS.b, 0.25f, 1e-6f);
+    EXPECT_FLOAT_EQ(m.phase().meanCosine(), 0.5f);
+    EXPECT_EQ(s->shapes.at(0)->interior, &m);
+}
+
+TEST_F(MediaFactoryTest, HomogeneousMitsuba3Names) {
+    const auto s = load(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <float name="scale" value="10"/><rgb name="sigma_t" value="1, 0.2, 1"/>
+        <rgb name="albedo" value="0.5, 0.5, 0.99"/><phase type="isotropic"/></medium>)"));
+    const MediumSample ms = onlyMedium(*s).at(Vec3(0.0f));
+    EXPECT_NEAR(ms.sigmaT().g, 2.0f, 1e-5f);
+    EXPECT_NEAR(ms.sigmaS.b, 9.9f, 1e-4f);
+    EXPECT_EQ(onlyMedium(*s).phase().name(), "isotropic");
+    EXPECT_TRUE(allWarnings().empty()) << allWarnings();
+}
+
+TEST_F(MediaFactoryTest, HeterogeneousMitsuba05GridVolume) {
+    const auto s = load(scene("0.5.0", R"(<medium type="heterogeneous" id="m">
+        <string name="method" value="woodcock"/>
+        <volume name="density" type="gridvolume"><string name="filename" value="ramp.vol"/></volume>
+        <volume name="albedo" type="constvolume"><rgb name="value" value="0.9"/></volume>
+        <float name="scale" value="100"/><float name="stepSize" value="0.1"/>
+        <phase type="hg"><float name="g" value="0.0"/></phase></medium>)"));
+    const Medium& m = onlyMedium(*s);
+    EXPECT_FALSE(m.isHomogeneous());
+    // Node-centred over the file's box: x = 1 is the middle voxel (value 2).
+    EXPECT_NEAR(m.at(Vec3(1.0f, 0.5f, 0.5f)).sigmaT().r, 200.0f, 1e-3f);
+    EXPECT_NEAR(m.at(Vec3(0.0f, 0.0f, 0.0f)).sigmaT().r, 100.0f, 1e-3f);
+    EXPECT_NEAR(m.at(Vec3(1.0f, 0.5f, 0.5f)).sigmaS.g, 180.0f, 1e-2f);
+    EXPECT_EQ(m.at(Vec3(2.5f, 0.5f, 0.5f)).sigmaT(), Rgb(0.0f));
+    EXPECT_NEAR(m.bounds().hi.x, 2.0f, 1e-5f);
+    EXPECT_TRUE(allWarnings().empty()) << allWarnings();
+}
+
+TEST_F(MediaFactoryTest, HeterogeneousMitsuba3SigmaT) {
+    const auto s = load(scene("3.0.0", R"(<medium type="heterogeneous" id="m">
+        <float name="scale" value="5"/>
+        <volume name="sigma_t" type="gridvolume">
+            <transform name="to_world"><scale x="3" y="3" z="3"/></transform>
+            <boolean name="use_grid_bbox" value="false"/>
+            <string name="filename" value="ramp.vol"/></volume>
+        <rgb name="albedo" value="0.99, 0.5, 0.5"/><phase type="isotropic"/></medium>)"));
+    const Medium& m = onlyMedium(*s);
+    // Unit cube scaled by 3, cell-centred: voxel x = 1 sits at world x = 1.5.
+    EXPECT_NEAR(m.at(Vec3(1.5f, 1.0f, 1.0f)).sigmaT().r, 10.0f, 1e-4f);
+    EXPECT_NEAR(m.at(Vec3(0.1f, 1.0f, 1.0f)).sigmaT().r, 5.0f, 1e-4f);  // clamped edge
+    EXPECT_NEAR(m.at(Vec3(1.5f, 1.0f, 1.0f)).sigmaS.g, 5.0f, 1e-4f);
+    EXPECT_NEAR(m.bounds().hi.y, 3.0f, 1e-5f);
+}
+
+TEST_F(MediaFactoryTest, ErrorsNameTheFile) {
+    std::string e = loadError(scene("0.5.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="density" type="gridvolume"><string name="filename" value="nope.vol"/>
+        </volume></medium>)"));
+    EXPECT_NE(e.find("nope.vol"), std::string::npos) << e;
+    write("bad.vol", "VOL\x03garbage");
+    e = loadError(scene("0.5.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="density" type="gridvolume"><string name="filename" value="bad.vol"/>
+        </volume></medium>)"));
+    EXPECT_NE(e.find("bad.vol"), std::string::npos) << e;
+    EXPECT_NE(e.find("scene.xml"), std::string::npos) << e;
+    e = loadError(scene("0.5.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="density" type="gridvolume"><string name="filename" value="cloud.vdb"/>
+        </volume></medium>)"));
+    EXPECT_NE(e.find("cloud.vdb"), std::string::npos) << e;
+    e = loadError(scene("0.5.0", R"(<medium type="fog" id="m"/>)"));
+    EXPECT_NE(e.find("homogeneous"), std::string::npos) << e;
+    e = loadError(scene("0.5.0", R"(<medium type="homogeneous" id="m">
+        <phase type="hg"><float name="g" value="1"/></phase></medium>)"));
+    EXPECT_NE(e.find("g"), std::string::npos) << e;
+    e = loadError(scene("0.5.0", R"(<medium type="homogeneous" id="m">
+        <rgb name="sigmaA" value="1"/><rgb name="sigma_t" value="1"/></medium>)"));
+    EXPECT_NE(e.find("not both"), std::string::npos) << e;
+    e = loadError(scene("0.5.0", R"(<medium type="homogeneous" id="m">
+        <rgb name="sigmaS" value="-1"/></medium>)"));
+    EXPECT_NE(e.find("sigma_s"), std::string::npos) << e;
+}
+
+// Every medium of the shared validation scenes builds (the scenes' other parts are the
+// loader's business; this checks only that loading succeeds and media exist).
+TEST_F(MediaFactoryTest, SharedValidationScenesLoad) {
+    namespace fs = std::filesystem;
+    const fs::path root(EARS_SHARED_DIR "/scenes");
+    const std::vector<fs::path> dirs = {root / "lajolla/volpath_test",
+                                        root / "mitsuba3/tests/scenes/participating_media"};
+    if (!fs::is_directory(dirs[0]) && !fs::is_directory(dirs[1]))
+        GTEST_SKIP() << "shared scenes not found under " << root;
+    int loaded = 0;
+    for (const fs::path& dir : dirs) {
+        if (!fs::is_directory(dir)) continue;
+        for (const auto& entry : fs::directory_iterator(dir)) {
+            if (entry.path().extension() != ".xml") continue;
+            try {
+                const auto s = loadScene(entry.path().string());
+                EXPECT_FALSE(s->media.empty() && entry.path().filename() != "test_surf_area_light_volpath.xml")
+                    << entry.path();
+                ++loaded;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << entry.path() << ": " << e.what();
+            }
+        }
+    }
+    EXPECT_GT(loaded, 0);
+}
+
+}  // namespace
+}  // namespace ears
