@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
+#include "core/log.h"
+
 namespace ears {
 
 DenseGrid::DenseGrid(int nx, int ny, int nz, int channels, std::vector<float> data)
@@ -25,6 +28,27 @@ DenseGrid::DenseGrid(int nx, int ny, int nz, int channels, std::vector<float> da
                     min_[c] = std::min(min_[c], v[c]);
                 }
             }
+}
+
+void clampSmallNegatives(std::vector<float>& data, const std::string& source) {
+    float largest = 0, mostNegative = 0;
+    for (size_t i = 0; i < data.size(); ++i) {
+        if (!std::isfinite(data[i]))
+            throw InputError(source + ": non-finite grid value at index " + std::to_string(i));
+        largest = std::max(largest, std::fabs(data[i]));
+        mostNegative = std::min(mostNegative, data[i]);
+    }
+    if (mostNegative >= 0) return;
+    if (-mostNegative > 0.01f * largest)
+        throw InputError(source + ": negative grid value " + std::to_string(mostNegative) +
+                         " (volume data must be >= 0; the largest magnitude is " +
+                         std::to_string(largest) + ")");
+    size_t count = 0;
+    for (float& v : data)
+        if (v < 0) v = 0, ++count;
+    logWarning(source + ": clamped " + std::to_string(count) +
+               " slightly negative grid values (down to " + std::to_string(mostNegative) +
+               ") to 0");
 }
 
 Rgb DenseGrid::lookup(const Vec3& index) const {

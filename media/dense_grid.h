@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "core/rgb.h"
@@ -41,5 +42,12 @@ private:
     std::vector<float> data_;
     Rgb max_, min_;
 };
+
+// Volume data must be non-negative. Filtered or resampled grids often carry tiny negative
+// ringing (e.g. -0.004 in a grid of maximum 1.5): values down to -1% of the largest
+// magnitude are clamped to 0 with one warning naming `source`; anything more negative
+// is an error (InputError naming `source`), since it would make sigma_t negative.
+// Also rejects non-finite values.
+void clampSmallNegatives(std::vector<float>& data, const std::string& source);
 
 }  // namespace ears

@@ -48,8 +48,8 @@ Bounds3 GridField::worldBounds() const {
         return b;
     }
     for (int i = 0; i < 8; ++i)
-        b.expand(unitToWorld_.applyPoint(
-            Vec3(float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1))));
+        b.expand(
+            unitToWorld_.applyPoint(Vec3(float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1))));
     return b;
 }
 

@@ -17,8 +17,8 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     scaleRgb_ = Rgb(desc_.scale);
     const Rgb e = desc_.emission.maxValue();
     emissive_ = desc_.emissionScale > 0 && (e.r > 0 || e.g > 0 || e.b > 0);
-    if (!desc_.density.isConstant()) majorantGrid_ = MajorantGrid(desc_.density,
-                                                                  desc_.majorantResolution);
+    if (!desc_.density.isConstant())
+        majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
     bounds_ = desc_.density.worldBounds();
 }
 

@@ -14,13 +14,13 @@
 namespace ears {
 
 struct HeterogeneousMediumDesc {
-    GridField density;                             // values must be >= 0
-    float scale = 1.0f;                            // multiplies density into sigma_t
+    GridField density;                                  // values must be >= 0
+    float scale = 1.0f;                                 // multiplies density into sigma_t
     GridField albedo = GridField::constant(Rgb(1.0f));  // clamped to [0, 1] per lookup
-    GridField emission;                            // radiance; the zero field = not emissive
+    GridField emission;                                 // radiance; the zero field = not emissive
     float emissionScale = 1.0f;
     PhaseRef phase;
-    int majorantResolution = 0;                    // cells per axis; 0 = adaptive
+    int majorantResolution = 0;  // cells per axis; 0 = adaptive
 };
 
 class HeterogeneousMedium final : public Medium {

@@ -9,8 +9,7 @@ namespace {
 void checkCoefficient(const Rgb& v, const char* what) {
     for (int c = 0; c < 3; ++c)
         if (!(v[c] >= 0.0f) || !std::isfinite(v[c]))
-            throw std::invalid_argument(std::string(what) +
-                                        " must be finite and non-negative");
+            throw std::invalid_argument(std::string(what) + " must be finite and non-negative");
 }
 }  // namespace
 
@@ -27,8 +26,7 @@ HomogeneousMedium::HomogeneousMedium(const Rgb& sigmaA, const Rgb& sigmaS, Phase
 }
 
 std::shared_ptr<HomogeneousMedium> HomogeneousMedium::fromAlbedo(const Rgb& sigmaT,
-                                                                 const Rgb& albedo,
-                                                                 PhaseRef phase,
+                                                                 const Rgb& albedo, PhaseRef phase,
                                                                  const Rgb& Le) {
     checkCoefficient(sigmaT, "sigma_t");
     Rgb a;

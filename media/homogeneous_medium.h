@@ -15,8 +15,7 @@ public:
                       const Rgb& Le = Rgb(0.0f));
     // From extinction and single-scattering albedo (Mitsuba 3 spelling).
     static std::shared_ptr<HomogeneousMedium> fromAlbedo(const Rgb& sigmaT, const Rgb& albedo,
-                                                         PhaseRef phase,
-                                                         const Rgb& Le = Rgb(0.0f));
+                                                         PhaseRef phase, const Rgb& Le = Rgb(0.0f));
 
     std::string typeName() const override { return "homogeneous"; }
     bool isHomogeneous() const override { return true; }

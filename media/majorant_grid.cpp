@@ -72,8 +72,7 @@ MajorantIterator MajorantIterator::single(float tMin, float tMax, const Rgb& sig
 }
 
 MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Transform& worldToUnit,
-                                       const Ray& ray, float tMin, float tMax,
-                                       const Rgb& scale) {
+                                       const Ray& ray, float tMin, float tMax, const Rgb& scale) {
     MajorantIterator it;
     const Vec3 o = worldToUnit.applyPoint(ray.o);
     const Vec3 d = worldToUnit.applyVector(ray.d);

@@ -28,8 +28,7 @@ std::string joinNames(const std::vector<std::string>& names) {
 bool endsWith(const std::string& s, const std::string& suffix) {
     if (s.size() < suffix.size()) return false;
     for (size_t i = 0; i < suffix.size(); ++i)
-        if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) !=
-            suffix[i])
+        if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
             return false;
     return true;
 }
@@ -76,8 +75,9 @@ std::shared_ptr<const Medium> createHomogeneous(const Properties& props) {
     const bool hasAS = props.has({"sigma_a", "sigmaA"}) || props.has({"sigma_s", "sigmaS"});
     const bool hasTAlbedo = props.has({"sigma_t", "sigmaT"}) || props.has({"albedo"});
     if (hasAS && hasTAlbedo)
-        props.fail("homogeneous medium: give either sigma_a/sigma_s or sigma_t/albedo, "
-                   "not both");
+        props.fail(
+            "homogeneous medium: give either sigma_a/sigma_s or sigma_t/albedo, "
+            "not both");
     const Rgb Le = props.getRgb({"radiance", "Le", "emission"}, Rgb(0.0f)) *
                    props.getFloat({"emission_scale", "Lescale"}, 1.0f);
     checkNonNegative(props, "radiance", Le);
@@ -168,8 +168,7 @@ std::shared_ptr<const Medium> createMedium(const Properties& props) {
     const std::string& type = props.pluginType();
     if (type == "homogeneous") return createHomogeneous(props);
     if (type == "heterogeneous") return createHeterogeneous(props);
-    props.fail("unknown medium type '" + type + "' (known: " + joinNames(knownMediumTypes()) +
-               ")");
+    props.fail("unknown medium type '" + type + "' (known: " + joinNames(knownMediumTypes()) + ")");
 }
 
 std::shared_ptr<const PhaseFunction> createPhase(const Properties& props) {
@@ -182,8 +181,8 @@ std::shared_ptr<const PhaseFunction> createPhase(const Properties& props) {
         if (!(g > -1.0f && g < 1.0f)) props.failParam("g", "must lie strictly between -1 and 1");
         return std::make_shared<HenyeyGreenstein>(g);
     }
-    props.fail("unknown phase function type '" + type + "' (known: " +
-               joinNames(knownPhaseTypes()) + ")");
+    props.fail("unknown phase function type '" + type +
+               "' (known: " + joinNames(knownPhaseTypes()) + ")");
 }
 
 std::shared_ptr<const VolumeGrid> createVolume(const Properties& props) {
@@ -204,8 +203,7 @@ std::shared_ptr<const VolumeGrid> createVolume(const Properties& props) {
         (void)props.getString({"wrap_mode"}, "clamp");
         return v;
     }
-    props.fail("unknown volume type '" + type + "' (known: " + joinNames(knownVolumeTypes()) +
-               ")");
+    props.fail("unknown volume type '" + type + "' (known: " + joinNames(knownVolumeTypes()) + ")");
 }
 
 }  // namespace ears

@@ -48,8 +48,8 @@ double HenyeyGreenstein::density(double g, double mu) {
     // 1 + g^2 - 2 g mu, written as a sum of non-negative terms: for g >= 0 it is
     // (1 - g)^2 + 2 g (1 - mu), for g < 0 it is (1 + g)^2 - 2 g (1 + mu). The naive form
     // loses all digits near the peak when |g| -> 1.
-    const double denom = g >= 0 ? sqr(1.0 - g) + 2.0 * g * (1.0 - mu)
-                                : sqr(1.0 + g) - 2.0 * g * (1.0 + mu);
+    const double denom =
+        g >= 0 ? sqr(1.0 - g) + 2.0 * g * (1.0 - mu) : sqr(1.0 + g) - 2.0 * g * (1.0 + mu);
     const double oneMinusG2 = (1.0 - g) * (1.0 + g);
     return oneMinusG2 / (4.0 * 3.14159265358979323846 * denom * std::sqrt(denom));
 }

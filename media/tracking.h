@@ -22,10 +22,10 @@
 namespace ears {
 
 struct TrackingWork {
-    uint64_t limit = 1000000;       // max tentative collisions (null + real) per path
-    uint64_t collisions = 0;        // tentative collisions: density lookups
-    uint64_t realCollisions = 0;    // absorption/scattering events (callers add theirs)
-    uint64_t segments = 0;          // majorant segments visited
+    uint64_t limit = 1000000;     // max tentative collisions (null + real) per path
+    uint64_t collisions = 0;      // tentative collisions: density lookups
+    uint64_t realCollisions = 0;  // absorption/scattering events (callers add theirs)
+    uint64_t segments = 0;        // majorant segments visited
     bool limitHit = false;
 
     uint64_t nullCollisions() const {
@@ -93,7 +93,7 @@ struct FreeFlightSample {
     bool collided = false;  // a real collision at t (else the ray left [tMin, tMax])
     float t = 0;
     Vec3 p;
-    MediumSample medium;    // coefficients at p when collided
+    MediumSample medium;  // coefficients at p when collided
 };
 
 // Delta (Woodcock) tracking in channel `channel`: samples a real collision with density
@@ -158,8 +158,7 @@ bool rouletteTransmittance(Rgb& T, const TransmittanceRoulette& rr, Rng& rng) {
 // exp(-int sigma_t), and each factor lies in [0, 1] since mu bounds sigma_t.
 template <class Rng>
 Rgb ratioTrackingTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax,
-                               Rng& rng, TrackingWork& work,
-                               const TransmittanceRoulette& rr = {}) {
+                               Rng& rng, TrackingWork& work, const TransmittanceRoulette& rr = {}) {
     Rgb T(1.0f);
     MajorantIterator it = medium.majorants(ray, tMin, tMax);
     MajorantSegment seg;
@@ -187,8 +186,8 @@ Rgb ratioTrackingTransmittance(const Medium& medium, const Ray& ray, float tMin,
 // sigmaMin). Homogeneous segments (sigmaMin == sigmaMaj) cost no lookup and have zero
 // variance.
 template <class Rng>
-Rgb residualRatioTrackingTransmittance(const Medium& medium, const Ray& ray, float tMin,
-                                       float tMax, Rng& rng, TrackingWork& work,
+Rgb residualRatioTrackingTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax,
+                                       Rng& rng, TrackingWork& work,
                                        const TransmittanceRoulette& rr = {}) {
     Rgb T(1.0f);
     MajorantIterator it = medium.majorants(ray, tMin, tMax);
@@ -221,8 +220,8 @@ Rgb residualRatioTrackingTransmittance(const Medium& medium, const Ray& ray, flo
 // The transmittance estimator an integrator should call: closed form for homogeneous
 // media, residual ratio tracking over the majorant grid otherwise.
 template <class Rng>
-Rgb estimateTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax,
-                          Rng& rng, TrackingWork& work, const TransmittanceRoulette& rr = {}) {
+Rgb estimateTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax, Rng& rng,
+                          TrackingWork& work, const TransmittanceRoulette& rr = {}) {
     if (medium.isHomogeneous()) {
         ++work.segments;
         return segmentTransmittance(medium.at(ray.o).sigmaT(), tMax - tMin);
@@ -288,9 +287,8 @@ struct SpectralTransmittance {
 };
 
 template <class Rng>
-SpectralTransmittance spectralMisTransmittance(const Medium& medium, const Ray& ray,
-                                               float tMin, float tMax, int hero, Rng& rng,
-                                               TrackingWork& work,
+SpectralTransmittance spectralMisTransmittance(const Medium& medium, const Ray& ray, float tMin,
+                                               float tMax, int hero, Rng& rng, TrackingWork& work,
                                                const TransmittanceRoulette& rr = {}) {
     SpectralTransmittance st;
     const Rgb Tmaj = sampleMajorantWalk(
@@ -364,9 +362,8 @@ inline Rgb emissionAtCollision(const MediumSample& ms, const Rgb& sigmaMaj, cons
 // probabilities sigma_a/sigma_maj, sigma_s/sigma_maj and the rest, and updates the path
 // weights for Scatter and Null. (Absorb ends the path: nothing to update.) A choice whose
 // hero-channel pdf is zero is turned into Absorb, so weights never become NaN.
-inline MediumEvent chooseMediumEvent(const MediumSample& ms, const Rgb& sigmaMaj,
-                                     const Rgb& Tmaj, int hero, float u,
-                                     SpectralMisPath& path) {
+inline MediumEvent chooseMediumEvent(const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tmaj,
+                                     int hero, float u, SpectralMisPath& path) {
     const float maj = sigmaMaj[hero];
     const float pAbsorb = ms.sigmaA[hero] / maj;
     const float pScatter = ms.sigmaS[hero] / maj;

@@ -60,8 +60,8 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     const openvdb::Coord dim = box.dim();
     const uint64_t count = uint64_t(dim.x()) * uint64_t(dim.y()) * uint64_t(dim.z());
     if (count > kMaxDenseVoxels)
-        throw InputError(path + ": OpenVDB grid '" + gridName + "' spans " +
-                         std::to_string(count) + " voxels, too many to load densely");
+        throw InputError(path + ": OpenVDB grid '" + gridName + "' spans " + std::to_string(count) +
+                         " voxels, too many to load densely");
     const float background = grid->background();
     if (background != 0.0f)
         logWarning(path + ": OpenVDB grid '" + gridName + "' has background " +
@@ -82,19 +82,11 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
                         data[(size_t(z) * dim.y() + y) * dim.x() + x] = 0.0f;
                 }
     }
-    for (size_t i = 0; i < data.size(); ++i) {
-        if (!std::isfinite(data[i]))
-            throw InputError(path + ": OpenVDB grid '" + gridName + "' holds non-finite values");
-        if (data[i] < 0)
-            throw InputError(path + ": OpenVDB grid '" + gridName + "' holds negative value " +
-                             std::to_string(data[i]) +
-                             " (a density must be >= 0; level sets are not supported)");
-    }
+    clampSmallNegatives(data, path + ": grid '" + gridName + "'");
     out.grid = std::make_shared<DenseGrid>(dim.x(), dim.y(), dim.z(), 1, std::move(data));
 
     // OpenVDB's matrices act on row vectors (p' = p * M); ours act on column vectors.
-    const openvdb::math::Mat4d m =
-        grid->transform().baseMap()->getAffineMap()->getMat4();
+    const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
     Matrix4 indexToWorld;
     for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) indexToWorld.m[r][c] = m(c, r);

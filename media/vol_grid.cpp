@@ -55,15 +55,14 @@ VolFile readVolFile(const std::string& path) {
     if (bytes[3] != 3) volError(path, "version " + std::to_string(bytes[3]) + ", expected 3");
     const int32_t encoding = readInt32(&bytes[4]);
     if (encoding != 1)
-        volError(path, "encoding " + std::to_string(encoding) +
-                           " is not supported (only 1 = float32)");
+        volError(path,
+                 "encoding " + std::to_string(encoding) + " is not supported (only 1 = float32)");
     const int32_t res[3] = {readInt32(&bytes[8]), readInt32(&bytes[12]), readInt32(&bytes[16])};
     const int32_t channels = readInt32(&bytes[20]);
     for (int a = 0; a < 3; ++a)
         if (res[a] <= 0 || res[a] > (1 << 16))
-            volError(path, "resolution " + std::to_string(res[0]) + " x " +
-                               std::to_string(res[1]) + " x " + std::to_string(res[2]) +
-                               " is out of range");
+            volError(path, "resolution " + std::to_string(res[0]) + " x " + std::to_string(res[1]) +
+                               " x " + std::to_string(res[2]) + " is out of range");
     if (channels != 1 && channels != 3)
         volError(path, std::to_string(channels) + " channels, expected 1 or 3");
     VolFile out;
@@ -79,13 +78,11 @@ VolFile readVolFile(const std::string& path) {
         volError(path, "truncated: expected " + std::to_string(kHeaderBytes + 4 * count) +
                            " bytes, found " + std::to_string(bytes.size()));
     std::vector<float> data(count);
-    for (size_t i = 0; i < count; ++i) {
-        const float v = readFloat32(&bytes[kHeaderBytes + 4 * i]);
-        if (!std::isfinite(v)) volError(path, "non-finite value at index " + std::to_string(i));
-        if (v < 0)
-            volError(path, "negative value " + std::to_string(v) + " at index " +
-                               std::to_string(i) + " (volume data must be >= 0)");
-        data[i] = v;
+    for (size_t i = 0; i < count; ++i) data[i] = readFloat32(&bytes[kHeaderBytes + 4 * i]);
+    try {
+        clampSmallNegatives(data, path);
+    } catch (const InputError& e) {
+        volError(path, std::string(e.what()).substr(path.size() + 2));
     }
     out.grid = std::make_shared<DenseGrid>(res[0], res[1], res[2], channels, std::move(data));
     return out;

@@ -10,8 +10,7 @@ std::shared_ptr<VolumeGrid> VolumeGrid::makeConstant(const Rgb& value) {
 }
 
 std::shared_ptr<VolumeGrid> VolumeGrid::makeVol(std::shared_ptr<const DenseGrid> data,
-                                                const Bounds3& fileBounds,
-                                                std::string filename) {
+                                                const Bounds3& fileBounds, std::string filename) {
     auto v = std::make_shared<VolumeGrid>();
     v->kind = Kind::Vol;
     v->data = std::move(data);

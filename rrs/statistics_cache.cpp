@@ -45,7 +45,7 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
     for (int k = 0; k < kKindCount; ++k) {
         nodes_.emplace_back();
         nodes_.back().bounds = bounds;
-        firstChild_.push_back(-1);
+        tree_.push_back({bounds.center(), -1});
     }
     // Uniform pre-split: breadth-first so that leaves of one level are contiguous.
     for (int level = 0; level < params_.presplitDepth; ++level) {
@@ -59,21 +59,25 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
 int StatisticsCache::directionBin(const Vec3& d) {
     constexpr int res = kDirectionResolution;
     const float u = (clampValue(d.z, -1.0f, 1.0f) + 1.0f) * 0.5f;
-    float v = std::atan2(d.y, d.x) * kInvTwoPi;
-    if (v < 0) v += 1.0f;
     const int iu = clampValue(static_cast<int>(u * res), 0, res - 1);
-    const int iv = clampValue(static_cast<int>(v * res), 0, res - 1);
+    // v = atan2(y, x) / (2 pi) wrapped to [0, 1), cut in four: with four azimuthal bins the
+    // bin is the quadrant of (x, y), found without the atan2 (which dominated the lookup).
+    // Boundaries follow atan2: angle 0 (y = 0, x > 0) starts bin 0, pi/2 bin 1, pi bin 2,
+    // 3 pi / 2 bin 3; the undefined direction x = y = 0 has atan2 = 0, bin 0.
+    static_assert(kDirectionResolution == 4, "quadrant binning assumes 4 azimuthal bins");
+    int iv = 0;
+    if (d.y > 0 && d.x <= 0)
+        iv = 1;
+    else if (d.x < 0 && d.y <= 0)
+        iv = 2;
+    else if (d.y < 0 && d.x >= 0)
+        iv = 3;
     return iu * res + iv;
-}
-
-int StatisticsCache::childIndex(int node, const Vec3& p) const {
-    const Vec3 c = nodes_[node].bounds.center();
-    return (p.x >= c.x ? 1 : 0) | (p.y >= c.y ? 2 : 0) | (p.z >= c.z ? 4 : 0);
 }
 
 int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
     int node = root(kind);
-    while (firstChild_[node] >= 0) node = firstChild_[node] + childIndex(node, p);
+    while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
     return node;
 }
 
@@ -93,17 +97,29 @@ void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& d
 
 BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position,
                                     const Vec3& direction) const {
-    const int bin = directionBin(direction);
+    return resolved_[size_t(findLeaf(kind, position)) * kBinCount + directionBin(direction)];
+}
+
+void StatisticsCache::resolve(int node, std::array<const BinEstimate*, kBinCount> best,
+                              std::vector<BinEstimate>& derived) {
+    const Node& n = nodes_[node];
     const double usable = double(params_.usableThreshold);
-    int node = root(kind);
-    const BinEstimate* best = nullptr;
-    while (firstChild_[node] >= 0) {
-        node = firstChild_[node] + childIndex(node, position);
-        const BinEstimate& e = nodes_[node].estimates[bin];
-        // The root's children are the coarsest level used, whatever their count.
-        if (best == nullptr || e.count >= usable) best = &e;
+    // The root itself is never used; its children are the coarsest level used, whatever
+    // their count; deeper nodes replace them once their bin is usable.
+    if (n.depth >= 1) {
+        for (int b = 0; b < kBinCount; ++b) {
+            const BinEstimate& e = derived[size_t(node) * kBinCount + b];
+            if (n.depth == 1 || (e.valid && e.count >= usable)) best[b] = &e;
+        }
     }
-    return best != nullptr ? *best : nodes_[node].estimates[bin];
+    const int first = tree_[node].firstChild;
+    if (first < 0) {
+        for (int b = 0; b < kBinCount; ++b)
+            resolved_[size_t(node) * kBinCount + b] =
+                best[b] != nullptr ? *best[b] : derived[size_t(node) * kBinCount + b];
+        return;
+    }
+    for (int i = 0; i < 8; ++i) resolve(first + i, best, derived);
 }
 
 void StatisticsCache::accumulate(int node) {
@@ -118,10 +134,10 @@ void StatisticsCache::accumulate(int node) {
         }
         t.cost = tb.cost.load(kRelaxed);
     }
-    if (firstChild_[node] >= 0) {
+    if (tree_[node].firstChild >= 0) {
         for (int i = 0; i < 8; ++i) {
-            accumulate(firstChild_[node] + i);
-            const Node& child = nodes_[firstChild_[node] + i];
+            accumulate(tree_[node].firstChild + i);
+            const Node& child = nodes_[tree_[node].firstChild + i];
             for (int b = 0; b < kBinCount; ++b) {
                 BinTotals& t = n.totals[b];
                 const BinTotals& ct = child.totals[b];
@@ -134,15 +150,14 @@ void StatisticsCache::accumulate(int node) {
             }
         }
     }
-    for (int b = 0; b < kBinCount; ++b) n.estimates[b] = deriveEstimate(n.totals[b], n.depth);
 }
 
 void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
-    if (firstChild_[node] < 0) {
+    if (tree_[node].firstChild < 0) {
         leaves.push_back(node);
         return;
     }
-    for (int i = 0; i < 8; ++i) collectLeaves(firstChild_[node] + i, leaves);
+    for (int i = 0; i < 8; ++i) collectLeaves(tree_[node].firstChild + i, leaves);
 }
 
 bool StatisticsCache::canSplit() const {
@@ -153,13 +168,13 @@ void StatisticsCache::split(int node) {
     const Bounds3 b = nodes_[node].bounds;
     const Vec3 c = b.center();
     const int depth = nodes_[node].depth + 1;
-    firstChild_[node] = static_cast<int32_t>(nodes_.size());
+    tree_[node].firstChild = static_cast<int32_t>(nodes_.size());
     for (int i = 0; i < 8; ++i) {
         Node& child = nodes_.emplace_back();
         child.depth = depth;
         child.bounds.lo = Vec3(i & 1 ? c.x : b.lo.x, i & 2 ? c.y : b.lo.y, i & 4 ? c.z : b.lo.z);
         child.bounds.hi = Vec3(i & 1 ? b.hi.x : c.x, i & 2 ? b.hi.y : c.y, i & 4 ? b.hi.z : c.z);
-        firstChild_.push_back(-1);
+        tree_.push_back({child.bounds.center(), -1});
     }
 }
 
@@ -183,14 +198,21 @@ void StatisticsCache::rebuild() {
         if (!canSplit()) break;
         split(leaf);
     }
+
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
+    std::vector<BinEstimate> derived(nodes_.size() * kBinCount);
+    for (size_t i = 0; i < nodes_.size(); ++i)
+        for (int b = 0; b < kBinCount; ++b)
+            derived[i * kBinCount + b] = deriveEstimate(nodes_[i].totals[b], nodes_[i].depth);
+    resolved_.assign(nodes_.size() * kBinCount, BinEstimate{});
+    for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived);
 }
 
 BinTotals StatisticsCache::totals(VertexKind kind, const Vec3& position, const Vec3& direction,
                                   int depth) const {
     int node = root(kind);
-    while (firstChild_[node] >= 0 && nodes_[node].depth < depth)
-        node = firstChild_[node] + childIndex(node, position);
+    while (tree_[node].firstChild >= 0 && nodes_[node].depth < depth)
+        node = tree_[node].firstChild + childIndex(node, position);
     return nodes_[node].totals[directionBin(direction)];
 }
 
@@ -204,7 +226,9 @@ size_t StatisticsCache::leafCount(VertexKind kind) const {
     return leaves.size();
 }
 
-size_t StatisticsCache::nodeBytes() { return sizeof(Node) + sizeof(int32_t); }
+size_t StatisticsCache::nodeBytes() {
+    return sizeof(Node) + sizeof(TraversalNode) + kBinCount * sizeof(BinEstimate);
+}
 
 size_t StatisticsCache::memoryBytes() const { return nodes_.size() * nodeBytes(); }
 

@@ -105,24 +105,37 @@ private:
         int depth = 0;
         // Samples that arrived while this node was a leaf (never reset: no decay).
         std::array<TrainingBin, kBinCount> training;
-        // Training of the whole subtree and the derived estimates, as of the last rebuild.
+        // Training of the whole subtree, as of the last rebuild.
         std::array<BinTotals, kBinCount> totals;
-        std::array<BinEstimate, kBinCount> estimates;
+    };
+    // The per-ray descent touches only this compact array (16 bytes a node, so the upper
+    // levels stay in L1/L2), then one bin.
+    struct TraversalNode {
+        Vec3 center;
+        int32_t firstChild = -1;  // first of 8 contiguous children, or -1 for a leaf
     };
 
     int root(VertexKind kind) const { return kind == VertexKind::Surface ? 0 : 1; }
-    int childIndex(int node, const Vec3& p) const;
+    int childIndex(int node, const Vec3& p) const {
+        const Vec3& c = tree_[node].center;
+        return (p.x >= c.x ? 1 : 0) | (p.y >= c.y ? 2 : 0) | (p.z >= c.z ? 4 : 0);
+    }
     int findLeaf(VertexKind kind, const Vec3& p) const;
     void split(int node);
     void accumulate(int node);
+    void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
+                 std::vector<BinEstimate>& derived);
     void collectLeaves(int node, std::vector<int>& leaves) const;
     bool canSplit() const;
 
     CacheParams params_;
-    // Node storage never relocates (deque), so concurrent splats may hold references;
-    // firstChild_[i] is the index of node i's first of 8 contiguous children, or -1.
+    // Node storage never relocates (deque), so concurrent splats may hold references.
     std::deque<Node> nodes_;
-    std::vector<int32_t> firstChild_;
+    std::vector<TraversalNode> tree_;
+    // For every leaf and bin, the estimate of its deepest usable ancestor, resolved at
+    // rebuild() time so that a lookup is one descent and one read (entries of interior
+    // nodes are unused).
+    std::vector<BinEstimate> resolved_;
 };
 
 }  // namespace ears

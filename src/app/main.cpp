@@ -1,18 +1,22 @@
-// The `ears` command line: render a Mitsuba scene (the default command).
+// The `ears` command line: render a Mitsuba scene (the default command), produce a
+// reference, or compare RRS methods against a reference.
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
-#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
+#include "core/image.h"
 #include "core/log.h"
+#include "render/method_comparison.h"
 #include "render/render_report.h"
 #include "render/render_session.h"
 #include "scene/loader.h"
@@ -37,23 +41,105 @@ std::map<std::string, std::string> parseDefines(const std::vector<std::string>& 
     return out;
 }
 
-int renderCommand(const std::string& sceneFile, const std::string& output,
-                  const std::vector<std::string>& defines, ears::SessionOptions options,
-                  bool quiet) {
-    ears::LoadOptions load;
-    load.defines = parseDefines(defines);
-    std::unique_ptr<ears::Scene> scene = ears::loadScene(sceneFile, load);
-    const std::string out = output.empty()
-                                ? "out/" + std::filesystem::path(sceneFile).stem().string() + ".exr"
-                                : output;
-    const ears::OutputPaths paths = ears::outputPathsFor(out);
-    options.progress = !quiet;
+// Options shared by every command that renders.
+struct CommonOptions {
+    std::string sceneFile;
+    std::vector<std::string> defines;
+    int spp = 0;
+    double seconds = 0;
+    std::string rrs, integrator;
+    int rrDepth = -1, maxDepth = -2, threads = 0, outlierRejection = -1;
+    float splittingMin = 0, splittingMax = 0;
+    double memoryCapMiB = 0;
+    uint64_t seed = 0;
+    bool quiet = false;
+
+    void addTo(CLI::App* app) {
+        app->add_option("scene", sceneFile, "Mitsuba XML scene file")->required()->check(CLI::ExistingFile);
+        app->add_option("-D,--define", defines, "Set a scene <default> value: -D name=value (repeatable)");
+        app->add_option("--spp", spp, "Samples per pixel (default: the scene's sample_count)")
+            ->check(CLI::PositiveNumber);
+        app->add_option("--time", seconds, "Time budget in seconds (default: the scene's recursive_path budget, if any)")
+            ->check(CLI::PositiveNumber);
+        app->add_option("--rrs", rrs, "Russian roulette / splitting method: " + ears::rrsNamesHelp());
+        app->add_option("--rr-depth", rrDepth, "First depth of classic RR, also during pre-training (default: scene's, or 5)")
+            ->check(CLI::NonNegativeNumber);
+        app->add_option("--max-depth", maxDepth, "Maximum path depth, Mitsuba semantics (-1 unlimited)")
+            ->check(CLI::Range(-1, 1 << 20));
+        app->add_option("--splitting-min", splittingMin, "Smallest learned RRS factor (default 0.05)")
+            ->check(CLI::Range(1e-6, 1.0));
+        app->add_option("--splitting-max", splittingMax, "Largest learned RRS factor (default 20)")
+            ->check(CLI::Range(1.0, 1e6));
+        app->add_option("--outlier-rejection", outlierRejection,
+                        "Camera samples with the largest error dropped per pass from V and C (default 10)")
+            ->check(CLI::NonNegativeNumber);
+        app->add_option("--memory-cap", memoryCapMiB, "Statistics cache memory cap in MiB (default 24)")
+            ->check(CLI::PositiveNumber);
+        app->add_option("--integrator", integrator, "Override the scene's integrator (path, volpath)");
+        app->add_option("--seed", seed, "Random seed (the image is a function of the seed only)");
+        app->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+        app->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
+    }
+
+    ears::SessionOptions session() const {
+        ears::SessionOptions o;
+        if (spp > 0) o.spp = spp;
+        if (seconds > 0) o.seconds = seconds;
+        if (!rrs.empty()) o.rrs = rrs;
+        if (rrDepth >= 0) o.rrDepth = rrDepth;
+        if (maxDepth != -2) o.maxDepth = maxDepth;
+        if (!integrator.empty()) o.integrator = integrator;
+        if (splittingMin > 0) o.splittingMin = splittingMin;
+        if (splittingMax > 0) o.splittingMax = splittingMax;
+        if (outlierRejection >= 0) o.outlierRejection = outlierRejection;
+        if (memoryCapMiB > 0) o.memoryCapMiB = memoryCapMiB;
+        o.seed = seed;
+        o.progress = !quiet;
+        return o;
+    }
+
+    std::unique_ptr<ears::Scene> load() const {
+        ears::LoadOptions load;
+        load.defines = parseDefines(defines);
+        return ears::loadScene(sceneFile, load);
+    }
+};
+
+int renderCommand(const CommonOptions& common, std::string output, ears::SessionOptions options) {
+    std::unique_ptr<ears::Scene> scene = common.load();
+    if (output.empty()) output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
+    const ears::OutputPaths paths = ears::outputPathsFor(output);
     std::signal(SIGINT, onInterrupt);
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
-    ears::writeRenderOutputs(paths, *result.film, result.stats, options.varianceLayer);
+    ears::writeRenderOutputs(paths, result.images, result.stats);
+    if (!result.iterations.empty() && !common.quiet) std::cout << ears::iterationTable(result.iterations);
     std::cout << ears::renderSummary(result.stats, paths) << std::endl;
     return result.run.interrupted ? 130 : 0;
+}
+
+int compareCommand(const CommonOptions& common, const std::string& referencePath,
+                   const std::string& methods, const std::string& baseline, const std::string& output) {
+    std::unique_ptr<ears::Scene> scene = common.load();
+    const ears::Image reference = ears::readImage(referencePath);
+    ears::ComparisonOptions options;
+    std::stringstream list(methods);
+    for (std::string m; std::getline(list, m, ',');)
+        if (!m.empty()) options.methods.push_back(m);
+    options.baseline = baseline;
+    options.session = common.session();
+    options.session.progress = false;
+    options.outputStem = output;
+    std::signal(SIGINT, onInterrupt);
+    const std::vector<ears::ComparisonRow> rows = ears::compareMethods(*scene, reference, options, &gCancel);
+    std::signal(SIGINT, SIG_DFL);
+    std::cout << ears::comparisonTable(rows);
+    const std::filesystem::path dir = std::filesystem::path(output).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+    std::ofstream(output + ".csv") << ears::comparisonCsv(rows);
+    std::ofstream(output + ".json") << ears::comparisonJson(rows).dump(2) << "\n";
+    std::cout << "Wrote " << output << ".csv and " << output << ".json" << std::endl;
+    return gCancel.load() ? 130 : 0;
 }
 
 }  // namespace
@@ -63,66 +149,72 @@ int main(int argc, char** argv) {
                  "efficiency-aware Russian roulette and splitting"};
     app.require_subcommand(0, 1);
 
-    std::string sceneFile, output;
-    std::vector<std::string> defines;
-    ears::SessionOptions options;
-    int spp = 0;
-    double seconds = 0;
-    std::string rrs, integrator;
-    int rrDepth = -1, maxDepth = -2;
-    bool quiet = false;
-    int threads = 0;
+    CommonOptions renderOpts, referenceOpts, compareOpts;
+    std::string renderOutput, referenceOutput, compareOutput = "out/compare", referenceImage;
+    std::string methods = "classic,adrrs,ears-rrs", baseline = "classic";
+    bool aov = false, variance = false, factorMaps = false;
 
     CLI::App* render = app.add_subcommand("render", "Render a Mitsuba XML scene (the default command)");
-    render->add_option("scene", sceneFile, "Mitsuba XML scene file")->required()->check(CLI::ExistingFile);
-    render->add_option("-o,--output", output,
-                       "Output path; writes <stem>.exr, <stem>.png and <stem>.json "
-                       "(default out/<scene name>.exr)");
-    render->add_option("-D,--define", defines, "Set a scene <default> value: -D name=value (repeatable)");
-    render->add_option("--spp", spp, "Samples per pixel (default: the scene's sample_count)")
-        ->check(CLI::PositiveNumber);
-    render->add_option("--time", seconds, "Time budget in seconds (stops at the budget)")
-        ->check(CLI::PositiveNumber);
-    render->add_option("--rrs", rrs, "Russian roulette / splitting method: " + ears::rrsNamesHelp());
-    render->add_option("--rr-depth", rrDepth, "First depth at which classic RR applies (default: scene's, or 5)")
-        ->check(CLI::NonNegativeNumber);
-    render->add_option("--max-depth", maxDepth, "Maximum path depth, Mitsuba semantics (-1 unlimited)")
-        ->check(CLI::Range(-1, 1 << 20));
-    render->add_option("--integrator", integrator, "Override the scene's integrator (path)");
-    render->add_option("--seed", options.seed, "Random seed (the image is a function of the seed only)");
-    render->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-    render->add_flag("--aov", options.auxiliary, "Add albedo and normal layers to the EXR");
-    render->add_flag("--variance", options.varianceLayer, "Add a per-pixel sample-variance layer to the EXR");
-    render->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
+    renderOpts.addTo(render);
+    render->add_option("-o,--output", renderOutput,
+                       "Output path; writes <stem>.exr, <stem>.png and <stem>.json (default out/<scene name>.exr)");
+    render->add_flag("--aov", aov, "Add albedo and normal layers to the EXR");
+    render->add_flag("--variance", variance, "Add a per-pixel sample-variance layer to the EXR");
+    render->add_flag("--rrs-maps", factorMaps,
+                     "Write false-colour maps of the mean RRS factor at depths 1-3 (<stem>_rrs_d1.png ...)");
+
+    CLI::App* reference = app.add_subcommand(
+        "reference", "Render a long, low-noise reference image (default 4096 spp, classic RR)");
+    referenceOpts.addTo(reference);
+    reference->add_option("-o,--output", referenceOutput, "Output EXR (default out/<scene name>_ref.exr)");
+
+    CLI::App* compare = app.add_subcommand(
+        "compare", "Render with several RRS methods at equal time or spp and report relMSE and speed-ups");
+    compareOpts.addTo(compare);
+    compare->add_option("--reference", referenceImage, "Reference EXR (from `ears reference`)")
+        ->required()->check(CLI::ExistingFile);
+    compare->add_option("--methods", methods, "Comma-separated methods (default classic,adrrs,ears-rrs)");
+    compare->add_option("--baseline", baseline, "Method the speed-ups are relative to (default classic)");
+    compare->add_option("-o,--output", compareOutput, "Output stem: <stem>.csv, <stem>.json, <stem>_<method>.exr");
 
     // `ears scene.xml ...` means `ears render scene.xml ...`.
     std::vector<std::string> args(argv + 1, argv + argc);
-    const bool needsDefault = !args.empty() && args[0] != "render" && args[0] != "-h" &&
-                              args[0] != "--help";
-    if (needsDefault) args.insert(args.begin(), "render");
+    const bool known = !args.empty() && (args[0] == "render" || args[0] == "reference" ||
+                                         args[0] == "compare" || args[0] == "-h" || args[0] == "--help");
+    if (!args.empty() && !known) args.insert(args.begin(), "render");
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     try {
         app.parse(reversed);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
-    if (!*render) {
+    CommonOptions* active = *render ? &renderOpts : *reference ? &referenceOpts : *compare ? &compareOpts : nullptr;
+    if (!active) {
         std::cout << app.help();
         return 0;
     }
-    if (spp > 0) options.spp = spp;
-    if (seconds > 0) options.seconds = seconds;
-    if (!rrs.empty()) options.rrs = rrs;
-    if (rrDepth >= 0) options.rrDepth = rrDepth;
-    if (maxDepth != -2) options.maxDepth = maxDepth;
-    if (!integrator.empty()) options.integrator = integrator;
-    ears::setLogQuiet(quiet);
-
-    const int cores = int(tbb::info::default_concurrency());
-    options.threads = threads > 0 ? threads : cores;
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(options.threads));
+    ears::setLogQuiet(active->quiet);
+    const int threads = active->threads > 0 ? active->threads : int(tbb::info::default_concurrency());
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     try {
-        return renderCommand(sceneFile, output, defines, options, quiet);
+        if (*compare) {
+            compareOpts.threads = threads;
+            return compareCommand(compareOpts, referenceImage, methods, baseline, compareOutput);
+        }
+        ears::SessionOptions options = active->session();
+        options.threads = threads;
+        if (*reference) {
+            if (!options.spp && !options.seconds) options.spp = 4096;
+            if (!options.rrs) options.rrs = "classic";
+            std::string out = referenceOutput.empty()
+                                  ? "out/" + std::filesystem::path(active->sceneFile).stem().string() + "_ref.exr"
+                                  : referenceOutput;
+            return renderCommand(*active, out, options);
+        }
+        options.auxiliary = aov;
+        options.varianceLayer = variance;
+        options.factorMaps = factorMaps;
+        return renderCommand(*active, renderOutput, options);
     } catch (const ears::InputError& e) {
         std::cerr << "error: " << e.what() << std::endl;
         return 2;

@@ -31,6 +31,31 @@ void Film::addAuxiliary(int x, int y, const Rgb& albedo, const Vec3& normal) {
     }
 }
 
+void Film::enableFactorMaps() {
+    const size_t n = size_t(width_) * size_t(height_) * DepthFactorSums::kDepths;
+    factorSum_.assign(n, 0.0f);
+    factorCount_.assign(n, 0.0f);
+}
+
+void Film::addFactors(int x, int y, const DepthFactorSums& f) {
+    const size_t base = index(x, y) * DepthFactorSums::kDepths;
+    for (int d = 0; d < DepthFactorSums::kDepths; ++d) {
+        factorSum_[base + d] += f.sum[d];
+        factorCount_[base + d] += f.count[d];
+    }
+}
+
+Image Film::factorMap(int depth) const {
+    Image img(width_, height_);
+    for (auto& p : img.pixels()) p = Rgb(1.0f);
+    if (factorSum_.empty() || depth < 1 || depth > DepthFactorSums::kDepths) return img;
+    for (size_t i = 0; i < count_.size(); ++i) {
+        const size_t k = i * DepthFactorSums::kDepths + size_t(depth - 1);
+        if (factorCount_[k] > 0) img.pixels()[i] = Rgb(factorSum_[k] / factorCount_[k]);
+    }
+    return img;
+}
+
 Image Film::mean() const {
     Image img(width_, height_);
     for (size_t i = 0; i < count_.size(); ++i) {

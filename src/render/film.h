@@ -8,6 +8,7 @@
 #include "core/image.h"
 #include "core/rgb.h"
 #include "core/vec.h"
+#include "render/integrator.h"
 
 namespace ears {
 
@@ -21,6 +22,12 @@ public:
 
     void addSample(int x, int y, const Rgb& L);
     void addAuxiliary(int x, int y, const Rgb& albedo, const Vec3& normal);
+    // Per-pixel mean RRS factor at depths 1..3 (the paper's Fig. 1 maps); off by default.
+    void enableFactorMaps();
+    bool hasFactorMaps() const { return !factorSum_.empty(); }
+    void addFactors(int x, int y, const DepthFactorSums& f);
+    // Mean factor at `depth` (1..3) per pixel; 1 where no vertex of that depth was seen.
+    Image factorMap(int depth) const;
 
     uint64_t sampleCount(int x, int y) const { return count_[index(x, y)]; }
     Image mean() const;
@@ -36,6 +43,7 @@ private:
     std::vector<double> sum_, sumSq_;  // 3 per pixel
     std::vector<uint64_t> count_;
     std::vector<float> albedo_, normal_;  // 3 per pixel, summed
+    std::vector<float> factorSum_, factorCount_;  // DepthFactorSums::kDepths per pixel
 };
 
 }  // namespace ears

@@ -21,6 +21,20 @@ struct CameraSampleInput {
     // prefix weight T that EARS and ADRRS use. Unused by other policies.
     Rgb relativeScale{1.0f};
     bool wantAuxiliary = false;  // fill albedo/normal of the first non-specular hit
+    bool recordFactors = false;  // sum the RRS factors of depth-1..3 vertices (false-colour maps)
+};
+
+// Per camera sample sums of the RRS factors q met at depths 1, 2 and 3.
+struct DepthFactorSums {
+    static constexpr int kDepths = 3;
+    float sum[kDepths] = {0, 0, 0};
+    float count[kDepths] = {0, 0, 0};
+    void add(int depth, float q) {
+        if (depth >= 1 && depth <= kDepths) {
+            sum[depth - 1] += q;
+            count[depth - 1] += 1;
+        }
+    }
 };
 
 struct CameraSampleResult {
@@ -28,6 +42,7 @@ struct CameraSampleResult {
     double cost = 0;      // rays traced for this camera sample (the whole tree)
     Rgb albedo;           // auxiliary features (when requested)
     Vec3 normal;
+    DepthFactorSums factors;  // when requested
 };
 
 struct IntegratorSettings;

@@ -30,6 +30,7 @@ struct SampleScope {
     Pcg32& rng;
     RenderCounters& counters;
     double raysSoFar = 0;
+    DepthFactorSums* factors = nullptr;  // non-null when false-colour maps are recorded
 };
 
 class PathIntegrator final : public Integrator {
@@ -48,6 +49,7 @@ public:
                               RenderCounters& counters) const override {
         CameraSampleResult result;
         SampleScope scope{rng, counters};
+        if (in.recordFactors) scope.factors = &result.factors;
         counters.cameraSamples++;
         if (maxDepth_ == 0) return result;
         SurfaceInteraction si;
@@ -110,6 +112,7 @@ private:
                 scope.counters.primarySplitSum += q;
                 scope.counters.primaryVertices++;
             }
+            if (scope.factors) scope.factors->add(prefix.depth, q);
         }
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
         if (n == 0) scope.counters.killedVertices++;

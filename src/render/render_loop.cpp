@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <optional>
 
 #include "core/rng.h"
 #include "scene/scene.h"
@@ -23,6 +24,8 @@ struct TileCounters {
     RenderCounters counters;
     double costSum = 0;
 };
+
+const Rgb kDefaultPixelEstimate(0.5f);  // before any estimate exists (the authors' choice)
 
 }  // namespace
 
@@ -43,6 +46,7 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
 
     auto stopRequested = [&]() {
         if (cancel && cancel->load(std::memory_order_relaxed)) return true;
+        if (budget.wholePasses) return false;  // time is checked between passes
         if (budget.seconds > 0 && secondsSince(start) >= budget.seconds) {
             outOfTime.store(true, std::memory_order_relaxed);
             return true;
@@ -53,11 +57,15 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     for (int pass = 0; budget.spp <= 0 || pass < budget.spp; ++pass) {
         if (budget.spp <= 0 && budget.seconds <= 0) break;  // no budget: nothing to do
         if (stopRequested()) break;
+        if (budget.wholePasses && pass > 0 && budget.seconds > 0 && secondsSince(start) >= budget.seconds)
+            break;
         const uint64_t sampleIndex = options.firstSampleIndex + uint64_t(pass);
         bool passComplete = true;
         std::atomic<bool> aborted{false};
         tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
             TileCounters& local = perThread.local();
+            std::optional<ImageStatistics::Accumulator> errors;
+            if (options.statistics) errors.emplace(options.statistics->makeAccumulator());
             for (int t = r.begin(); t != r.end(); ++t) {
                 if (stopRequested()) {
                     aborted.store(true, std::memory_order_relaxed);
@@ -76,8 +84,11 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                         const Vec2 u = rng.next2D();
                         in.ray = camera.generateRay(Vec2(float(fx) + u.x, float(fy) + u.y));
                         in.wantAuxiliary = options.auxiliary;
-                        if (options.pixelEstimate) {
-                            const Rgb e = options.pixelEstimate->at(x, y);
+                        in.recordFactors = options.recordFactors;
+                        const Rgb estimate =
+                            options.pixelEstimate ? options.pixelEstimate->at(x, y) : kDefaultPixelEstimate;
+                        if (options.pixelEstimate || options.statistics) {
+                            const Rgb e = estimate;
                             in.relativeScale = Rgb(1.0f / (std::max(e.r, 0.0f) + 0.01f),
                                                    1.0f / (std::max(e.g, 0.0f) + 0.01f),
                                                    1.0f / (std::max(e.b, 0.0f) + 0.01f));
@@ -85,10 +96,14 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                         const CameraSampleResult s = integrator.sample(in, rng, local.counters);
                         film.addSample(x, y, s.radiance);
                         if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
+                        if (options.recordFactors) film.addFactors(x, y, s.factors);
+                        if (errors) errors->add(s.radiance, estimate, s.cost);
                         local.costSum += s.cost;
                     }
+                if (errors) options.statistics->merge(*errors);
             }
         });
+        if (options.statistics) options.statistics->endPass();
         if (aborted.load()) passComplete = false;
         if (passComplete) run.passes++;
         if (progress) {

@@ -10,6 +10,7 @@
 #include "render/film.h"
 #include "render/integrator.h"
 #include "render/render_stats.h"
+#include "rrs/image_statistics.h"
 
 namespace ears {
 
@@ -18,6 +19,9 @@ class Scene;
 struct RenderBudget {
     int spp = 0;               // samples per pixel; 0 = no spp limit
     double seconds = 0;        // wall-clock limit; 0 = no time limit
+    // Check the time limit only between passes and always finish at least one: learning
+    // iterations need whole 1-spp passes (every pixel gets the same number of samples).
+    bool wholePasses = false;
 };
 
 struct PassOptions {
@@ -28,6 +32,11 @@ struct PassOptions {
     const Image* pixelEstimate = nullptr;
     // Index of the first sample: lets iterations continue one pixel's random sequence.
     uint64_t firstSampleIndex = 0;
+    // Learning renders: per-sample relative errors and costs for the image variance V and
+    // cost C (null: not collected, nothing is paid for it).
+    ImageStatistics* statistics = nullptr;
+    // Record per-pixel RRS factors at depths 1..3 into the film's factor maps.
+    bool recordFactors = false;
 };
 
 struct PassProgress {

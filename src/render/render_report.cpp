@@ -1,6 +1,7 @@
 #include "render/render_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,7 @@ OutputPaths outputPathsFor(const std::string& requested) {
     out.exr = p.string() + ".exr";
     out.png = p.string() + ".png";
     out.json = p.string() + ".json";
+    out.stem = p.string();
     return out;
 }
 
@@ -27,6 +29,13 @@ nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const Re
             maxSpp = std::max(maxSpp, n);
             total += n;
         }
+    const double pixels = std::max(1.0, double(film.width()) * film.height());
+    return renderStatistics(film.width(), film.height(), double(minSpp), double(maxSpp),
+                            double(total) / pixels, run, ctx);
+}
+
+nlohmann::json renderStatistics(int width, int height, double minSpp, double maxSpp, double meanSpp,
+                                const RenderRun& run, const ReportContext& ctx) {
     const RenderCounters& c = run.counters;
     const double samples = std::max<double>(1.0, double(c.cameraSamples));
     const double seconds = std::max(1e-9, run.seconds);
@@ -34,9 +43,8 @@ nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const Re
     j["scene"] = ctx.sceneFile;
     j["integrator"] = ctx.integrator;
     j["rrs"] = ctx.rrs;
-    j["resolution"] = {film.width(), film.height()};
-    j["spp"] = {{"min", minSpp}, {"max", maxSpp},
-                {"mean", double(total) / std::max(1.0, double(film.width()) * film.height())}};
+    j["resolution"] = {width, height};
+    j["spp"] = {{"min", minSpp}, {"max", maxSpp}, {"mean", meanSpp}};
     j["passes"] = run.passes;
     j["interrupted"] = run.interrupted;
     j["wall_seconds"] = run.seconds;
@@ -66,25 +74,37 @@ nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const Re
     return j;
 }
 
-void writeRenderOutputs(const OutputPaths& paths, const Film& film, const nlohmann::json& stats,
-                        bool varianceLayer) {
+Image falseColorFactors(const Image& factors) {
+    Image out(factors.width(), factors.height());
+    for (size_t i = 0; i < factors.pixels().size(); ++i) {
+        const float q = factors.pixels()[i].r;
+        // t in [-1, 1]: -1 strong roulette (q <= 1/8), +1 strong splitting (q >= 8).
+        const float t = clampValue(std::log2(std::max(q, 1e-6f)) / 3.0f, -1.0f, 1.0f);
+        Rgb c(1.0f);
+        if (t < 0) c = Rgb(1.0f, 1.0f + 0.8f * t, 1.0f + 0.8f * t);  // towards red
+        if (t > 0) c = Rgb(1.0f - 0.8f * t, 1.0f - 0.5f * t, 1.0f);  // towards blue
+        out.pixels()[i] = c;
+    }
+    return out;
+}
+
+void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images, const nlohmann::json& stats) {
     const std::filesystem::path dir = std::filesystem::path(paths.exr).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
-    const Image mean = film.mean();
-    Image variance, albedo, normal;
     std::vector<ImageLayer> layers;
-    if (film.hasAuxiliary()) {
-        albedo = film.albedo();
-        normal = film.normal();
-        layers.push_back({"albedo", &albedo});
-        layers.push_back({"normal", &normal});
-    }
-    if (varianceLayer) {
-        variance = film.sampleVariance();
-        layers.push_back({"variance", &variance});
-    }
-    writeExr(paths.exr, mean, layers);
-    writePng(paths.png, mean);
+    if (!images.albedo.empty()) layers.push_back({"albedo", &images.albedo});
+    if (!images.normal.empty()) layers.push_back({"normal", &images.normal});
+    if (!images.variance.empty()) layers.push_back({"variance", &images.variance});
+    std::vector<std::string> factorNames;
+    for (size_t d = 0; d < images.factorMaps.size(); ++d)
+        factorNames.push_back("rrs_factor_depth" + std::to_string(d + 1));
+    for (size_t d = 0; d < images.factorMaps.size(); ++d)
+        layers.push_back({factorNames[d], &images.factorMaps[d]});
+    writeExr(paths.exr, images.color, layers);
+    writePng(paths.png, images.color);
+    for (size_t d = 0; d < images.factorMaps.size(); ++d)
+        writePng(paths.stem + "_rrs_d" + std::to_string(d + 1) + ".png",
+                 falseColorFactors(images.factorMaps[d]));
     std::ofstream json(paths.json);
     json << stats.dump(2) << "\n";
     if (!json) throw std::runtime_error(paths.json + ": cannot write statistics");

@@ -21,16 +21,32 @@ struct ReportContext {
 
 struct OutputPaths {
     std::string exr, png, json;
+    std::string stem;  // for extra files: <stem>_rrs_d1.png ...
 };
+
+// What a render produced, ready to be written.
+struct RenderImages {
+    Image color;
+    Image albedo, normal;          // empty unless requested
+    Image variance;                // per-pixel variance of one sample; empty unless requested
+    std::vector<Image> factorMaps; // mean RRS factor at depths 1, 2, 3; empty unless requested
+};
+
+// False colour of an RRS factor map: roulette (q < 1) towards red, splitting (q > 1)
+// towards blue, q = 1 white; saturated at q = 1/8 and q = 8 (log scale).
+Image falseColorFactors(const Image& factors);
 
 // Paths derived from the requested output (an .exr path or a stem).
 OutputPaths outputPathsFor(const std::string& requested);
 
+// `sppPerPixel` holds min, max and mean samples per pixel.
+nlohmann::json renderStatistics(int width, int height, double minSpp, double maxSpp, double meanSpp,
+                                const RenderRun& run, const ReportContext& ctx);
 nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const ReportContext& ctx);
 
-// Writes the three files; creates the output folder if needed.
-void writeRenderOutputs(const OutputPaths& paths, const Film& film, const nlohmann::json& stats,
-                        bool varianceLayer);
+// Writes the EXR (with whatever layers are present), the PNG preview, the factor maps and
+// the statistics; creates the output folder if needed.
+void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images, const nlohmann::json& stats);
 
 std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths);
 

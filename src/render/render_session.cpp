@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/log.h"
 #include "render/integrator.h"
 #include "render/progress_bar.h"
-#include "render/render_report.h"
 #include "rrs/policy.h"
+#include "rrs/policy_factory.h"
+#include "rrs/statistics_cache.h"
 #include "scene/scene.h"
 
 namespace ears {
@@ -20,23 +24,67 @@ std::string lower(std::string s) {
     return s;
 }
 
-std::unique_ptr<RrsPolicy> makePolicy(const std::string& name, int rrDepth) {
-    const std::string n = lower(name);
-    if (n == "none" || n == "norr") return std::make_unique<NoRrsPolicy>();
-    if (n == "classic" || n == "classicrr") return std::make_unique<ClassicRrPolicy>(rrDepth);
-    throw InputError("unknown RRS method '" + name + "' (expected one of: " + rrsNamesHelp() + ")");
+RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
+    const IntegratorSettings& is = scene.integrator;
+    RrsParams p;
+    p.rrDepth = options.rrDepth.value_or(is.rrDepth);
+    p.splittingMin = options.splittingMin.value_or(is.splittingMin);
+    p.splittingMax = options.splittingMax.value_or(is.splittingMax);
+    p.outlierRejection = options.outlierRejection.value_or(is.outlierRejection);
+    if (p.outlierRejection < 0) {
+        // The paper drops 0.001 % of the pixels per pass; the authors' fixed 10 is that at
+        // 1 Mpx. A fixed count would distort V on small images.
+        const double pixels = double(scene.film.regionWidth()) * scene.film.regionHeight();
+        p.outlierRejection = int(std::lround(1e-5 * pixels));
+    }
+    if (options.memoryCapMiB) p.memoryCapBytes = size_t(*options.memoryCapMiB * 1024.0 * 1024.0);
+    p.sceneBounds = scene.bounds();
+    if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
+        throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +
+                         std::to_string(p.splittingMin) + ", " + std::to_string(p.splittingMax) + ")");
+    return p;
+}
+
+nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const IterationRecord& r : iterations)
+        arr.push_back({{"index", r.index}, {"spp", r.spp}, {"seconds", r.seconds},
+                       {"cost", r.cost}, {"relative_variance", r.variance},
+                       {"efficiency", r.efficiency}, {"image_factor", r.imageFactor},
+                       {"merge_weight", r.mergeWeight}, {"pretraining", r.pretraining},
+                       {"outliers_rejected", r.rejected}});
+    return arr;
 }
 
 }  // namespace
 
-std::string rrsNamesHelp() { return "none, classic (authors' names: noRR, classicRR)"; }
+std::string rrsNamesHelp() {
+    std::string s;
+    for (const std::string& n : rrsPolicyNames()) s += (s.empty() ? "" : ", ") + n;
+    return s + " (also the EARS authors' names noRR, classicRR, ADRR, ADRRS, EAR, EARS)";
+}
+
+std::string iterationTable(const std::vector<IterationRecord>& iterations) {
+    std::ostringstream s;
+    char line[200];
+    std::snprintf(line, sizeof line, "%4s %5s %8s %10s %12s %12s %10s %8s %s\n", "iter", "spp",
+                  "seconds", "cost", "rel.var", "efficiency", "factor", "weight", "");
+    s << line;
+    for (const IterationRecord& r : iterations) {
+        std::snprintf(line, sizeof line, "%4d %5d %8.2f %10.3f %12.5g %12.5g %10.4g %8.3f %s\n",
+                      r.index, r.spp, r.seconds, r.cost, r.variance, r.efficiency, r.imageFactor,
+                      r.mergeWeight, r.pretraining ? "(pre-training, classic RR)" : "");
+        s << line;
+    }
+    return s.str();
+}
 
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel) {
     const IntegratorSettings& is = scene.integrator;
     const std::string rrsName = options.rrs.value_or(is.rrsStrategy);
-    const int rrDepth = options.rrDepth.value_or(is.rrDepth);
-    std::unique_ptr<RrsPolicy> policy = makePolicy(rrsName, rrDepth);
+    const RrsParams params = rrsParamsFor(scene, options);
+    std::unique_ptr<RrsPolicy> policy = createRrsPolicy(rrsName, params);
 
     PathSettings ps;
     ps.maxDepth = options.maxDepth.value_or(is.maxDepth);
@@ -53,24 +101,26 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                                                  ? makeVolPathIntegrator(scene, *policy, ps)
                                                  : makePathIntegrator(scene, *policy, ps);
 
+    // Budget: the command line wins; else the scene's recursive_path `budget` (seconds);
+    // else the scene's sample count.
     RenderBudget budget;
     if (options.seconds) budget.seconds = *options.seconds;
     if (options.spp) budget.spp = *options.spp;
-    if (!options.seconds && !options.spp) budget.spp = scene.sampler.sampleCount;
+    if (!options.seconds && !options.spp) {
+        if (is.budgetSeconds > 0) budget.seconds = is.budgetSeconds;
+        else budget.spp = scene.sampler.sampleCount;
+    }
     if (budget.spp < 0) throw InputError("--spp must be positive");
     if (budget.seconds < 0) throw InputError("--time must be positive");
 
     SessionResult result;
-    result.film = std::make_unique<Film>(scene.film.regionWidth(), scene.film.regionHeight(),
-                                         options.auxiliary);
+    const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
     PassOptions pass;
     pass.seed = options.seed;
-    pass.auxiliary = options.auxiliary;
+    pass.recordFactors = options.factorMaps;
     ProgressBar bar;
     ProgressCallback progress;
     if (options.progress) progress = [&bar](const PassProgress& p) { bar.update(p); };
-    result.run = renderPasses(scene, *integrator, *result.film, budget, pass, cancel, progress);
-    bar.finish();
 
     ReportContext ctx;
     ctx.sceneFile = scene.sourceFile;
@@ -78,10 +128,56 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ctx.rrs = policy->name();
     ctx.threads = options.threads;
     ctx.seed = options.seed;
-    result.stats = renderStatistics(*result.film, result.run, ctx);
+
+    if (policy->learns()) {
+        LearningBudget lb;
+        lb.spp = budget.spp;
+        lb.seconds = budget.spp > 0 ? 0 : budget.seconds;
+        LearningResult lr = renderLearning(scene, *integrator, *policy, lb, pass,
+                                           params.outlierRejection, cancel, progress);
+        bar.finish();
+        result.run = lr.run;
+        result.iterations = lr.iterations;
+        result.images.color = std::move(lr.merged);
+        if (options.auxiliary) {
+            result.images.albedo = std::move(lr.albedo);
+            result.images.normal = std::move(lr.normal);
+        }
+        if (options.varianceLayer)
+            logWarning("--variance is not written for learning methods: their image is a "
+                       "weighted merge of iterations, not a mean of equal samples");
+        if (options.factorMaps && lr.factorFilm)
+            for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
+                result.images.factorMaps.push_back(lr.factorFilm->factorMap(d));
+        const double spp = lr.totalSpp;
+        result.stats = renderStatistics(width, height, spp, spp + 1, spp, result.run, ctx);
+        result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
+        result.stats["iterations"] = iterationsJson(result.iterations);
+        if (const StatisticsCache* cache = policy->statisticsCache())
+            result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()}, {"nodes", cache->nodeCount()}};
+    } else {
+        result.film = std::make_unique<Film>(width, height, options.auxiliary);
+        if (options.factorMaps) result.film->enableFactorMaps();
+        pass.auxiliary = options.auxiliary;
+        result.run = renderPasses(scene, *integrator, *result.film, budget, pass, cancel, progress);
+        bar.finish();
+        result.images.color = result.film->mean();
+        if (options.auxiliary) {
+            result.images.albedo = result.film->albedo();
+            result.images.normal = result.film->normal();
+        }
+        if (options.varianceLayer) result.images.variance = result.film->sampleVariance();
+        if (options.factorMaps)
+            for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
+                result.images.factorMaps.push_back(result.film->factorMap(d));
+        result.stats = renderStatistics(*result.film, result.run, ctx);
+    }
     if (result.run.counters.nonFiniteSamples > 0)
         logWarning(std::to_string(result.run.counters.nonFiniteSamples) +
                    " camera samples were NaN or infinite and were discarded");
+    if (result.run.counters.workBoundHits > 0)
+        logWarning(std::to_string(result.run.counters.workBoundHits) +
+                   " camera samples reached the per-path work bound in media and were cut short");
     return result;
 }
 

@@ -1,6 +1,7 @@
 // One complete render of a loaded scene as the command line asks for it: picks the
-// integrator and RRS policy, runs the render loop under the budget, and returns the film
-// and statistics. Used by the `ears` command and by tests and benchmarks.
+// integrator and RRS policy, runs the render loop (plain passes, or the learning loop for
+// EARS/ADRRS) under the budget, and returns the images and statistics. Used by the `ears`
+// command, the comparison tool, tests and benchmarks.
 #pragma once
 
 #include <atomic>
@@ -11,7 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "render/film.h"
+#include "render/learning_render.h"
 #include "render/render_loop.h"
+#include "render/render_report.h"
 
 namespace ears {
 
@@ -19,21 +22,29 @@ class Scene;
 
 struct SessionOptions {
     std::optional<int> spp;           // overrides the scene's sample count
-    std::optional<double> seconds;    // time budget (overrides spp unless both are given)
+    std::optional<double> seconds;    // time budget (overrides the scene's)
     std::optional<std::string> rrs;   // overrides the scene's rrsStrategy / "classic"
     std::optional<int> rrDepth;
     std::optional<int> maxDepth;
     std::optional<std::string> integrator;
+    std::optional<float> splittingMin, splittingMax;
+    std::optional<int> outlierRejection;
+    std::optional<double> memoryCapMiB;
     uint64_t seed = 0;
-    int threads = 0;                  // 0 = all cores (the caller sets TBB's limit)
+    int threads = 0;                  // for the report; the caller sets TBB's limit
     bool auxiliary = false;           // albedo + normal layers
     bool varianceLayer = false;
+    bool factorMaps = false;          // false-colour RRS factor maps at depths 1..3
     bool progress = false;            // progress bar on stderr
 };
 
 struct SessionResult {
+    // The plain loop's film (per-pixel counts and variances); null for learning methods,
+    // whose image is a merge of iterations.
     std::unique_ptr<Film> film;
+    RenderImages images;
     RenderRun run;
+    std::vector<IterationRecord> iterations;  // learning methods only
     nlohmann::json stats;
 };
 
@@ -43,5 +54,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
 
 // The policy names accepted by --rrs / rrsStrategy, for help texts.
 std::string rrsNamesHelp();
+
+// The per-iteration table of a learning render, as printed on the terminal.
+std::string iterationTable(const std::vector<IterationRecord>& iterations);
 
 }  // namespace ears

@@ -39,6 +39,7 @@ struct SampleScope {
     int hero = 0;
     double rays = 0;
     CameraSampleResult* auxiliary = nullptr;  // set while the first surface is not found
+    DepthFactorSums* factors = nullptr;       // non-null when false-colour maps are recorded
 };
 
 // The medium on the far side of a boundary crossed in direction `d`. Only shapes that
@@ -75,6 +76,7 @@ public:
         scope.hero = std::min(2, int(rng.nextFloat() * 3.0f));
         counters.cameraSamples++;
         if (in.wantAuxiliary) scope.auxiliary = &result;
+        if (in.recordFactors) scope.factors = &result.factors;
         if (maxDepth_ > 0) {
             VolPathState st;
             st.medium = scene_.cameraMedium;
@@ -204,6 +206,7 @@ private:
 
     void countVertex(float q, int n, int depth, SampleScope& scope) const {
         scope.counters.scatteringVertices++;
+        if (scope.factors) scope.factors->add(depth, q);
         if (depth == 1) {
             scope.counters.primarySplitSum += q;
             scope.counters.primaryVertices++;

@@ -55,9 +55,9 @@ struct Source {
 
 // Elements that carry a single parameter value.
 bool isParameterTag(const std::string& tag) {
-    static const char* const tags[] = {"float", "integer", "boolean", "string", "rgb", "srgb",
-                                       "color", "spectrum", "point", "vector", "transform",
-                                       "blackbody"};
+    static const char* const tags[] = {"float", "integer", "boolean",   "string",
+                                       "rgb",   "srgb",    "color",     "spectrum",
+                                       "point", "vector",  "transform", "blackbody"};
     return std::find(std::begin(tags), std::end(tags), tag) != std::end(tags);
 }
 
@@ -95,8 +95,10 @@ public:
             includeStack_.push_back(fs::weakly_canonical(source.name, ec).string());
         readDocument(source, /*isInclude=*/false);
         scene_->integrator.typeWasDefaulted = !sawIntegrator_;
-        if (!sawSensor_) logWarning(formatLocation(source.name, 0, "the scene has no <sensor>; "
-                                                                   "using a default camera"));
+        if (!sawSensor_)
+            logWarning(formatLocation(source.name, 0,
+                                      "the scene has no <sensor>; "
+                                      "using a default camera"));
         scene_->build();
         return std::move(scene_);
     }
@@ -113,16 +115,20 @@ private:
 
     // --- errors -----------------------------------------------------------------------
 
-    [[noreturn]] static void failAt(const Source& src, const pugi::xml_node& node,
-                                    const std::string& message) {
-        throw InputError(formatLocation(src.name, src.lineOf(node), nodeLabel(node) + ": " +
-                                                                        message));
+    // The element whose children are being read, so that errors name it too.
+    const Properties* parent_ = nullptr;
+
+    [[noreturn]] void failAt(const Source& src, const pugi::xml_node& node,
+                             const std::string& message) const {
+        const std::string where = parent_ ? describeElement(*parent_) + ": " : std::string();
+        throw InputError(formatLocation(src.name, src.lineOf(node),
+                                        where + nodeLabel(node) + ": " + message));
     }
 
     // --- attributes and $-substitution ----------------------------------------------
 
-    std::string substitute(const Source& src, const pugi::xml_node& node,
-                           const char* attrName, const std::string& raw) const {
+    std::string substitute(const Source& src, const pugi::xml_node& node, const char* attrName,
+                           const std::string& raw) const {
         std::string out;
         for (size_t i = 0; i < raw.size(); ++i) {
             if (raw[i] != '$') {
@@ -130,8 +136,8 @@ private:
                 continue;
             }
             size_t j = i + 1;
-            while (j < raw.size() && (std::isalnum(static_cast<unsigned char>(raw[j])) ||
-                                      raw[j] == '_'))
+            while (j < raw.size() &&
+                   (std::isalnum(static_cast<unsigned char>(raw[j])) || raw[j] == '_'))
                 ++j;
             const std::string name = raw.substr(i + 1, j - i - 1);
             if (name.empty()) {
@@ -157,7 +163,8 @@ private:
 
     std::string requiredAttr(const Source& src, const pugi::xml_node& node,
                              const char* name) const {
-        if (!node.attribute(name)) failAt(src, node, std::string("missing attribute '") + name + "'");
+        if (!node.attribute(name))
+            failAt(src, node, std::string("missing attribute '") + name + "'");
         return attr(src, node, name);
     }
 
@@ -167,8 +174,9 @@ private:
         const std::string text = attr(src, node, name);
         const auto v = parseNumber(text);
         if (!v)
-            failAt(src, node, std::string("expected a number in ") + node.name() + " '" + name +
-                                  "', got '" + text + "'");
+            failAt(src, node,
+                   std::string("expected a number in ") + node.name() + " '" + name + "', got '" +
+                       text + "'");
         return *v;
     }
 
@@ -180,9 +188,11 @@ private:
                                               list->size()) != allowedSizes.end();
         if (!sizeOk) {
             std::string sizes;
-            for (size_t n : allowedSizes) sizes += (sizes.empty() ? "" : " or ") + std::to_string(n);
-            failAt(src, node, std::string("expected ") + sizes + " numbers in " + node.name() +
-                                  " '" + name + "', got '" + text + "'");
+            for (size_t n : allowedSizes)
+                sizes += (sizes.empty() ? "" : " or ") + std::to_string(n);
+            failAt(src, node,
+                   std::string("expected ") + sizes + " numbers in " + node.name() + " '" + name +
+                       "', got '" + text + "'");
         }
         return *list;
     }
@@ -206,8 +216,7 @@ private:
             src.text.data(), src.text.size(), pugi::parse_default | pugi::parse_comments);
         if (!result)
             throw InputError(formatLocation(src.name, src.lineOf(result.offset),
-                                            std::string("malformed XML: ") +
-                                                result.description()));
+                                            std::string("malformed XML: ") + result.description()));
         const pugi::xml_node root = doc.document_element();
         if (std::string(root.name()) != "scene")
             failAt(src, root, "expected the root element <scene>");
@@ -218,7 +227,8 @@ private:
                                           "<scene> has no version; assuming Mitsuba 0.5"));
             } else {
                 const auto major = parseNumber(version.substr(0, version.find('.')));
-                if (!major) failAt(src, root, "expected a version like 0.5.0, got '" + version + "'");
+                if (!major)
+                    failAt(src, root, "expected a version like 0.5.0, got '" + version + "'");
                 majorVersion_ = int(*major);
             }
         }
@@ -246,7 +256,7 @@ private:
             readShape(src, node);
         } else if (tag == "emitter") {
             const Child c = buildObject(src, node);
-            scene_->emitters.push_back(c.emitter);
+            if (c.emitter) scene_->emitters.push_back(c.emitter);
         } else if (tag == "alias") {
             const std::string id = requiredAttr(src, node, "id");
             const std::string as = requiredAttr(src, node, "as");
@@ -306,9 +316,9 @@ private:
             } else if (tag == "scale") {
                 if (op.attribute("value")) {
                     const std::vector<double> v = listAttr(src, op, "value", {1, 3});
-                    step = v.size() == 1 ? Transform::scale(Vec3(float(v[0])))
-                                         : Transform::scale(Vec3(float(v[0]), float(v[1]),
-                                                                 float(v[2])));
+                    step = v.size() == 1
+                               ? Transform::scale(Vec3(float(v[0])))
+                               : Transform::scale(Vec3(float(v[0]), float(v[1]), float(v[2])));
                 } else {
                     step = Transform::scale(vectorAttrs(src, op, "value", 1.0f));
                 }
@@ -344,8 +354,9 @@ private:
                     failAt(src, op, "the up vector is parallel to the viewing direction");
                 step = Transform::lookAt(origin, target, up);
             } else {
-                failAt(src, op, "unknown transform operation (expected translate, rotate, scale, "
-                                "matrix or lookat)");
+                failAt(src, op,
+                       "unknown transform operation (expected translate, rotate, scale, "
+                       "matrix or lookat)");
             }
             // Each operation applies after the ones before it.
             t = step * t;
@@ -359,18 +370,19 @@ private:
         if (!trimmed.empty() && trimmed[0] == '#') {
             // #rrggbb is an sRGB-encoded 8-bit colour.
             unsigned value = 0;
-            if (trimmed.size() != 7 ||
-                std::sscanf(trimmed.c_str() + 1, "%6x", &value) != 1)
-                failAt(src, node, "expected a colour '#rrggbb' in " + std::string(node.name()) +
-                                      " '" + name + "', got '" + text + "'");
+            if (trimmed.size() != 7 || std::sscanf(trimmed.c_str() + 1, "%6x", &value) != 1)
+                failAt(src, node,
+                       "expected a colour '#rrggbb' in " + std::string(node.name()) + " '" + name +
+                           "', got '" + text + "'");
             return {srgbToLinear(float((value >> 16) & 255) / 255.0f),
                     srgbToLinear(float((value >> 8) & 255) / 255.0f),
                     srgbToLinear(float(value & 255) / 255.0f)};
         }
         const auto list = parseNumberList(text);
         if (!list || (list->size() != 1 && list->size() != 3))
-            failAt(src, node, "expected 1 or 3 numbers in " + std::string(node.name()) + " '" +
-                                  name + "', got '" + text + "'");
+            failAt(src, node,
+                   "expected 1 or 3 numbers in " + std::string(node.name()) + " '" + name +
+                       "', got '" + text + "'");
         Rgb c = list->size() == 1 ? Rgb(float((*list)[0]))
                                   : Rgb(float((*list)[0]), float((*list)[1]), float((*list)[2]));
         if (srgb) c = Rgb(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b));
@@ -382,8 +394,9 @@ private:
         if (text.find(':') == std::string::npos) {
             const auto list = parseNumberList(text);
             if (!list || list->size() != 1)
-                failAt(src, node, "expected a number or 'wavelength:value' pairs in spectrum '" +
-                                      name + "', got '" + text + "'");
+                failAt(src, node,
+                       "expected a number or 'wavelength:value' pairs in spectrum '" + name +
+                           "', got '" + text + "'");
             return Rgb(float((*list)[0]));
         }
         std::vector<std::pair<float, float>> samples;
@@ -393,13 +406,13 @@ private:
             const std::string e(trimText(entry));
             if (e.empty()) continue;
             const size_t colon = e.find(':');
-            const auto wl = colon == std::string::npos ? std::nullopt
-                                                       : parseNumber(e.substr(0, colon));
-            const auto v = colon == std::string::npos ? std::nullopt
-                                                      : parseNumber(e.substr(colon + 1));
+            const auto wl =
+                colon == std::string::npos ? std::nullopt : parseNumber(e.substr(0, colon));
+            const auto v =
+                colon == std::string::npos ? std::nullopt : parseNumber(e.substr(colon + 1));
             if (!wl || !v)
-                failAt(src, node, "expected 'wavelength:value' in spectrum '" + name + "', got '" +
-                                      e + "'");
+                failAt(src, node,
+                       "expected 'wavelength:value' in spectrum '" + name + "', got '" + e + "'");
             if (!samples.empty() && *wl <= samples.back().first)
                 failAt(src, node, "wavelengths in spectrum '" + name + "' must increase");
             samples.emplace_back(float(*wl), float(*v));
@@ -427,26 +440,27 @@ private:
         if (p.tag == "blackbody")
             failAt(src, node, "blackbody spectra are not supported; give an rgb value");
         if (p.tag == "spectrum" && node.attribute("filename"))
-            failAt(src, node, "spectrum files not supported ('" + attr(src, node, "filename") +
-                                  "'); give the spectrum inline as 'wavelength:value' pairs");
+            failAt(src, node,
+                   "spectrum files not supported ('" + attr(src, node, "filename") +
+                       "'); give the spectrum inline as 'wavelength:value' pairs");
         if (!node.attribute("value")) failAt(src, node, "missing attribute 'value'");
         p.text = attr(src, node, "value");
-        const std::string expected = "expected a number in " + p.tag + " '" + p.name + "', got '" +
-                                     p.text + "'";
+        const std::string expected =
+            "expected a number in " + p.tag + " '" + p.name + "', got '" + p.text + "'";
         if (p.tag == "float" || p.tag == "integer") {
             const auto v = parseNumber(p.text);
             if (!v) failAt(src, node, expected);
             if (p.tag == "integer" && *v != std::floor(*v))
-                failAt(src, node, "expected an integer in integer '" + p.name + "', got '" +
-                                      p.text + "'");
+                failAt(src, node,
+                       "expected an integer in integer '" + p.name + "', got '" + p.text + "'");
             p.kind = p.tag == "float" ? ParamKind::Float : ParamKind::Integer;
             p.number = *v;
             p.rgb = Rgb(float(*v));
         } else if (p.tag == "boolean") {
             const auto b = parseBoolean(p.text);
             if (!b)
-                failAt(src, node, "expected true or false in boolean '" + p.name + "', got '" +
-                                      p.text + "'");
+                failAt(src, node,
+                       "expected true or false in boolean '" + p.name + "', got '" + p.text + "'");
             p.kind = ParamKind::Boolean;
             p.number = *b ? 1 : 0;
         } else if (p.tag == "string") {
@@ -480,6 +494,8 @@ private:
     // settings elements (film, sampler, rfilter, integrator) are returned for the caller.
     std::vector<Properties> fillProperties(const Source& src, const pugi::xml_node& node,
                                            Properties& props) {
+        const Properties* const outer = parent_;
+        parent_ = &props;
         std::vector<Properties> settings;
         for (pugi::xml_node child = node.first_child(); child; child = child.next_sibling()) {
             if (child.type() != pugi::node_element) continue;
@@ -494,8 +510,7 @@ private:
                 const std::string id = requiredAttr(src, child, "id");
                 const auto it = objects_.find(id);
                 if (it == objects_.end())
-                    failAt(src, child, "reference to undefined id '" + id + "' in " +
-                                           describeElement(props));
+                    failAt(src, child, "reference to undefined id '" + id + "'");
                 Child c = it->second;
                 c.name = attr(src, child, "name");
                 c.line = src.lineOf(child);
@@ -507,9 +522,10 @@ private:
                 settings.push_back(std::move(sub));
                 for (Properties& n : nested) settings.push_back(std::move(n));
             } else {
-                failAt(src, child, "unexpected element inside " + describeElement(props));
+                failAt(src, child, "unexpected element here");
             }
         }
+        parent_ = outer;
         return settings;
     }
 
@@ -628,9 +644,9 @@ public:
         if (!in) throw InputError(formatLocation(path, 0, "cannot open the scene file"));
         std::ostringstream text;
         text << in.rdbuf();
-        const fs::path p(path);
-        std::string dir = p.parent_path().string();
-        if (dir.empty()) dir = ".";
+        std::error_code ec;
+        const fs::path p = fs::absolute(path, ec);
+        const std::string dir = p.parent_path().lexically_normal().string();
         return Source(path, dir, text.str());
     }
 };

@@ -96,9 +96,9 @@ void Properties::failParam(std::string_view name, const std::string& message) co
     int line = where_.line;
     for (const Param& p : impl_->params)
         if (p.name == name) line = p.line;
-    throw InputError(formatLocation(where_.file, line,
-                                    elementLabel(tag_, type_, id_) + ": parameter '" +
-                                        std::string(name) + "': " + message));
+    throw InputError(formatLocation(
+        where_.file, line,
+        elementLabel(tag_, type_, id_) + ": parameter '" + std::string(name) + "': " + message));
 }
 
 void Properties::warn(const std::string& message) const {
@@ -111,8 +111,8 @@ void Properties::warnUnused() const {
         if (p.used) continue;
         p.used = true;  // once
         logWarning(formatLocation(where_.file, p.line,
-                                  elementLabel(tag_, type_, id_) + ": unused parameter '" +
-                                      p.name + "' (" + kindLabel(p) + ")"));
+                                  elementLabel(tag_, type_, id_) + ": unused parameter '" + p.name +
+                                      "' (" + kindLabel(p) + ")"));
     }
     for (const Child& c : impl_->children) {
         if (c.used) continue;
@@ -120,9 +120,8 @@ void Properties::warnUnused() const {
         std::string what = "<" + c.tag;
         if (!c.name.empty()) what += " name=\"" + c.name + "\"";
         if (!c.id.empty()) what += " id=\"" + c.id + "\"";
-        logWarning(formatLocation(where_.file, c.line,
-                                  elementLabel(tag_, type_, id_) + ": unused nested " + what +
-                                      ">"));
+        logWarning(formatLocation(
+            where_.file, c.line, elementLabel(tag_, type_, id_) + ": unused nested " + what + ">"));
     }
 }
 
@@ -133,7 +132,8 @@ float Properties::getFloat(Names names, float def) const {
     switch (p->kind) {
         case ParamKind::Float:
         case ParamKind::Integer:
-        case ParamKind::Boolean: return float(p->number);
+        case ParamKind::Boolean:
+            return float(p->number);
         case ParamKind::Rgb:
             if (p->rgb.r == p->rgb.g && p->rgb.g == p->rgb.b) return p->rgb.r;
             failParam(p->name, "expected a single number, got the colour '" + p->text + "'");
@@ -142,7 +142,8 @@ float Properties::getFloat(Names names, float def) const {
             if (!v) failParam(p->name, "expected a number, got '" + p->text + "'");
             return float(*v);
         }
-        default: failParam(p->name, "expected a number, got a " + kindLabel(*p));
+        default:
+            failParam(p->name, "expected a number, got a " + kindLabel(*p));
     }
 }
 
@@ -159,14 +160,17 @@ int Properties::getInt(Names names, int def) const {
     switch (p->kind) {
         case ParamKind::Float:
         case ParamKind::Integer:
-        case ParamKind::Boolean: v = p->number; break;
+        case ParamKind::Boolean:
+            v = p->number;
+            break;
         case ParamKind::String: {
             const auto parsed = parseNumber(p->text);
             if (!parsed) failParam(p->name, "expected an integer, got '" + p->text + "'");
             v = *parsed;
             break;
         }
-        default: failParam(p->name, "expected an integer, got a " + kindLabel(*p));
+        default:
+            failParam(p->name, "expected an integer, got a " + kindLabel(*p));
     }
     if (v != std::floor(v) || std::fabs(v) > 2147483647.0)
         failParam(p->name, "expected an integer, got '" + p->text + "'");
@@ -245,7 +249,8 @@ Rgb Properties::getRgb(Names names, Rgb def) const {
     switch (p->kind) {
         case ParamKind::Rgb:
         case ParamKind::Float:
-        case ParamKind::Integer: return p->rgb;
+        case ParamKind::Integer:
+            return p->rgb;
         case ParamKind::String: {
             const auto list = parseNumberList(p->text);
             if (list && list->size() == 1) return Rgb(float((*list)[0]));
@@ -253,8 +258,9 @@ Rgb Properties::getRgb(Names names, Rgb def) const {
                 return Rgb(float((*list)[0]), float((*list)[1]), float((*list)[2]));
             failParam(p->name, "expected a colour, got '" + p->text + "'");
         }
-        default: failParam(p->name, "expected a colour (rgb, spectrum or float), got a " +
-                                        kindLabel(*p));
+        default:
+            failParam(p->name,
+                      "expected a colour (rgb, spectrum or float), got a " + kindLabel(*p));
     }
 }
 

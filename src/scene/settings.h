@@ -26,7 +26,7 @@ struct IntegratorSettings {
     std::string rrsStrategy = "classic";
     float budgetSeconds = 0;     // recursive_path's `budget`; 0 = not given
     float splittingMin = 0.05f, splittingMax = 20.0f;
-    int outlierRejection = 10;
+    int outlierRejection = -1;   // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)
     bool hideEmitters = false;
     bool typeWasDefaulted = true;  // true when the scene did not name an integrator
 };

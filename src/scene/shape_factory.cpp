@@ -82,8 +82,8 @@ ShapeRef makeShapeGeometry(const Properties& props) {
 }  // namespace
 
 const std::vector<std::string>& knownShapeTypes() {
-    static const std::vector<std::string> types = {"obj",       "ply",  "serialized", "rectangle",
-                                                   "cube",      "sphere", "disk"};
+    static const std::vector<std::string> types = {"obj",  "ply",    "serialized", "rectangle",
+                                                   "cube", "sphere", "disk"};
     return types;
 }
 

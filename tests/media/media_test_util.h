@@ -43,8 +43,8 @@ struct RampMedium {
     Rgb albedo{0.7f};
     std::shared_ptr<HeterogeneousMedium> medium;
 
-    RampMedium(float L_, float a_, float b_, const Rgb& scale_, const Rgb& albedo_,
-               int res = 9, PhaseRef phase = std::make_shared<IsotropicPhase>())
+    RampMedium(float L_, float a_, float b_, const Rgb& scale_, const Rgb& albedo_, int res = 9,
+               PhaseRef phase = std::make_shared<IsotropicPhase>())
         : L(L_), a(a_), b(b_), scale(scale_), albedo(albedo_) {
         std::vector<float> data;
         const bool chromatic = !(scale.r == scale.g && scale.g == scale.b);

@@ -20,8 +20,8 @@ const double kPiD = 3.14159265358979323846;
 // P(mu' <= mu) for the HG scattering cosine, in closed form.
 double hgCdf(double g, double mu) {
     if (g == 0) return 0.5 * (1 + mu);
-    const double denom = g >= 0 ? (1 - g) * (1 - g) + 2 * g * (1 - mu)
-                                : (1 + g) * (1 + g) - 2 * g * (1 + mu);
+    const double denom =
+        g >= 0 ? (1 - g) * (1 - g) + 2 * g * (1 - mu) : (1 + g) * (1 + g) - 2 * g * (1 + mu);
     return (1 - g * g) / (2 * g) * (1 / std::sqrt(denom) - 1 / (1 + g));
 }
 
@@ -111,7 +111,8 @@ TEST(HenyeyGreenstein, ChiSquareOfScatteringAngle) {
         const double sign = g >= 0 ? 1 : -1;
         std::vector<double> edges(wBins + 1);
         edges[0] = 0;
-        for (int k = 1; k <= wBins; ++k) edges[k] = 2.0 * std::pow(1e-7 / 2.0, double(wBins - k) / (wBins - 1));
+        for (int k = 1; k <= wBins; ++k)
+            edges[k] = 2.0 * std::pow(1e-7 / 2.0, double(wBins - k) / (wBins - 1));
         std::vector<double> observed(wBins * phiBins, 0), expected(wBins * phiBins, 0);
         for (int i = 0; i < samples; ++i) {
             const Vec3 wl = frame.toLocal(hg.sample(wo, rng.next2D()).wi);

@@ -21,8 +21,7 @@ struct WalkScores {
 
 // One unidirectional walk along the ray: scores the first real scattering event (1 per
 // unit weight), the escape, and medium emission, with spectral MIS weights.
-WalkScores walk(const Medium& medium, const Ray& ray, float tMax, Pcg32& rng,
-                TrackingWork& work) {
+WalkScores walk(const Medium& medium, const Ray& ray, float tMax, Pcg32& rng, TrackingWork& work) {
     const int hero = std::min(2, int(rng.nextFloat() * 3));
     SpectralMisPath path;
     WalkScores s;
@@ -32,9 +31,14 @@ WalkScores walk(const Medium& medium, const Ray& ray, float tMax, Pcg32& rng,
         [&](const Vec3&, const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tm) {
             if (medium.isEmissive()) s.emitted += emissionAtCollision(ms, sigmaMaj, Tm, hero, path);
             switch (chooseMediumEvent(ms, sigmaMaj, Tm, hero, rng.nextFloat(), path)) {
-                case MediumEvent::Absorb: absorbed = true; return false;
-                case MediumEvent::Scatter: scattered = true; return false;
-                case MediumEvent::Null: return true;
+                case MediumEvent::Absorb:
+                    absorbed = true;
+                    return false;
+                case MediumEvent::Scatter:
+                    scattered = true;
+                    return false;
+                case MediumEvent::Null:
+                    return true;
             }
             return false;
         });
@@ -44,8 +48,8 @@ WalkScores walk(const Medium& medium, const Ray& ray, float tMax, Pcg32& rng,
     return s;
 }
 
-void checkWalk(const Medium& medium, const Ray& ray, float tMax, const Rgb& T,
-               const Rgb& albedo, const Rgb& emitted, const std::string& what) {
+void checkWalk(const Medium& medium, const Ray& ray, float tMax, const Rgb& T, const Rgb& albedo,
+               const Rgb& emitted, const std::string& what) {
     Pcg32 rng(31, 7);
     TrackingWork work;
     std::vector<double> esc[3], sca[3], emi[3];
@@ -70,8 +74,8 @@ void checkWalk(const Medium& medium, const Ray& ray, float tMax, const Rgb& T,
 
 TEST(SpectralMis, HomogeneousChromaticWalkIsUnbiasedPerChannel) {
     const Rgb sigmaT(0.1f, 2.0f, 12.0f), albedo(0.9f, 0.5f, 0.2f), Le(1.0f, 2.0f, 0.5f);
-    const auto medium = HomogeneousMedium::fromAlbedo(sigmaT, albedo,
-                                                      std::make_shared<IsotropicPhase>(), Le);
+    const auto medium =
+        HomogeneousMedium::fromAlbedo(sigmaT, albedo, std::make_shared<IsotropicPhase>(), Le);
     const Ray ray{Vec3(0.0f), Vec3(0, 1, 0)};
     const float d = 0.6f;
     Rgb T, emitted;
@@ -90,7 +94,8 @@ TEST(SpectralMis, RampChromaticWalkIsUnbiasedPerChannel) {
     const Ray ray{Vec3(0.02f, 0.3f, 0.4f), normalize(Vec3(1.0f, 0.4f, 0.3f))};
     const float tMax = test::exitDistance(ray, ramp.L);
     Rgb T;
-    for (int c = 0; c < 3; ++c) T[c] = float(std::exp(-ramp.opticalDepth(c, ray.o.x, ray.d.x, tMax)));
+    for (int c = 0; c < 3; ++c)
+        T[c] = float(std::exp(-ramp.opticalDepth(c, ray.o.x, ray.d.x, tMax)));
     checkWalk(*ramp.medium, ray, tMax, T, albedo, Rgb(0.0f), "ramp");
 }
 

@@ -15,9 +15,7 @@
 namespace ears {
 namespace {
 
-bool finiteNonNegative(const Rgb& v) {
-    return v.isFinite() && v.r >= 0 && v.g >= 0 && v.b >= 0;
-}
+bool finiteNonNegative(const Rgb& v) { return v.isFinite() && v.r >= 0 && v.g >= 0 && v.b >= 0; }
 
 // A multiple-scattering random walk inside the box [0, L]^3 with spectral MIS weights;
 // returns false if anything became NaN/Inf or negative.
@@ -37,8 +35,8 @@ bool randomWalk(const Medium& medium, float L, Pcg32& rng, TrackingWork& work, i
             medium, ray, 0.0f, tMax, hero, rng, work,
             [&](const Vec3& p, const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tm) {
                 L_e += emissionAtCollision(ms, sigmaMaj, Tm, hero, path);
-                const MediumEvent e = chooseMediumEvent(ms, sigmaMaj, Tm, hero,
-                                                        rng.nextFloat(), path);
+                const MediumEvent e =
+                    chooseMediumEvent(ms, sigmaMaj, Tm, hero, rng.nextFloat(), path);
                 if (e == MediumEvent::Absorb) absorbed = true;
                 if (e == MediumEvent::Scatter) scattered = true, scatterPoint = p;
                 return e == MediumEvent::Null;
@@ -80,8 +78,8 @@ TEST(MediaStress, ExtremeCoefficientsScalesAndPhasesStayFiniteAndBounded) {
                         std::unique_ptr<test::RampMedium> ramp;
                         if (heterogeneous) {
                             ramp = std::make_unique<test::RampMedium>(
-                                L, 0.1f, 1.0f, Rgb(sigma, 0.5f * sigma, 2.0f * sigma),
-                                Rgb(albedo), 6, phase);
+                                L, 0.1f, 1.0f, Rgb(sigma, 0.5f * sigma, 2.0f * sigma), Rgb(albedo),
+                                6, phase);
                             medium = ramp->medium;
                         } else {
                             medium = HomogeneousMedium::fromAlbedo(
@@ -105,14 +103,13 @@ TEST(MediaStress, ExtremeCoefficientsScalesAndPhasesStayFiniteAndBounded) {
                             const float tMax = test::exitDistance(ray, L);
                             TrackingWork shadow;
                             shadow.limit = limit;
-                            const Rgb a = ratioTrackingTransmittance(*medium, ray, 0, tMax, rng,
-                                                                     shadow);
-                            const Rgb b = estimateTransmittance(*medium, ray, 0, tMax, rng,
-                                                                shadow);
-                            const SpectralTransmittance st = spectralMisTransmittance(
-                                *medium, ray, 0, tMax, i % 3, rng, shadow);
-                            const FreeFlightSample ff = deltaTrack(*medium, ray, 0, tMax, i % 3,
-                                                                   rng, shadow);
+                            const Rgb a =
+                                ratioTrackingTransmittance(*medium, ray, 0, tMax, rng, shadow);
+                            const Rgb b = estimateTransmittance(*medium, ray, 0, tMax, rng, shadow);
+                            const SpectralTransmittance st =
+                                spectralMisTransmittance(*medium, ray, 0, tMax, i % 3, rng, shadow);
+                            const FreeFlightSample ff =
+                                deltaTrack(*medium, ray, 0, tMax, i % 3, rng, shadow);
                             for (const Rgb& T : {a, b}) {
                                 ASSERT_TRUE(finiteNonNegative(T)) << what;
                                 ASSERT_LE(T.maxValue(), 1.0f + 1e-5f) << what;
@@ -135,20 +132,20 @@ TEST(MediaStress, ExtremeCoefficientsScalesAndPhasesStayFiniteAndBounded) {
 
 TEST(MediaStress, DenseHomogeneousTransmittanceNeedsNoLookups) {
     // Closed form even at sigma_t = 1e6 over 1e4 units: exactly zero, no work, no NaN.
-    const auto medium = HomogeneousMedium::fromAlbedo(Rgb(1e6f), Rgb(0.5f),
-                                                      std::make_shared<IsotropicPhase>());
+    const auto medium =
+        HomogeneousMedium::fromAlbedo(Rgb(1e6f), Rgb(0.5f), std::make_shared<IsotropicPhase>());
     Pcg32 rng(42, 1);
     TrackingWork work;
     const Ray ray{Vec3(0.0f), Vec3(1, 0, 0)};
     EXPECT_EQ(estimateTransmittance(*medium, ray, 0.0f, 1e4f, rng, work), Rgb(0.0f));
     EXPECT_EQ(estimateTransmittance(*medium, ray, 0.0f, kInfinity, rng, work), Rgb(0.0f));
     EXPECT_EQ(work.collisions, 0u);
-    const auto clear = HomogeneousMedium::fromAlbedo(Rgb(0.0f), Rgb(0.5f),
-                                                     std::make_shared<IsotropicPhase>());
+    const auto clear =
+        HomogeneousMedium::fromAlbedo(Rgb(0.0f), Rgb(0.5f), std::make_shared<IsotropicPhase>());
     EXPECT_EQ(estimateTransmittance(*clear, ray, 0.0f, kInfinity, rng, work), Rgb(1.0f));
-    const Rgb Tm = sampleMajorantWalk(*clear, ray, 0.0f, kInfinity, 0, rng, work,
-                                      [](const Vec3&, const MediumSample&, const Rgb&,
-                                         const Rgb&) { return true; });
+    const Rgb Tm = sampleMajorantWalk(
+        *clear, ray, 0.0f, kInfinity, 0, rng, work,
+        [](const Vec3&, const MediumSample&, const Rgb&, const Rgb&) { return true; });
     EXPECT_EQ(Tm, Rgb(1.0f));
 }
 

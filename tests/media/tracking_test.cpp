@@ -19,8 +19,8 @@ using test::expectUnbiased;
 
 // Chi-square of sampled distances against a CDF on [0, tMax] with an escape cell.
 template <class Cdf>
-void expectDistanceDistribution(const std::vector<float>& collisions, size_t escaped,
-                                float tMax, Cdf cdf, const std::string& what) {
+void expectDistanceDistribution(const std::vector<float>& collisions, size_t escaped, float tMax,
+                                Cdf cdf, const std::string& what) {
     const int bins = 40;
     const double n = double(collisions.size() + escaped);
     std::vector<double> observed(bins + 1, 0), expected(bins + 1, 0);
@@ -50,9 +50,9 @@ TEST(FreeFlight, HomogeneousClosedFormMatchesExponential) {
                 ASSERT_NEAR(s.pdf, std::exp(-sigma * tMax), 1e-6f);
             }
         }
-        expectDistanceDistribution(ts, escaped, tMax,
-                                   [&](double t) { return 1 - std::exp(-sigma * t); },
-                                   "sigma " + std::to_string(sigma));
+        expectDistanceDistribution(
+            ts, escaped, tMax, [&](double t) { return 1 - std::exp(-sigma * t); },
+            "sigma " + std::to_string(sigma));
     }
     const DistanceSample none = sampleHomogeneousDistance(0.0f, 0.0f, kInfinity, 0.5f);
     EXPECT_FALSE(none.collided);
@@ -70,13 +70,15 @@ TEST(FreeFlight, DeltaTrackingHomogeneousMatchesExponential) {
         TrackingWork work;
         for (int i = 0; i < 50000; ++i) {
             const FreeFlightSample s = deltaTrack(*medium, ray, 0.0f, tMax, c, rng, work);
-            if (s.collided) ts.push_back(s.t);
-            else ++escaped;
+            if (s.collided)
+                ts.push_back(s.t);
+            else
+                ++escaped;
         }
         const double sigma = medium->sigmaT()[c];
-        expectDistanceDistribution(ts, escaped, tMax,
-                                   [&](double t) { return 1 - std::exp(-sigma * t); },
-                                   "channel " + std::to_string(c));
+        expectDistanceDistribution(
+            ts, escaped, tMax, [&](double t) { return 1 - std::exp(-sigma * t); },
+            "channel " + std::to_string(c));
         EXPECT_FALSE(work.limitHit);
         EXPECT_EQ(work.nullCollisions(), 0u);  // the majorant is exact: no null collisions
     }
@@ -102,8 +104,7 @@ TEST(FreeFlight, DeltaTrackingRampMatchesAnalyticOpticalDepth) {
     }
     expectDistanceDistribution(
         ts, escaped, tMax,
-        [&](double t) { return 1 - std::exp(-ramp.opticalDepth(0, ray.o.x, ray.d.x, t)); },
-        "ramp");
+        [&](double t) { return 1 - std::exp(-ramp.opticalDepth(0, ray.o.x, ray.d.x, t)); }, "ramp");
     EXPECT_GT(work.nullCollisions(), 0u);
 }
 
@@ -158,8 +159,8 @@ TEST(Transmittance, RatioAndResidualTrackingRamp) {
         }
         for (int c = 0; c < 3; ++c) {
             const double truth = std::exp(-ramp.opticalDepth(c, ray.o.x, ray.d.x, tMax));
-            const std::string what = " channel " + std::to_string(c) + " roulette " +
-                                     std::to_string(threshold);
+            const std::string what =
+                " channel " + std::to_string(c) + " roulette " + std::to_string(threshold);
             expectUnbiased(ratio[c], truth, "ratio" + what);
             expectUnbiased(residual[c], truth, "residual" + what);
         }
@@ -181,9 +182,9 @@ TEST(Transmittance, WorkLimitIsReportedAndBoundsTheCost) {
     TrackingWork walk;
     walk.limit = 30;
     int events = 0;
-    const Rgb Tm = sampleMajorantWalk(*ramp.medium, ray, 0.0f, 1.0f, 0, rng, walk,
-                                      [&](const Vec3&, const MediumSample&, const Rgb&,
-                                          const Rgb&) { return ++events, true; });
+    const Rgb Tm = sampleMajorantWalk(
+        *ramp.medium, ray, 0.0f, 1.0f, 0, rng, walk,
+        [&](const Vec3&, const MediumSample&, const Rgb&, const Rgb&) { return ++events, true; });
     EXPECT_TRUE(walk.limitHit);
     EXPECT_EQ(events, 30);
     EXPECT_TRUE(Tm.isBlack());

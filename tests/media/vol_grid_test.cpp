@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "media/vol_grid.h"
 #include "media/volume_grid.h"
 
@@ -67,7 +68,7 @@ TEST(VolGrid, PlacementFollowsTheDialect) {
     const GridField legacy = vol->place(Transform(), false);
     EXPECT_FLOAT_EQ(legacy.eval(Vec3(-1, 0, 2)).r, 0.0f);
     EXPECT_FLOAT_EQ(legacy.eval(Vec3(3, 1, 5)).r, 4 + 30 + 200);
-    EXPECT_FLOAT_EQ(legacy.eval(Vec3(0, 0, 2)).r, 1.0f);  // x index (0 + 1) / 4 * 4 = 1
+    EXPECT_FLOAT_EQ(legacy.eval(Vec3(0, 0, 2)).r, 1.0f);     // x index (0 + 1) / 4 * 4 = 1
     EXPECT_FLOAT_EQ(legacy.eval(Vec3(3.1f, 1, 5)).r, 0.0f);  // outside the box
     EXPECT_EQ(legacy.worldBounds().lo, Vec3(-1, 0, 2));
 
@@ -152,7 +153,7 @@ TEST(VolGrid, BadFilesGiveClearErrors) {
     expectVolError(std::vector<unsigned char>(good.begin(), good.begin() + 20), "header",
                    "header.vol");
     b = good;
-    putFloat(b, 48 + 4 * 7, -0.5f);
+    putFloat(b, 48 + 4 * 7, -50.0f);  // the grid's maximum is 234
     expectVolError(b, "negative", "negative.vol");
     b = good;
     putFloat(b, 48 + 4 * 3, std::nanf(""));
@@ -160,6 +161,23 @@ TEST(VolGrid, BadFilesGiveClearErrors) {
     b = good;
     putFloat(b, 36, -1.0f);  // max.x below min.x
     expectVolError(b, "bounding box", "bbox.vol");
+}
+
+TEST(VolGrid, TinyNegativeRingingIsClampedWithAWarning) {
+    std::vector<std::string> warnings;
+    setLogSink([&](const std::string& level, const std::string& message) {
+        if (level == "warning") warnings.push_back(message);
+    });
+    std::vector<float> data(5 * 4 * 3, 1.5f);
+    data[3] = -0.004f;  // like lajolla's colored_density.vol
+    const std::string path = tempPath("ringing.vol");
+    writeVolFile(path, DenseGrid(5, 4, 3, 1, data), box(Vec3(0.0f), Vec3(1.0f)));
+    const VolFile f = readVolFile(path);
+    setLogSink(nullptr);
+    std::remove(path.c_str());
+    EXPECT_EQ(f.grid->data()[3], 0.0f);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find(path), std::string::npos);
 }
 
 }  // namespace

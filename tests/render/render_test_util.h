@@ -44,7 +44,10 @@ inline void expectPixelsMatch(const Film& film, const Rgb& expected, double alph
                 const double m = mean.at(x, y)[c];
                 ASSERT_TRUE(std::isfinite(m)) << "pixel " << x << "," << y << " is not finite";
                 const double n = double(film.sampleCount(x, y));
-                const double se = std::sqrt(std::max(double(var.at(x, y)[c]), 1e-12) / n);
+                // Floor: a sample is computed in single precision (relative error ~1e-5
+                // after a few dozen operations), which matters when the variance is zero.
+                const double floatFloor = 1e-4 * std::fabs(expected[c]);
+                const double se = std::max(std::sqrt(double(var.at(x, y)[c]) / n), floatFloor);
                 const double p = twoSidedNormalP((m - expected[c]) / se);
                 if (p < level && failures++ < 5)
                     ADD_FAILURE() << "pixel (" << x << "," << y << ") channel " << c << ": mean " << m

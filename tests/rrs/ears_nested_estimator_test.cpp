@@ -20,9 +20,10 @@ namespace ears {
 namespace {
 
 constexpr float kAlbedo = 0.6f;
-constexpr float kBrightEdge = 0.2f;
+// On a cell boundary of the cache's 8^3 grid, so that no cell mixes the two regions.
+constexpr float kBrightEdge = 0.25f;
 
-// Vertex positions x in [0, 1) along a line; x < 0.2 is a bright but noisy region (the
+// Vertex positions x in [0, 1) along a line; x < 0.25 is a bright but noisy region (the
 // "light sample" finds 20 with probability 0.05: mean 1, variance 19), the rest a dim,
 // noise-free region (0.1). Every continuation moves to a uniform x with weight kAlbedo.
 double lightSample(float x, Pcg32& rng) {
@@ -30,7 +31,7 @@ double lightSample(float x, Pcg32& rng) {
 }
 
 double truth(int maxDepth) {
-    const double meanNee = 0.2 * 1.0 + 0.8 * 0.1;
+    const double meanNee = kBrightEdge * 1.0 + (1 - kBrightEdge) * 0.1;
     double sum = 0, a = 1;
     for (int d = 0; d < maxDepth; ++d, a *= kAlbedo) sum += meanNee * a;
     return sum;
@@ -88,7 +89,7 @@ RrsParams nestedParams() {
     RrsParams params;
     params.sceneBounds = Bounds3{Vec3(0.0f), Vec3(1.0f)};
     params.usableThreshold = 2000;
-    params.splitThreshold = 1000000;  // keep the 8^3 grid: x < 0.25 is one cell column
+    params.splitThreshold = 1000000;  // keep the 8^3 grid
     params.rrDepth = 3;
     return params;
 }
@@ -101,8 +102,8 @@ struct IterationResult {
 
 // One iteration of `samples` camera samples in 1-spp passes of 10,000 "pixels". No
 // outlier rejection: a bright hit is 1 % of the samples here, not 0.001 % as in an image.
-IterationResult runIteration(EarsPolicy& policy, ImageStatistics& stats, int iteration,
-                             int samples, int maxDepth, Pcg32& rng) {
+IterationResult runIteration(EarsPolicy& policy, ImageStatistics& stats, int iteration, int samples,
+                             int maxDepth, Pcg32& rng) {
     IterationResult r;
     policy.beginIteration(iteration);
     stats.beginIteration();
@@ -132,7 +133,8 @@ TEST(EarsNestedEstimator, SingleVertexFollowsTheToyFixedPoint) {
     // The same problem as toy strata, in relative units (weight 1 / (I + 0.01)).
     ToyProblem toy;
     const double w = 1.0 / (truth(maxDepth) + 0.01);
-    toy.strata = {ToyStratum{0.2, w, 1.0, 19.0, 2.0}, ToyStratum{0.8, w, 0.1, 0.0, 2.0}};
+    toy.strata = {ToyStratum{kBrightEdge, w, 1.0, 19.0, 2.0},
+                  ToyStratum{1 - kBrightEdge, w, 0.1, 0.0, 2.0}};
     toy.prefixCost = 1;
     std::vector<double> expected = {1.0, 1.0};  // classic RR from depth 3: nothing at depth 1
 

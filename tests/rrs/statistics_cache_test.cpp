@@ -132,6 +132,14 @@ TEST(StatisticsCache, DirectionBinsAreEqualAreaAndMatchTheFormula) {
     EXPECT_GT(r.pValue, 1e-4) << r.message;
     EXPECT_EQ(StatisticsCache::directionBin(Vec3(0, 0, 1)), 15 - 3);  // u = 1 clamps to row 3
     EXPECT_EQ(StatisticsCache::directionBin(Vec3(0, 0, -1)), 0);
+    // Azimuthal boundaries as atan2 puts them (including signed zeros). Angles within
+    // rounding of a boundary are binned exactly by the quadrant test, not as the rounded
+    // atan2 would: (-1, 1e-30) is just below pi, bin 1, where double atan2 rounds to pi.
+    EXPECT_EQ(StatisticsCache::directionBin(Vec3(-1, 1e-30f, 0)), 2 * 4 + 1);
+    for (const Vec3& d :
+         {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -0.0f, 0), Vec3(0, -1, 0),
+          Vec3(1, -0.0f, 0), Vec3(0.0f, 0.0f, 0.3f), Vec3(-0.0f, 1, 0), Vec3(1e-30f, -1, 0)})
+        EXPECT_EQ(StatisticsCache::directionBin(d), bruteBin(d)) << d.x << " " << d.y;
 }
 
 TEST(StatisticsCache, PresplitIsAnEightCubedGrid) {

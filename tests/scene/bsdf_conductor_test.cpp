@@ -24,8 +24,7 @@ TEST(BsdfConductor, FresnelAtNormalIncidenceIsClosedForm) {
     const Rgb eta(0.2f, 0.9f, 1.1f), k(3.9f, 2.45f, 2.14f);
     const Rgb f = fresnelConductor(1.0f, eta, k);
     for (int c = 0; c < 3; ++c) {
-        const float expected =
-            (sqr(eta[c] - 1) + sqr(k[c])) / (sqr(eta[c] + 1) + sqr(k[c]));
+        const float expected = (sqr(eta[c] - 1) + sqr(k[c])) / (sqr(eta[c] + 1) + sqr(k[c]));
         EXPECT_NEAR(f[c], expected, 1e-5f);
     }
     // With k = 0 the conductor formula must agree with the dielectric one.
@@ -80,9 +79,9 @@ std::string describe(const RoughCase& c) {
 }
 
 const RoughCase kRoughCases[] = {
-    {MicrofacetType::GGX, 0.05f, 0.05f, 0},   {MicrofacetType::GGX, 0.05f, 0.05f, 45},
-    {MicrofacetType::GGX, 0.3f, 0.3f, 30},    {MicrofacetType::GGX, 0.3f, 0.3f, 87},
-    {MicrofacetType::GGX, 0.8f, 0.8f, 60},    {MicrofacetType::GGX, 0.1f, 0.5f, 40},
+    {MicrofacetType::GGX, 0.05f, 0.05f, 0},       {MicrofacetType::GGX, 0.05f, 0.05f, 45},
+    {MicrofacetType::GGX, 0.3f, 0.3f, 30},        {MicrofacetType::GGX, 0.3f, 0.3f, 87},
+    {MicrofacetType::GGX, 0.8f, 0.8f, 60},        {MicrofacetType::GGX, 0.1f, 0.5f, 40},
     {MicrofacetType::Beckmann, 0.05f, 0.05f, 20}, {MicrofacetType::Beckmann, 0.3f, 0.3f, 70},
     {MicrofacetType::Beckmann, 0.8f, 0.8f, 85},   {MicrofacetType::Beckmann, 0.5f, 0.1f, 50},
 };

@@ -24,8 +24,8 @@ TEST(BsdfDiffuse, ChiSquareAgainstPdf) {
     const DiffuseBsdf bsdf(constantTexture(0.5f));
     int seed = 2;
     for (float theta : {0.0f, 60.0f, 89.5f}) {
-        const auto r = test::chiSquareDirections(bsdf, directionDeg(theta, 0), seed++,
-                                                 {10, 20, 2, 200000});
+        const auto r =
+            test::chiSquareDirections(bsdf, directionDeg(theta, 0), seed++, {10, 20, 2, 200000});
         EXPECT_GT(r.pValue, kRejectP) << "theta " << theta << ": " << r.message;
     }
 }

@@ -82,9 +82,8 @@ float refractionEta(const Bsdf& bsdf) {
 
 TEST(BsdfFactory, KnownTypesAndUnknownTypeError) {
     const auto& types = knownBsdfTypes();
-    for (const char* t : {"diffuse", "dielectric", "thindielectric", "roughdielectric",
-                          "conductor", "roughconductor", "plastic", "roughplastic", "null",
-                          "twosided"}) {
+    for (const char* t : {"diffuse", "dielectric", "thindielectric", "roughdielectric", "conductor",
+                          "roughconductor", "plastic", "roughplastic", "null", "twosided"}) {
         EXPECT_NE(std::find(types.begin(), types.end(), t), types.end()) << t;
     }
     expectInputError([] { createBsdf(bsdfProps("hair")); },

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "bsdf_test_helpers.h"
+#include "scene/bsdfs/blend.h"
+#include "scene/bsdfs/dielectric.h"
 #include "scene/bsdfs/diffuse.h"
+#include "scene/bsdfs/mask.h"
 #include "scene/bsdfs/microfacet.h"
 #include "scene/bsdfs/null_bsdf.h"
 #include "scene/bsdfs/plastic.h"
@@ -62,8 +66,8 @@ TEST(BsdfTwoSided, BackSideMirrorsToTheFrontModel) {
 }
 
 TEST(BsdfTwoSided, SamplingFromBelowIsConsistent) {
-    const auto plastic = std::make_shared<PlasticBsdf>(1.49f, constantTexture(0.5f),
-                                                       constantTexture(1.0f), false);
+    const auto plastic =
+        std::make_shared<PlasticBsdf>(1.49f, constantTexture(0.5f), constantTexture(1.0f), false);
     const auto metal = std::make_shared<RoughConductorBsdf>(
         Rgb(0.0f), Rgb(1.0f), MicrofacetDistribution(MicrofacetType::GGX, 0.3f, 0.3f),
         constantTexture(1.0f));
@@ -77,6 +81,61 @@ TEST(BsdfTwoSided, SamplingFromBelowIsConsistent) {
     }
     test::expectReciprocity(bsdf, 2000, seed++, true);
     test::expectFiniteEverywhere(bsdf, seed++);
+}
+
+TEST(BsdfBlend, MixesComponentsConsistently) {
+    const auto diffuse = std::make_shared<DiffuseBsdf>(constantTexture(Rgb(0.8f, 0.5f, 0.2f)));
+    const auto metal = std::make_shared<RoughConductorBsdf>(
+        Rgb(0.0f), Rgb(1.0f), MicrofacetDistribution(MicrofacetType::GGX, 0.2f, 0.2f),
+        constantTexture(1.0f));
+    const auto glass =
+        std::make_shared<DielectricBsdf>(1.5f, constantTexture(1.0f), constantTexture(1.0f));
+    const BlendBsdf smooth(constantTexture(0.3f), diffuse, metal);
+    const BlendBsdf withDelta(constantTexture(0.6f), diffuse, glass);
+    const Vec3 wo = directionDeg(40, 0), wi = directionDeg(30, 170);
+    EXPECT_NEAR(smooth.eval({}, wo, wi).r,
+                0.7f * diffuse->eval({}, wo, wi).r + 0.3f * metal->eval({}, wo, wi).r, 1e-6f);
+    EXPECT_NEAR(smooth.pdf({}, wo, wi),
+                0.7f * diffuse->pdf({}, wo, wi) + 0.3f * metal->pdf({}, wo, wi), 1e-6f);
+    uint64_t seed = 1200;
+    for (const Bsdf* bsdf :
+         {static_cast<const Bsdf*>(&smooth), static_cast<const Bsdf*>(&withDelta)}) {
+        EXPECT_GT(test::expectSampleConsistency(*bsdf, wo, 10000, seed++), 2000);
+        const auto r = test::chiSquareDirections(*bsdf, wo, seed++, {18, 36, 2, 200000});
+        EXPECT_GT(r.pValue, kRejectP) << r.message;
+    }
+    // Delta samples carry the blend's selection probability: 0.6 * F for reflection.
+    const float f = 0.04f;  // ((1.5 - 1) / (1.5 + 1))^2 at normal incidence
+    const auto s = withDelta.sample({}, Vec3(0, 0, 1), 0.6f * 0.5f * f, {0.5f, 0.5f});
+    ASSERT_TRUE(s && s->isDelta());
+    EXPECT_NEAR(s->pdf, 0.6f * f, 1e-6f);
+    EXPECT_NEAR(s->weight.r, 1.0f, 1e-6f);
+}
+
+TEST(BsdfMask, PassesThroughWithProbabilityOneMinusOpacity) {
+    const auto diffuse = std::make_shared<DiffuseBsdf>(constantTexture(0.5f));
+    const MaskBsdf bsdf(constantTexture(0.3f), diffuse);
+    EXPECT_FALSE(bsdf.isNull());
+    EXPECT_TRUE(bsdf.lobes() & kLobeNull);
+    const Vec3 wo = directionDeg(20, 0);
+    EXPECT_NEAR(bsdf.eval({}, wo, wo).r, 0.3f * diffuse->eval({}, wo, wo).r, 1e-7f);
+    Pcg32 rng(1300, 1);
+    const int n = 100000;
+    int passed = 0;
+    for (int i = 0; i < n; ++i) {
+        const auto s = bsdf.sample({}, wo, rng.nextFloat(), rng.next2D());
+        ASSERT_TRUE(s);
+        if (s->lobe & kLobeNull) {
+            ++passed;
+            EXPECT_EQ(s->wi, -wo);
+            EXPECT_EQ(s->weight, Rgb(1.0f));
+        }
+    }
+    const double z = (passed - 0.7 * n) / std::sqrt(n * 0.7 * 0.3);
+    EXPECT_GT(test::twoSidedNormalP(z), 1e-4) << "z " << z;
+    EXPECT_GT(test::expectSampleConsistency(bsdf, wo, 10000, 1301), 2000);
+    const auto r = test::chiSquareDirections(bsdf, wo, 1302, {10, 20, 2, 200000});
+    EXPECT_GT(r.pValue, kRejectP) << r.message;
 }
 
 struct DistrCase {
@@ -102,19 +161,19 @@ double hemisphereIntegral(F f) {
         const double z = 1 - s * s * s * s, dz = 4 * s * s * s / nS;
         const double r = std::sqrt(std::max(0.0, 1 - z * z));
         for (int j = 0; j < nPhi; ++j) {
-            const double phi = 2 * M_PI * (j + 0.5) / nPhi;
+            const double phi = 2 * std::numbers::pi * (j + 0.5) / nPhi;
             const Vec3 m(static_cast<float>(r * std::cos(phi)),
                          static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
-            sum += f(m) * dz * (2 * M_PI / nPhi);
+            sum += f(m) * dz * (2 * std::numbers::pi / nPhi);
         }
     }
     return sum;
 }
 
 const DistrCase kDistrCases[] = {
-    {MicrofacetType::GGX, 0.05f, 0.05f},      {MicrofacetType::GGX, 0.5f, 0.5f},
-    {MicrofacetType::GGX, 0.2f, 0.7f},        {MicrofacetType::Beckmann, 0.05f, 0.05f},
-    {MicrofacetType::Beckmann, 0.5f, 0.5f},   {MicrofacetType::Beckmann, 0.6f, 0.15f},
+    {MicrofacetType::GGX, 0.05f, 0.05f},    {MicrofacetType::GGX, 0.5f, 0.5f},
+    {MicrofacetType::GGX, 0.2f, 0.7f},      {MicrofacetType::Beckmann, 0.05f, 0.05f},
+    {MicrofacetType::Beckmann, 0.5f, 0.5f}, {MicrofacetType::Beckmann, 0.6f, 0.15f},
 };
 
 TEST(Microfacet, ProjectedAreaAndVisibleNormalsAreNormalised) {
@@ -150,18 +209,19 @@ TEST(Microfacet, SampledNormalsFollowPdf) {
                 const Vec3 m = d.sample(w, rng.next2D());
                 const double s = std::sqrt(std::max(0.0, 1.0 - m.z));
                 double phi = std::atan2(m.y, m.x);
-                if (phi < 0) phi += 2 * M_PI;
-                obs[std::min(nS - 1, int(s * nS)) * nP + std::min(nP - 1, int(phi / (2 * M_PI) * nP))]++;
+                if (phi < 0) phi += 2 * std::numbers::pi;
+                obs[std::min(nS - 1, int(s * nS)) * nP +
+                    std::min(nP - 1, int(phi / (2 * std::numbers::pi) * nP))]++;
             }
             for (int a = 0; a < nS * sub; ++a) {
                 const double s = (a + 0.5) / (nS * sub);
                 const double z = 1 - s * s, dz = 2 * s / (nS * sub);
                 const double r = std::sqrt(std::max(0.0, 1 - z * z));
                 for (int b = 0; b < nP * sub; ++b) {
-                    const double phi = 2 * M_PI * (b + 0.5) / (nP * sub);
+                    const double phi = 2 * std::numbers::pi * (b + 0.5) / (nP * sub);
                     const Vec3 m(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
                     expct[(a / sub) * nP + b / sub] +=
-                        d.pdf(w, m) * dz * 2 * M_PI / (nP * sub) * n;
+                        d.pdf(w, m) * dz * 2 * std::numbers::pi / (nP * sub) * n;
                 }
             }
             const auto r = test::chiSquareTest(obs, expct);

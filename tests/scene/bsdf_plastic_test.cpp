@@ -118,8 +118,8 @@ TEST(BsdfRoughPlastic, CoatingTablesMatchSmoothLimit) {
     const RoughPlasticBsdf bsdf(kEta, MicrofacetDistribution(MicrofacetType::GGX, 1e-3f, 1e-3f),
                                 constantTexture(0.5f), constantTexture(1.0f), false);
     for (float mu : {1.0f, 0.7f, 0.4f}) {
-        EXPECT_NEAR(bsdf.externalTransmittance(mu),
-                    1.0f - fresnelDielectric(mu, kEta).reflectance, 2e-3f)
+        EXPECT_NEAR(bsdf.externalTransmittance(mu), 1.0f - fresnelDielectric(mu, kEta).reflectance,
+                    2e-3f)
             << "mu " << mu;
     }
     // Mitsuba's 64-node quadrature of 2 int R(mu) mu dmu against the Fdr fit.
@@ -137,8 +137,8 @@ TEST(BsdfRoughPlastic, CoatingTablesMatchRoughDielectricEnergy) {
     // the internal reflectance the cosine-weighted reflected energy from inside: estimate
     // both by sampling RoughDielectricBsdf and compare (z-test plus table interpolation).
     uint64_t seed = 550;
-    for (const RoughCase& c : {RoughCase{MicrofacetType::GGX, 0.8f, 0},
-                               RoughCase{MicrofacetType::Beckmann, 0.3f, 0}}) {
+    for (const RoughCase& c :
+         {RoughCase{MicrofacetType::GGX, 0.8f, 0}, RoughCase{MicrofacetType::Beckmann, 0.3f, 0}}) {
         SCOPED_TRACE(describe(c));
         const MicrofacetDistribution distr(c.type, c.alpha, c.alpha);
         const RoughPlasticBsdf plastic(kEta, distr, constantTexture(0.5f), constantTexture(1.0f),
@@ -177,9 +177,9 @@ TEST(BsdfRoughPlastic, SampleMatchesEvalAndPdf) {
     uint64_t seed = 600;
     for (const RoughCase& c : kRoughCases) {
         SCOPED_TRACE(describe(c));
-        EXPECT_GT(test::expectSampleConsistency(makeRough(c), directionDeg(c.thetaDeg, 5), 20000,
-                                                seed++),
-                  10000);
+        EXPECT_GT(
+            test::expectSampleConsistency(makeRough(c), directionDeg(c.thetaDeg, 5), 20000, seed++),
+            10000);
     }
 }
 
@@ -197,8 +197,8 @@ TEST(BsdfRoughPlastic, ChiSquareAgainstPdf) {
 TEST(BsdfRoughPlastic, WhiteFurnaceNeverCreatesEnergy) {
     uint64_t seed = 800;
     for (const RoughCase& c : kRoughCases) {
-        const auto m = test::meanWeight(makeRough(c, Rgb(1.0f)), directionDeg(c.thetaDeg, 5),
-                                        100000, seed++);
+        const auto m =
+            test::meanWeight(makeRough(c, Rgb(1.0f)), directionDeg(c.thetaDeg, 5), 100000, seed++);
         // Slack as for smooth plastic: the internal-scattering normalisation is approximate.
         EXPECT_LE(m.c[0].mean, 1.0 + 4 * m.c[0].standardError + 0.01) << describe(c);
         // Very rough coatings lose much to masking in this single-scattering model.
@@ -208,8 +208,8 @@ TEST(BsdfRoughPlastic, WhiteFurnaceNeverCreatesEnergy) {
 
 TEST(BsdfRoughPlastic, NearlySmoothDiffusePartMatchesPlastic) {
     const Rgb r(0.5f, 0.3f, 0.2f);
-    const RoughPlasticBsdf rough(kEta, MicrofacetDistribution(MicrofacetType::Beckmann, 1e-3f,
-                                                              1e-3f),
+    const RoughPlasticBsdf rough(kEta,
+                                 MicrofacetDistribution(MicrofacetType::Beckmann, 1e-3f, 1e-3f),
                                  constantTexture(r), constantTexture(1.0f), false);
     const PlasticBsdf smooth(kEta, constantTexture(r), constantTexture(1.0f), false);
     // Away from the mirror direction only the diffuse parts remain; they differ only by

@@ -58,8 +58,8 @@ TEST(BsdfRoughDielectric, ChiSquareAgainstPdf) {
         const test::ChiSquareSetup setup = std::min(c.alphaU, c.alphaV) < 0.1f
                                                ? test::ChiSquareSetup{36, 72, 2, 300000}
                                                : test::ChiSquareSetup{18, 36, 2, 200000};
-        const auto r = test::chiSquareDirections(make(c), directionDeg(c.thetaDeg, 25), seed++,
-                                                 setup);
+        const auto r =
+            test::chiSquareDirections(make(c), directionDeg(c.thetaDeg, 25), seed++, setup);
         EXPECT_GT(r.pValue, kRejectP) << describe(c) << ": " << r.message;
     }
 }
@@ -67,8 +67,8 @@ TEST(BsdfRoughDielectric, ChiSquareAgainstPdf) {
 TEST(BsdfRoughDielectric, EnergyIsNotCreated) {
     uint64_t seed = 400;
     for (const Case& c : kCases) {
-        const auto m = test::meanWeight(make(c), directionDeg(c.thetaDeg, 25), 100000, seed++,
-                                        true);
+        const auto m =
+            test::meanWeight(make(c), directionDeg(c.thetaDeg, 25), 100000, seed++, true);
         EXPECT_LE(m.c[0].mean, 1.0 + 4 * m.c[0].standardError) << describe(c);
         EXPECT_GT(m.c[0].mean, 0.5) << describe(c);
     }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -81,8 +82,8 @@ double gaussRect(const F& f, double x0, double x1, double y0, double y1) {
 
 // Quad-tree refinement until the rule and its four children agree to `tolerance`.
 template <typename F>
-double adaptiveCubature(const F& f, double x0, double x1, double y0, double y1,
-                        double tolerance, int depth, double coarse = -1) {
+double adaptiveCubature(const F& f, double x0, double x1, double y0, double y1, double tolerance,
+                        int depth, double coarse = -1) {
     if (coarse < 0) coarse = gaussRect(f, x0, x1, y0, y1);
     const double xm = 0.5 * (x0 + x1), ym = 0.5 * (y0 + y1);
     const double c[4] = {gaussRect(f, x0, xm, y0, ym), gaussRect(f, xm, x1, y0, ym),
@@ -141,13 +142,15 @@ inline ChiSquareResult chiSquareDirections(const Bsdf& bsdf, const Vec3& wo, uin
     double total = 0;
     for (int it = 0; it < nt; ++it) {
         for (int ip = 0; ip < np; ++ip) {
-            const double ht = M_PI / nt / setup.sub, hp = 2 * M_PI / np / setup.sub;
+            const double ht = std::numbers::pi / nt / setup.sub,
+                         hp = 2 * std::numbers::pi / np / setup.sub;
             double integral = 0;
             for (int a = 0; a < setup.sub; ++a) {
                 for (int b = 0; b < setup.sub; ++b) {
-                    const double t0 = M_PI * it / nt + a * ht, p0 = 2 * M_PI * ip / np + b * hp;
-                    integral += adaptiveCubature(density, t0, t0 + ht, p0, p0 + hp,
-                                                 setup.tolerance, 0);
+                    const double t0 = std::numbers::pi * it / nt + a * ht,
+                                 p0 = 2 * std::numbers::pi * ip / np + b * hp;
+                    integral +=
+                        adaptiveCubature(density, t0, t0 + ht, p0, p0 + hp, setup.tolerance, 0);
                 }
             }
             expected[it * np + ip] = integral * setup.samples;
@@ -207,8 +210,8 @@ inline void expectReciprocity(const Bsdf& bsdf, int n, uint64_t seed, bool bothH
         for (int c = 0; c < 3; ++c) {
             if (!relativelyClose(fab[c], fba[c], 2e-3, 1e-6)) {
                 ++failures;
-                ADD_FAILURE() << "f(a,b) " << fab[c] << " vs f(b,a) " << fba[c] << " at a.z "
-                              << a.z << ", b.z " << b.z;
+                ADD_FAILURE() << "f(a,b) " << fab[c] << " vs f(b,a) " << fba[c] << " at a.z " << a.z
+                              << ", b.z " << b.z;
                 break;
             }
         }

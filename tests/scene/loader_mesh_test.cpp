@@ -78,8 +78,10 @@ std::string serializedMesh(uint16_t version, bool isDouble, const MeshData& m) {
     put(body, uint64_t(m.positions.size()));
     put(body, uint64_t(m.triangleCount()));
     const auto real = [&](float v) {
-        if (isDouble) put(body, double(v));
-        else put(body, v);
+        if (isDouble)
+            put(body, double(v));
+        else
+            put(body, v);
     };
     for (const Vec3& p : m.positions) real(p.x), real(p.y), real(p.z);
     for (const Vec3& n : m.normals) real(n.x), real(n.y), real(n.z);
@@ -216,7 +218,9 @@ TEST(LoaderBuiltinMeshes, RectangleAndCubeFaceOutwards) {
         EXPECT_GT(dot(n, centroid), 0.0f) << "triangle " << t << " faces inwards";
         EXPECT_GT(dot(c.normals[c.indices[3 * t]], n), 0.0f);
         area += 0.5f * length(n);
-        for (const Vec3& p : {a, b, d}) EXPECT_FLOAT_EQ(maxComponent(Vec3(std::fabs(p.x), std::fabs(p.y), std::fabs(p.z))), 1.0f);
+        for (const Vec3& p : {a, b, d})
+            EXPECT_FLOAT_EQ(maxComponent(Vec3(std::fabs(p.x), std::fabs(p.y), std::fabs(p.z))),
+                            1.0f);
     }
     EXPECT_FLOAT_EQ(area, 24.0f);
     for (const Vec2& uv : c.uvs) {

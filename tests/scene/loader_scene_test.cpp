@@ -346,3 +346,95 @@ TEST_F(LoaderTest, LoadsFromStringWithBaseDir) {
 }
 
 }  // namespace ears::test
+
+namespace ears::test {
+
+TEST_F(LoaderTest, MediaNestedReferencedAndBoundToShapesAndSensor) {
+    const auto scene = load(R"(<scene version="0.5.0">
+      <medium type="homogeneous" id="fog">
+        <rgb name="sigmaA" value="0.1"/><rgb name="sigmaS" value="0.2"/>
+        <phase type="hg"><float name="g" value="0.3"/></phase>
+      </medium>
+      <sensor type="perspective"><ref id="fog"/></sensor>
+      <shape type="sphere">
+        <medium type="homogeneous" name="interior">
+          <rgb name="sigmaA" value="1"/><rgb name="sigmaS" value="1"/>
+        </medium>
+        <ref name="exterior" id="fog"/>
+      </shape>
+      <shape type="cube"><ref id="fog" name="interior"/>
+        <bsdf type="dielectric"/></shape>
+    </scene>)");
+    ASSERT_EQ(scene->media.size(), 2u);
+    EXPECT_EQ(scene->cameraMedium, scene->media[0].get());
+    const Shape& sphere = *scene->shapes[0];
+    EXPECT_EQ(sphere.exterior, scene->media[0].get());
+    EXPECT_EQ(sphere.interior, scene->media[1].get());
+    // A Mitsuba 0.5 medium boundary without a BSDF is index-matched.
+    EXPECT_TRUE(sphere.bsdf->isNull());
+    EXPECT_EQ(scene->shapes[1]->interior, scene->media[0].get());
+    EXPECT_FALSE(scene->shapes[1]->bsdf->isNull());
+    EXPECT_FALSE(warned("unused")) << allWarnings();
+}
+
+TEST_F(LoaderTest, DefaultBsdfsFollowTheDialect) {
+    // Mitsuba 0.5: an emitter without a BSDF is black; Mitsuba 3: diffuse as always.
+    const char* shapes = R"(<shape type="sphere"><emitter type="area">
+        <rgb name="radiance" value="1"/></emitter></shape><shape type="cube"/></scene>)";
+    const auto old = load(std::string(R"(<scene version="0.5.0">)") + shapes);
+    EXPECT_TRUE(old->shapes[0]->bsdf->albedo(BsdfQuery{}).isBlack());
+    EXPECT_FALSE(old->shapes[1]->bsdf->albedo(BsdfQuery{}).isBlack());
+    const auto v3 = load(std::string(R"(<scene version="3.0.0">)") + shapes);
+    EXPECT_FALSE(v3->shapes[0]->bsdf->albedo(BsdfQuery{}).isBlack());
+}
+
+TEST_F(LoaderTest, NestedBsdfsAndTexturesReachTheirParents) {
+    const auto scene = load(R"(<scene version="3.0.0">
+      <texture type="checkerboard" id="tex"/>
+      <bsdf type="twosided" id="two">
+        <bsdf type="diffuse"><ref name="reflectance" id="tex"/></bsdf>
+      </bsdf>
+      <shape type="rectangle"><ref id="two"/></shape>
+      <shape type="rectangle"><bsdf type="blendbsdf">
+        <float name="weight" value="0.5"/>
+        <bsdf type="diffuse"/><bsdf type="conductor"/></bsdf></shape>
+    </scene>)");
+    ASSERT_EQ(scene->shapes.size(), 2u);
+    // The checkerboard defaults (0.4 / 0.2) average to 0.3.
+    EXPECT_NEAR(scene->shapes[0]->bsdf->albedo(BsdfQuery{Vec2(0.25f, 0.25f)}).r, 0.4f, 1e-6f);
+    EXPECT_NEAR(scene->shapes[0]->bsdf->albedo(BsdfQuery{Vec2(0.75f, 0.25f)}).r, 0.2f, 1e-6f);
+    EXPECT_FALSE(warned("unused")) << allWarnings();
+}
+
+}  // namespace ears::test
+
+namespace ears::test {
+
+TEST_F(LoaderTest, Mitsuba3MediaWithNestedVolumesAndPhase) {
+    const auto scene = load(R"(<scene version="3.0.0">
+      <medium type="heterogeneous" id="smoke">
+        <volume name="sigma_t" type="constvolume"><rgb name="value" value="2"/></volume>
+        <rgb name="albedo" value="0.5, 0.6, 0.7"/>
+        <float name="scale" value="3"/>
+        <phase type="isotropic"/>
+      </medium>
+      <shape type="cube">
+        <bsdf type="null"/>
+        <ref id="smoke" name="interior"/>
+      </shape>
+      <shape type="sphere">
+        <medium type="homogeneous" name="exterior">
+          <rgb name="sigma_t" value="1"/><rgb name="albedo" value="0.9"/>
+          <phase type="hg"><float name="g" value="0.7"/></phase>
+        </medium>
+      </shape>
+    </scene>)");
+    ASSERT_EQ(scene->media.size(), 2u);
+    EXPECT_EQ(scene->shapes[0]->interior, scene->media[0].get());
+    EXPECT_TRUE(scene->shapes[0]->bsdf->isNull());
+    EXPECT_EQ(scene->shapes[1]->exterior, scene->media[1].get());
+    EXPECT_EQ(scene->shapes[1]->interior, nullptr);
+    EXPECT_FALSE(warned("unused")) << allWarnings();
+}
+
+}  // namespace ears::test

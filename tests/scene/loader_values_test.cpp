@@ -33,13 +33,16 @@ TEST_F(LoaderTest, ColourFormsAreConverted) {
                                 element + R"(</texture></bsdf></shape></scene>)");
         return scene->shapes[0]->bsdf->albedo(BsdfQuery{Vec2(0.25f, 0.25f)});
     };
-    const Rgb a = probe(R"(<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.1 0.2 0.3"/>)");
+    const Rgb a = probe(
+        R"(<rgb name="color0" value="0.1, 0.2, 0.3"/><rgb name="color1" value="0.1 0.2 0.3"/>)");
     EXPECT_NEAR(a.r, 0.1f, 1e-6f);
     EXPECT_NEAR(a.g, 0.2f, 1e-6f);
     EXPECT_NEAR(a.b, 0.3f, 1e-6f);
-    const Rgb b = probe(R"(<srgb name="color0" value="0.5"/><srgb name="color1" value="#808080"/>)");
+    const Rgb b =
+        probe(R"(<srgb name="color0" value="0.5"/><srgb name="color1" value="#808080"/>)");
     EXPECT_NEAR(b.r, srgbToLinear(0.5f), 3e-3f);
-    const Rgb c = probe(R"(<spectrum name="color0" value="0.25"/><float name="color1" value="0.25"/>)");
+    const Rgb c =
+        probe(R"(<spectrum name="color0" value="0.25"/><float name="color1" value="0.25"/>)");
     EXPECT_NEAR(c.g, 0.25f, 1e-6f);
 }
 

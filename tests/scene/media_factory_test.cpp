@@ -22,7 +22,7 @@ class MediaFactoryTest : public test::LoaderTest {
 protected:
     // A scene with a triangle whose interior is medium "m", plus `body` at top level.
     std::string scene(const std::string& version, const std::string& body) const {
-        return "<scene version=\"" + version + "\">" + body +
+        return "<scene version=\"" + version + "\"><sensor type=\"perspective\"/>" + body +
                "<shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/>"
                "<ref name=\"interior\" id=\"m\"/></shape></scene>";
     }
@@ -148,7 +148,8 @@ TEST_F(MediaFactoryTest, SharedValidationScenesLoad) {
             if (entry.path().extension() != ".xml") continue;
             try {
                 const auto s = loadScene(entry.path().string());
-                EXPECT_FALSE(s->media.empty() && entry.path().filename() != "test_surf_area_light_volpath.xml")
+                EXPECT_FALSE(s->media.empty() &&
+                             entry.path().filename() != "test_surf_area_light_volpath.xml")
                     << entry.path();
                 ++loaded;
             } catch (const std::exception& e) {
@@ -157,6 +158,10 @@ TEST_F(MediaFactoryTest, SharedValidationScenesLoad) {
         }
     }
     EXPECT_GT(loaded, 0);
+    // No medium, phase or volume parameter of these scenes goes unread.
+    for (const std::string& w : warnings_)
+        for (const char* tag : {"<medium", "<phase", "<volume"})
+            EXPECT_EQ(w.find(tag), std::string::npos) << w;
 }
 
 }  // namespace

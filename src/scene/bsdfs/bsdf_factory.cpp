@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scene/bsdfs/blend.h"
 #include "scene/bsdfs/conductor.h"
 #include "scene/bsdfs/dielectric.h"
 #include "scene/bsdfs/diffuse.h"
 #include "scene/bsdfs/ior_tables.h"
+#include "scene/bsdfs/mask.h"
 #include "scene/bsdfs/microfacet.h"
 #include "scene/bsdfs/null_bsdf.h"
 #include "scene/bsdfs/plastic.h"
@@ -163,13 +165,29 @@ BsdfRef makeTwoSided(const Properties& props) {
                                           children.size() == 2 ? children[1] : nullptr);
 }
 
+BsdfRef makeBlend(const Properties& props) {
+    const auto children = props.getBsdfs();
+    if (children.size() != 2) {
+        props.fail("blendbsdf expects exactly two nested BSDFs, got " +
+                   std::to_string(children.size()));
+    }
+    return std::make_shared<BlendBsdf>(props.getTexture({"weight"}, Rgb(0.5f)), children[0],
+                                       children[1]);
+}
+
+BsdfRef makeMask(const Properties& props) {
+    const auto nested = props.getBsdf();
+    if (!nested) props.fail("mask expects a nested BSDF");
+    return std::make_shared<MaskBsdf>(props.getTexture({"opacity"}, Rgb(0.5f)), nested);
+}
+
 }  // namespace
 
 const std::vector<std::string>& knownBsdfTypes() {
     static const std::vector<std::string> types = {
         "diffuse",   "dielectric",     "thindielectric", "roughdielectric",
         "conductor", "roughconductor", "plastic",        "roughplastic",
-        "null",      "twosided"};
+        "null",      "twosided",       "blendbsdf",      "mask"};
     return types;
 }
 
@@ -216,6 +234,8 @@ BsdfRef createBsdf(const Properties& props) {
     }
     if (type == "null") return std::make_shared<NullBsdf>();
     if (type == "twosided") return makeTwoSided(props);
+    if (type == "blendbsdf") return makeBlend(props);
+    if (type == "mask") return makeMask(props);
 
     std::string known;
     for (const auto& t : knownBsdfTypes()) known += (known.empty() ? "" : ", ") + t;

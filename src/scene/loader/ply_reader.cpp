@@ -16,28 +16,41 @@ namespace {
 enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
 bool parsePlyType(const std::string& s, PlyType& t) {
-    if (s == "char" || s == "int8") t = PlyType::Int8;
-    else if (s == "uchar" || s == "uint8") t = PlyType::UInt8;
-    else if (s == "short" || s == "int16") t = PlyType::Int16;
-    else if (s == "ushort" || s == "uint16") t = PlyType::UInt16;
-    else if (s == "int" || s == "int32") t = PlyType::Int32;
-    else if (s == "uint" || s == "uint32") t = PlyType::UInt32;
-    else if (s == "float" || s == "float32") t = PlyType::Float32;
-    else if (s == "double" || s == "float64") t = PlyType::Float64;
-    else return false;
+    if (s == "char" || s == "int8")
+        t = PlyType::Int8;
+    else if (s == "uchar" || s == "uint8")
+        t = PlyType::UInt8;
+    else if (s == "short" || s == "int16")
+        t = PlyType::Int16;
+    else if (s == "ushort" || s == "uint16")
+        t = PlyType::UInt16;
+    else if (s == "int" || s == "int32")
+        t = PlyType::Int32;
+    else if (s == "uint" || s == "uint32")
+        t = PlyType::UInt32;
+    else if (s == "float" || s == "float32")
+        t = PlyType::Float32;
+    else if (s == "double" || s == "float64")
+        t = PlyType::Float64;
+    else
+        return false;
     return true;
 }
 
 size_t sizeOf(PlyType t) {
     switch (t) {
         case PlyType::Int8:
-        case PlyType::UInt8: return 1;
+        case PlyType::UInt8:
+            return 1;
         case PlyType::Int16:
-        case PlyType::UInt16: return 2;
+        case PlyType::UInt16:
+            return 2;
         case PlyType::Int32:
         case PlyType::UInt32:
-        case PlyType::Float32: return 4;
-        case PlyType::Float64: return 8;
+        case PlyType::Float32:
+            return 4;
+        case PlyType::Float64:
+            return 8;
     }
     return 0;
 }
@@ -77,14 +90,22 @@ public:
         if (fileLittle != (std::endian::native == std::endian::little))
             for (size_t i = 0; i < n / 2; ++i) std::swap(bytes[i], bytes[n - 1 - i]);
         switch (type) {
-            case PlyType::Int8: return double(int8_t(bytes[0]));
-            case PlyType::UInt8: return double(bytes[0]);
-            case PlyType::Int16: return double(load<int16_t>(bytes));
-            case PlyType::UInt16: return double(load<uint16_t>(bytes));
-            case PlyType::Int32: return double(load<int32_t>(bytes));
-            case PlyType::UInt32: return double(load<uint32_t>(bytes));
-            case PlyType::Float32: return double(load<float>(bytes));
-            case PlyType::Float64: return load<double>(bytes);
+            case PlyType::Int8:
+                return double(int8_t(bytes[0]));
+            case PlyType::UInt8:
+                return double(bytes[0]);
+            case PlyType::Int16:
+                return double(load<int16_t>(bytes));
+            case PlyType::UInt16:
+                return double(load<uint16_t>(bytes));
+            case PlyType::Int32:
+                return double(load<int32_t>(bytes));
+            case PlyType::UInt32:
+                return double(load<uint32_t>(bytes));
+            case PlyType::Float32:
+                return double(load<float>(bytes));
+            case PlyType::Float64:
+                return load<double>(bytes);
         }
         return 0;
     }
@@ -131,10 +152,14 @@ MeshData readPlyMesh(const std::string& path) {
         if (keyword == "format") {
             std::string f;
             words >> f;
-            if (f == "ascii") format = PlyFormat::Ascii;
-            else if (f == "binary_little_endian") format = PlyFormat::BinaryLittle;
-            else if (f == "binary_big_endian") format = PlyFormat::BinaryBig;
-            else throw InputError(path + ": unknown PLY format '" + f + "'");
+            if (f == "ascii")
+                format = PlyFormat::Ascii;
+            else if (f == "binary_little_endian")
+                format = PlyFormat::BinaryLittle;
+            else if (f == "binary_big_endian")
+                format = PlyFormat::BinaryBig;
+            else
+                throw InputError(path + ": unknown PLY format '" + f + "'");
             sawFormat = true;
         } else if (keyword == "element") {
             PlyElement e;
@@ -203,8 +228,7 @@ MeshData readPlyMesh(const std::string& path) {
                 mesh.positions.push_back({float(values[size_t(ix)]), float(values[size_t(iy)]),
                                           float(values[size_t(iz)])});
                 if (hasNormals)
-                    mesh.normals.push_back({float(values[size_t(inx)]),
-                                            float(values[size_t(iny)]),
+                    mesh.normals.push_back({float(values[size_t(inx)]), float(values[size_t(iny)]),
                                             float(values[size_t(inz)])});
                 if (hasUvs)
                     mesh.uvs.push_back({float(values[size_t(iu)]), float(values[size_t(iv)])});
@@ -220,8 +244,8 @@ MeshData readPlyMesh(const std::string& path) {
     }
     for (uint32_t idx : mesh.indices)
         if (idx >= mesh.positions.size())
-            throw InputError(path + ": PLY face refers to vertex " + std::to_string(idx) +
-                             " of " + std::to_string(mesh.positions.size()));
+            throw InputError(path + ": PLY face refers to vertex " + std::to_string(idx) + " of " +
+                             std::to_string(mesh.positions.size()));
     if (mesh.indices.empty()) throw InputError(path + ": the PLY file contains no triangles");
     return mesh;
 }

@@ -27,7 +27,8 @@ constexpr uint32_t kDoublePrecision = 0x2000;
 
 template <typename T>
 T loadAt(const std::vector<unsigned char>& bytes, size_t offset, const std::string& path) {
-    if (offset + sizeof(T) > bytes.size()) throw InputError(path + ": serialized file is truncated");
+    if (offset + sizeof(T) > bytes.size())
+        throw InputError(path + ": serialized file is truncated");
     T v;
     std::memcpy(&v, bytes.data() + offset, sizeof(T));
     return v;
@@ -168,7 +169,8 @@ MeshData readSerializedMesh(const std::string& path, int index) {
     }
     if (flags & kHasColors) c.skip(size_t(vertexCount) * 3 * real);  // vertex colours unused
     const bool wideIndices = vertexCount > 0xFFFFFFFFull;
-    if (wideIndices) throw InputError(path + ": meshes with more than 2^32 vertices are not supported");
+    if (wideIndices)
+        throw InputError(path + ": meshes with more than 2^32 vertices are not supported");
     mesh.indices.resize(size_t(triangleCount) * 3);
     for (uint32_t& i : mesh.indices) {
         i = c.next<uint32_t>();

@@ -58,14 +58,19 @@ void readSensor(const Properties& sensor, CameraDesc& desc) {
         sensor.failParam("fov", "expected a field of view in (0, 180) degrees");
     if (sensor.has({"fov_axis", "fovAxis"})) {
         const std::string axis = sensor.getString({"fov_axis", "fovAxis"});
-        if (axis == "x") desc.fovAxis = FovAxis::X;
-        else if (axis == "y") desc.fovAxis = FovAxis::Y;
-        else if (axis == "diagonal") desc.fovAxis = FovAxis::Diagonal;
-        else if (axis == "smaller") desc.fovAxis = FovAxis::Smaller;
-        else if (axis == "larger") desc.fovAxis = FovAxis::Larger;
+        if (axis == "x")
+            desc.fovAxis = FovAxis::X;
+        else if (axis == "y")
+            desc.fovAxis = FovAxis::Y;
+        else if (axis == "diagonal")
+            desc.fovAxis = FovAxis::Diagonal;
+        else if (axis == "smaller")
+            desc.fovAxis = FovAxis::Smaller;
+        else if (axis == "larger")
+            desc.fovAxis = FovAxis::Larger;
         else
-            sensor.failParam("fov_axis", "expected x, y, diagonal, smaller or larger, got '" +
-                                             axis + "'");
+            sensor.failParam("fov_axis",
+                             "expected x, y, diagonal, smaller or larger, got '" + axis + "'");
     }
     desc.nearClip = sensor.getFloat({"near_clip", "nearClip"}, 1e-2f);
     desc.farClip = sensor.getFloat({"far_clip", "farClip"}, 1e4f);

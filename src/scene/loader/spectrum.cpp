@@ -17,8 +17,12 @@ double cmfX(double l) {
     return 1.056 * lobe(l, 599.8, 37.9, 31.0) + 0.362 * lobe(l, 442.0, 16.0, 26.7) -
            0.065 * lobe(l, 501.1, 20.4, 26.2);
 }
-double cmfY(double l) { return 0.821 * lobe(l, 568.8, 46.9, 40.5) + 0.286 * lobe(l, 530.9, 16.3, 31.1); }
-double cmfZ(double l) { return 1.217 * lobe(l, 437.0, 11.8, 36.0) + 0.681 * lobe(l, 459.0, 26.0, 13.8); }
+double cmfY(double l) {
+    return 0.821 * lobe(l, 568.8, 46.9, 40.5) + 0.286 * lobe(l, 530.9, 16.3, 31.1);
+}
+double cmfZ(double l) {
+    return 1.217 * lobe(l, 437.0, 11.8, 36.0) + 0.681 * lobe(l, 459.0, 26.0, 13.8);
+}
 
 // The visible range Mitsuba integrates over, in 1 nm steps.
 constexpr double kLambdaMin = 360.0;

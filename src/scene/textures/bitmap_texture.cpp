@@ -18,7 +18,8 @@ int wrapIndex(int i, int n, TextureWrap wrap) {
             if (m < 0) m += 2 * n;
             return m < n ? m : 2 * n - 1 - m;
         }
-        case TextureWrap::Clamp: return i < 0 ? 0 : (i >= n ? n - 1 : i);
+        case TextureWrap::Clamp:
+            return i < 0 ? 0 : (i >= n ? n - 1 : i);
     }
     return 0;
 }
@@ -53,8 +54,7 @@ Rgb BitmapTexture::eval(Vec2 uvIn) const {
     // Row 0 of the image is its top; v = 0 is the bottom.
     const float x = uv.x * float(w);
     const float y = (1.0f - uv.y) * float(h);
-    if (filter_ == TextureFilter::Nearest)
-        return texel(int(std::floor(x)), int(std::floor(y)));
+    if (filter_ == TextureFilter::Nearest) return texel(int(std::floor(x)), int(std::floor(y)));
     // Bilinear between the four nearest texel centres.
     const float fx = x - 0.5f, fy = y - 0.5f;
     const float x0f = std::floor(fx), y0f = std::floor(fy);

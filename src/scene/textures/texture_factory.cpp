@@ -21,11 +21,13 @@ std::string joined(const std::vector<std::string>& names) {
 // a `to_uv` transform. Both become one transform applied to (u, v, 0).
 Transform textureTransform(const Properties& props) {
     Transform t = props.getTransform({"to_uv", "toUV"});
-    const float uscale = props.getFloat({"uscale"}, 1.0f), vscale = props.getFloat({"vscale"}, 1.0f);
+    const float uscale = props.getFloat({"uscale"}, 1.0f),
+                vscale = props.getFloat({"vscale"}, 1.0f);
     const float uoffset = props.getFloat({"uoffset"}, 0.0f),
                 voffset = props.getFloat({"voffset"}, 0.0f);
     if (uscale != 1 || vscale != 1 || uoffset != 0 || voffset != 0)
-        t = Transform::translate(Vec3(uoffset, voffset, 0)) * Transform::scale(Vec3(uscale, vscale, 1)) * t;
+        t = Transform::translate(Vec3(uoffset, voffset, 0)) *
+            Transform::scale(Vec3(uscale, vscale, 1)) * t;
     return t;
 }
 
@@ -35,7 +37,8 @@ TextureRef createBitmap(const Properties& props) {
     const bool raw = props.getBool({"raw"}, false);
     const std::string filterName = props.getString({"filter_type", "filterType"}, "bilinear");
     TextureFilter filter = TextureFilter::Bilinear;
-    if (filterName == "nearest") filter = TextureFilter::Nearest;
+    if (filterName == "nearest")
+        filter = TextureFilter::Nearest;
     else if (filterName == "bilinear" || filterName == "ewa" || filterName == "trilinear")
         filter = TextureFilter::Bilinear;
     else
@@ -46,10 +49,14 @@ TextureRef createBitmap(const Properties& props) {
     const std::string wrapV = props.getString({"wrapModeV"}, wrapName);
     if (wrapV != wrapName) props.warn("different u and v wrap modes; '" + wrapName + "' is used");
     TextureWrap wrap = TextureWrap::Repeat;
-    if (wrapName == "repeat") wrap = TextureWrap::Repeat;
-    else if (wrapName == "mirror") wrap = TextureWrap::Mirror;
-    else if (wrapName == "clamp") wrap = TextureWrap::Clamp;
-    else props.failParam("wrap_mode", "expected repeat, mirror or clamp, got '" + wrapName + "'");
+    if (wrapName == "repeat")
+        wrap = TextureWrap::Repeat;
+    else if (wrapName == "mirror")
+        wrap = TextureWrap::Mirror;
+    else if (wrapName == "clamp")
+        wrap = TextureWrap::Clamp;
+    else
+        props.failParam("wrap_mode", "expected repeat, mirror or clamp, got '" + wrapName + "'");
     // 8-bit images are sRGB-encoded unless `raw`; EXR data is linear anyway.
     const float gamma = props.getFloat({"gamma"}, 0.0f);
     if (gamma != 0 && gamma != -1 && gamma != 2.2f)

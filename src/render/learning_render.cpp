@@ -1,0 +1,151 @@
+#include "render/learning_render.h"
+
+#include <chrono>
+
+#include "rrs/denoiser.h"
+#include "rrs/image_statistics.h"
+#include "rrs/policy.h"
+#include "scene/scene.h"
+
+namespace ears {
+
+std::vector<int> learningSppSchedule(int totalSpp) {
+    std::vector<int> sizes;
+    int remaining = totalSpp;
+    for (int i = 0; remaining > 0; ++i) {
+        int size = 1 << std::min(20, i / 8);
+        const int nextSize = 1 << std::min(20, (i + 1) / 8);
+        // Stretch the last iteration rather than leaving a remainder too small to matter.
+        if (remaining - size < nextSize) size = remaining;
+        sizes.push_back(std::min(size, remaining));
+        remaining -= sizes.back();
+    }
+    return sizes;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Adds `from` (weight wFrom) into `into` (weight wInto) pixel by pixel.
+void blendInto(Image& into, double wInto, const Image& from, double wFrom) {
+    if (into.empty()) {
+        into = from;
+        return;
+    }
+    const double total = wInto + wFrom;
+    if (!(total > 0)) return;
+    for (size_t i = 0; i < into.pixels().size(); ++i)
+        into.pixels()[i] = into.pixels()[i] * float(wInto / total) + from.pixels()[i] * float(wFrom / total);
+}
+
+}  // namespace
+
+LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
+                              const LearningBudget& budget, const PassOptions& baseOptions,
+                              int outlierRejection, const std::atomic<bool>* cancel,
+                              const ProgressCallback& progress) {
+    LearningResult result;
+    const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
+    ImageStatistics statistics(outlierRejection);
+    IterationMerger merger(true);
+    // The pixel estimate starts at a constant 0.5 (no information yet).
+    Image pixelEstimate(width, height);
+    for (auto& p : pixelEstimate.pixels()) p = Rgb(0.5f);
+    double auxiliarySpp = 0;
+
+    const std::vector<int> sppSchedule = budget.spp > 0 ? learningSppSchedule(budget.spp) : std::vector<int>{};
+    const auto start = Clock::now();
+    uint64_t sampleIndex = baseOptions.firstSampleIndex;
+    for (int iteration = 0;; ++iteration) {
+        const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+        RenderBudget iterationBudget;
+        iterationBudget.wholePasses = true;
+        if (budget.spp > 0) {
+            if (iteration >= int(sppSchedule.size())) break;
+            iterationBudget.spp = sppSchedule[size_t(iteration)];
+        } else {
+            const double left = budget.seconds - elapsed;
+            if (left <= 0.01) break;
+            double length = budget.firstIterationSeconds * double(1 << std::min(20, iteration / 8));
+            const double nextLength = budget.firstIterationSeconds * double(1 << std::min(20, (iteration + 1) / 8));
+            if (left - length < nextLength) length = left;  // the last one ends at the budget
+            iterationBudget.seconds = std::min(length, left);
+        }
+        if (cancel && cancel->load()) break;
+
+        policy.beginIteration(iteration);
+        statistics.beginIteration();
+        Film film(width, height, policy.pretraining());
+        const bool lastIteration = budget.spp > 0 ? iteration + 1 == int(sppSchedule.size())
+                                                  : iterationBudget.seconds >= budget.seconds - elapsed - 1e-9;
+        if (baseOptions.recordFactors && lastIteration) film.enableFactorMaps();
+        PassOptions options = baseOptions;
+        options.statistics = &statistics;
+        options.pixelEstimate = &pixelEstimate;
+        options.firstSampleIndex = sampleIndex;
+        options.auxiliary = policy.pretraining();
+        options.recordFactors = baseOptions.recordFactors && lastIteration;
+        const auto iterationStart = Clock::now();
+        // Progress over the whole render, not the iteration.
+        const int sppBefore = result.totalSpp;
+        ProgressCallback overall;
+        if (progress)
+            overall = [&](const PassProgress& p) {
+                PassProgress g;
+                g.passesDone = sppBefore + p.passesDone;
+                g.passesPlanned = budget.spp;
+                g.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+                g.budgetSeconds = budget.seconds;
+                progress(g);
+            };
+        const RenderRun run = renderPasses(scene, integrator, film, iterationBudget, options, cancel, overall);
+        sampleIndex += uint64_t(run.passes) + 1;
+        result.run.counters += run.counters;
+        result.run.costSum += run.costSum;
+        result.run.passes += run.passes;
+        result.run.interrupted = run.interrupted;
+        if (run.passes == 0 && run.counters.cameraSamples == 0) break;
+
+        const IterationEstimate estimate = statistics.endIteration();
+        IterationRecord record;
+        record.index = iteration;
+        record.spp = run.passes;
+        record.seconds = std::chrono::duration<double>(Clock::now() - iterationStart).count();
+        record.cost = estimate.cost;
+        record.variance = estimate.variance;
+        record.efficiency = estimate.cost * estimate.variance > 0 ? 1.0 / (estimate.cost * estimate.variance) : 0.0;
+        record.imageFactor = estimate.imageFactor;
+        record.pretraining = policy.pretraining();
+        record.rejected = estimate.rejected;
+        result.iterations.push_back(record);
+
+        // An interrupted iteration has pixels with one sample more than others; its mean
+        // image is still unbiased per pixel. Its spp for weighting is the passes completed
+        // (at least one, so a single interrupted pass is not dropped).
+        const Image mean = film.mean();
+        merger.add(mean, std::max(1, run.passes), estimate.variance);
+        result.totalSpp += run.passes;
+        if (film.hasAuxiliary()) {
+            blendInto(result.albedo, auxiliarySpp, film.albedo(), run.passes);
+            blendInto(result.normal, auxiliarySpp, film.normal(), run.passes);
+            auxiliarySpp += run.passes;
+        }
+        if (film.hasFactorMaps()) {
+            result.factorFilm = std::make_unique<Film>(std::move(film));
+        }
+        policy.endIteration(estimate.imageFactor);
+        if (run.interrupted) break;
+        // The next iteration's pixel estimate: the denoised merged image.
+        pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());
+    }
+    result.merged = merger.merged();
+    if (result.merged.empty()) result.merged = Image(width, height);
+    const std::vector<double> weights = merger.weights();
+    for (size_t i = 0; i < result.iterations.size() && i < weights.size(); ++i)
+        result.iterations[i].mergeWeight = weights[i];
+    result.run.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return result;
+}
+
+}  // namespace ears

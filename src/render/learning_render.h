@@ -1,0 +1,57 @@
+// The learning render loop of EARS and ADRRS (Rath et al. 2022, Sec. 5; the authors'
+// schedule in ../shared/notes/ears-reference.md): iterations of 1-spp passes with growing
+// lengths, classic RR during pre-training, the cache and image statistics rebuilt after
+// every iteration, the final image merged by inverse variance, and a denoised merged image
+// as the pixel estimate of the next iteration. Policies that do not learn never come here.
+#pragma once
+
+#include <atomic>
+#include <vector>
+
+#include "core/image.h"
+#include "render/film.h"
+#include "render/render_loop.h"
+
+namespace ears {
+
+class Scene;
+class RrsPolicy;
+
+struct IterationRecord {
+    int index = 0;
+    int spp = 0;
+    double seconds = 0;
+    double cost = 0;          // C: mean rays per camera sample (after outlier rejection)
+    double variance = 0;      // V: mean squared relative error per camera sample
+    double efficiency = 0;    // 1 / (C V)
+    double imageFactor = 1;   // sqrt(C / V), used by the next iteration
+    double mergeWeight = 0;   // final weight of the iteration in the merged image
+    bool pretraining = false;
+    size_t rejected = 0;      // outlier samples dropped
+};
+
+struct LearningBudget {
+    int spp = 0;              // total samples per pixel over all iterations (0 = none)
+    double seconds = 0;       // total time (0 = none); iteration lengths follow the schedule
+    double firstIterationSeconds = 1.0;  // doubles after every 8 iterations
+};
+
+struct LearningResult {
+    Image merged;             // the final image
+    Image albedo, normal;     // auxiliary features (rendered during pre-training)
+    std::unique_ptr<Film> factorFilm;  // RRS factor maps of the last iteration
+    std::vector<IterationRecord> iterations;
+    RenderRun run;            // summed over iterations
+    int totalSpp = 0;
+};
+
+// Iteration sizes for an spp budget: 2^floor(i / 8) spp each (1,...,1, 2,..., 4,...), the
+// last iteration stretched so the total is exact.
+std::vector<int> learningSppSchedule(int totalSpp);
+
+LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
+                              const LearningBudget& budget, const PassOptions& baseOptions,
+                              int outlierRejection, const std::atomic<bool>* cancel,
+                              const ProgressCallback& progress);
+
+}  // namespace ears

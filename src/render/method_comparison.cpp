@@ -1,0 +1,83 @@
+#include "render/method_comparison.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "core/log.h"
+#include "render/image_metrics.h"
+#include "rrs/policy_factory.h"
+#include "scene/scene.h"
+
+namespace ears {
+
+std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& reference,
+                                          const ComparisonOptions& options,
+                                          const std::atomic<bool>* cancel) {
+    std::vector<ComparisonRow> rows;
+    for (const std::string& method : options.methods) {
+        if (cancel && cancel->load()) break;
+        SessionOptions session = options.session;
+        session.rrs = method;
+        logInfo("compare: rendering with " + method);
+        SessionResult r = runRenderSession(scene, session, cancel);
+        ComparisonRow row;
+        row.method = canonicalRrsName(method);
+        row.seconds = r.run.seconds;
+        row.spp = r.stats["spp"]["mean"].get<double>();
+        row.raysPerSecond = r.stats["rays_per_second"].get<double>();
+        row.meanCost = r.stats["mean_cost_per_sample"].get<double>();
+        row.relMse = relativeMse(r.images.color, reference);
+        rows.push_back(row);
+        if (!options.outputStem.empty()) {
+            OutputPaths paths = outputPathsFor(options.outputStem + "_" + row.method + ".exr");
+            writeRenderOutputs(paths, r.images, r.stats);
+        }
+    }
+    const std::string baseline = canonicalRrsName(options.baseline);
+    const ComparisonRow* base = rows.empty() ? nullptr : &rows.front();
+    for (const ComparisonRow& r : rows)
+        if (r.method == baseline) base = &r;
+    if (base) {
+        const double baseWork = base->relMse * base->seconds;
+        for (ComparisonRow& r : rows) {
+            const double work = r.relMse * r.seconds;
+            r.speedup = work > 0 ? baseWork / work : 0.0;
+        }
+    }
+    return rows;
+}
+
+std::string comparisonTable(const std::vector<ComparisonRow>& rows) {
+    std::ostringstream s;
+    char line[200];
+    std::snprintf(line, sizeof line, "%-10s %9s %8s %10s %10s %12s %9s\n", "method", "seconds",
+                  "spp", "Mrays/s", "rays/spl", "relMSE", "speed-up");
+    s << line;
+    for (const ComparisonRow& r : rows) {
+        std::snprintf(line, sizeof line, "%-10s %9.2f %8.1f %10.3f %10.3f %12.5g %8.2fx\n",
+                      r.method.c_str(), r.seconds, r.spp, r.raysPerSecond / 1e6, r.meanCost,
+                      r.relMse, r.speedup);
+        s << line;
+    }
+    return s.str();
+}
+
+std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
+    std::ostringstream s;
+    s << "method,seconds,spp,rays_per_second,rays_per_sample,relmse,speedup\n";
+    for (const ComparisonRow& r : rows)
+        s << r.method << "," << r.seconds << "," << r.spp << "," << r.raysPerSecond << ","
+          << r.meanCost << "," << r.relMse << "," << r.speedup << "\n";
+    return s.str();
+}
+
+nlohmann::json comparisonJson(const std::vector<ComparisonRow>& rows) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const ComparisonRow& r : rows)
+        arr.push_back({{"method", r.method}, {"seconds", r.seconds}, {"spp", r.spp},
+                       {"rays_per_second", r.raysPerSecond}, {"rays_per_sample", r.meanCost},
+                       {"relmse", r.relMse}, {"speedup", r.speedup}});
+    return arr;
+}
+
+}  // namespace ears

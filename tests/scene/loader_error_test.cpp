@@ -1,0 +1,137 @@
+// Each kind of input error names the file, the line, the element and what was expected.
+#include "loader_fixture.h"
+#include "scene/factories.h"
+
+namespace ears::test {
+
+namespace {
+bool has(const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+}
+}  // namespace
+
+TEST_F(LoaderTest, MalformedXmlNamesFileAndLine) {
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n  <shape type=\"cube\">\n"
+        "  </shap>\n</scene>\n");
+    EXPECT_TRUE(has(e, path("scene.xml") + ":3:")) << e;
+    EXPECT_TRUE(has(e, "malformed XML")) << e;
+}
+
+TEST_F(LoaderTest, UnknownPluginTypeListsKnownTypes) {
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n"
+        "  <shape type=\"cube\">\n"
+        "    <bsdf type=\"foo\"/>\n"
+        "  </shape>\n</scene>\n");
+    EXPECT_TRUE(has(e, "scene.xml:3:")) << e;
+    EXPECT_TRUE(has(e, "<bsdf type=\"foo\">")) << e;
+    EXPECT_TRUE(has(e, "diffuse")) << e;  // one of the known types
+
+    const std::string s = loadError("<scene version=\"3.0.0\">\n<shape type=\"teapot\"/></scene>");
+    EXPECT_TRUE(has(s, "scene.xml:2:")) << s;
+    for (const std::string& known : knownShapeTypes()) EXPECT_TRUE(has(s, known)) << s;
+
+    const std::string i = loadError(
+        "<scene version=\"3.0.0\"><integrator type=\"bdpt\"/><shape type=\"cube\"/></scene>");
+    EXPECT_TRUE(has(i, "bdpt")) << i;
+    EXPECT_TRUE(has(i, "recursive_path")) << i;
+
+    const std::string t =
+        loadError(R"(<scene version="3.0.0"><shape type="cube"><bsdf type="diffuse">
+        <texture type="noise" name="reflectance"/></bsdf></shape></scene>)");
+    EXPECT_TRUE(has(t, "checkerboard")) << t;
+}
+
+TEST_F(LoaderTest, MissingMeshFileNamesThePathsTried) {
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n<shape type=\"obj\">\n"
+        "<string name=\"filename\" value=\"nothere.obj\"/>\n"
+        "</shape></scene>");
+    EXPECT_TRUE(has(e, "scene.xml:2:")) << e;
+    EXPECT_TRUE(has(e, "nothere.obj")) << e;
+    EXPECT_TRUE(has(e, path("nothere.obj"))) << e;
+}
+
+TEST_F(LoaderTest, MissingTextureFileIsAnError) {
+    const std::string e =
+        loadError(R"(<scene version="3.0.0"><shape type="cube"><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="gone.png"/>
+        </texture></bsdf></shape></scene>)");
+    EXPECT_TRUE(has(e, "gone.png")) << e;
+    EXPECT_TRUE(has(e, "<texture type=\"bitmap\">")) << e;
+}
+
+TEST_F(LoaderTest, MalformedNumbersNameTheParameter) {
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n<shape type=\"cube\">\n"
+        "<bsdf type=\"roughconductor\">\n"
+        "  <float name=\"alpha\" value=\"abc\"/>\n"
+        "</bsdf></shape></scene>");
+    EXPECT_TRUE(has(e, "scene.xml:4:")) << e;
+    EXPECT_TRUE(has(e, "expected a number in float 'alpha', got 'abc'")) << e;
+    EXPECT_TRUE(has(e, "<bsdf type=\"roughconductor\">")) << e;
+
+    const std::string i = loadError(R"(<scene version="3.0.0"><sensor type="perspective">
+        <sampler type="independent"><integer name="sample_count" value="1.5"/></sampler>
+        </sensor><shape type="cube"/></scene>)");
+    EXPECT_TRUE(has(i, "sample_count")) << i;
+
+    const std::string r =
+        loadError(R"(<scene version="3.0.0"><shape type="cube"><bsdf type="diffuse">
+        <rgb name="reflectance" value="0.1, 0.2"/></bsdf></shape></scene>)");
+    EXPECT_TRUE(has(r, "reflectance")) << r;
+    EXPECT_TRUE(has(r, "0.1, 0.2")) << r;
+
+    const std::string t = loadError(R"(<scene version="3.0.0"><sensor type="perspective">
+        <transform name="to_world"><translate x="one"/></transform></sensor></scene>)");
+    EXPECT_TRUE(has(t, "expected a number in translate 'x', got 'one'")) << t;
+
+    const std::string s =
+        loadError(R"(<scene version="0.5.0"><shape type="cube"><bsdf type="diffuse">
+        <spectrum name="reflectance" value="400:0.5, 500"/></bsdf></shape></scene>)");
+    EXPECT_TRUE(has(s, "wavelength:value")) << s;
+}
+
+TEST_F(LoaderTest, DanglingReferenceNamesTheId) {
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n<shape type=\"cube\">\n"
+        "  <ref id=\"nosuchbsdf\"/>\n</shape></scene>");
+    EXPECT_TRUE(has(e, "scene.xml:3:")) << e;
+    EXPECT_TRUE(has(e, "'nosuchbsdf'")) << e;
+    EXPECT_TRUE(has(e, "<shape type=\"cube\">")) << e;
+    const std::string m = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <ref name="interior" id="fog"/></shape></scene>)");
+    EXPECT_TRUE(has(m, "'fog'")) << m;
+}
+
+TEST_F(LoaderTest, UndefinedVariableIsAnError) {
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n<integrator type=\"$which\"/>"
+        "</scene>");
+    EXPECT_TRUE(has(e, "scene.xml:2:")) << e;
+    EXPECT_TRUE(has(e, "$which")) << e;
+}
+
+TEST_F(LoaderTest, StructuralErrors) {
+    EXPECT_TRUE(has(loadError("<notascene/>"), "<scene>"));
+    EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><bsdf type="diffuse" id="a"/>
+        <bsdf type="diffuse" id="a"/></scene>)"),
+                    "duplicate id 'a'"));
+    EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><shape type="cube"><float value="1"/>
+        </shape></scene>)"),
+                    "name"));
+    EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><shape type="cube"><wibble/>
+        </shape></scene>)"),
+                    "<wibble>"));
+    EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <spectrum name="reflectance" filename="x.spd"/></shape></scene>)"),
+                    "spectrum files not supported"));
+    EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><include filename="none.xml"/></scene>)"),
+                    "none.xml"));
+    EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><sensor type="orthographic"/></scene>)"),
+                    "perspective"));
+    EXPECT_THROW(loadScene(path("does_not_exist.xml")), InputError);
+}
+
+}  // namespace ears::test
