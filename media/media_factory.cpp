@@ -70,7 +70,7 @@ void acceptIgnoredTrackingParameters(const Properties& props) {
 }
 
 std::shared_ptr<const Medium> createHomogeneous(const Properties& props) {
-    const float scale = props.getFloat({"scale"}, 1.0f);
+    const float scale = props.getFloat({"scale", "densityMultiplier"}, 1.0f);
     if (!(scale >= 0) || !std::isfinite(scale)) props.failParam("scale", "must be >= 0");
     const bool hasAS = props.has({"sigma_a", "sigmaA"}) || props.has({"sigma_s", "sigmaS"});
     const bool hasTAlbedo = props.has({"sigma_t", "sigmaT"}) || props.has({"albedo"});
@@ -119,7 +119,7 @@ std::shared_ptr<const Medium> createHeterogeneous(const Properties& props) {
     desc.density = density->place(toWorld, !legacy);
     desc.albedo = albedo->place(toWorld, !legacy);
     desc.emission = emission->place(toWorld, !legacy);
-    desc.scale = props.getFloat({"scale"}, 1.0f);
+    desc.scale = props.getFloat({"scale", "densityMultiplier"}, 1.0f);
     desc.emissionScale = props.getFloat({"emission_scale", "Lescale"}, 1.0f);
     desc.phase = phaseOrIsotropic(props);
     desc.majorantResolution = props.getInt({"majorant_resolution"}, 0);
@@ -143,6 +143,14 @@ std::shared_ptr<VolumeGrid> loadGridFile(const Properties& props, const std::str
             return VolumeGrid::makeVdb(g.grid, g.unitToWorld, path);
         }
         VolFile f = readVolFile(path);
+        // Mitsuba 0.5/0.6: `min` and `max` together replace the box stored in the file.
+        if (props.has({"min"}) && props.has({"max"})) {
+            f.bounds.lo = props.getPoint({"min"}, f.bounds.lo);
+            f.bounds.hi = props.getPoint({"max"}, f.bounds.hi);
+            if (!(f.bounds.hi.x > f.bounds.lo.x && f.bounds.hi.y > f.bounds.lo.y &&
+                  f.bounds.hi.z > f.bounds.lo.z))
+                props.fail("gridvolume: 'max' must exceed 'min' on every axis");
+        }
         return VolumeGrid::makeVol(f.grid, f.bounds, path);
     } catch (const InputError& e) {
         props.fail(e.what());

@@ -99,4 +99,27 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     return out;
 }
 
+void writeVdbGrid(const std::string& path, const DenseGrid& grid, float voxelSize,
+                  const Vec3& origin, const std::string& gridName) {
+    initializeOpenVdb();
+    auto out = openvdb::FloatGrid::create(0.0f);
+    out->setName(gridName);
+    out->setGridClass(openvdb::GRID_FOG_VOLUME);
+    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    xform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
+    out->setTransform(xform);
+    auto acc = out->getAccessor();
+    for (int z = 0; z < grid.nz(); ++z)
+        for (int y = 0; y < grid.ny(); ++y)
+            for (int x = 0; x < grid.nx(); ++x) {
+                const float v = grid.voxel(x, y, z).r;
+                if (v != 0.0f) acc.setValue(openvdb::Coord(x, y, z), v);
+            }
+    try {
+        openvdb::io::File(path).write({out});
+    } catch (const std::exception& e) {
+        throw InputError(path + ": cannot write OpenVDB file: " + e.what());
+    }
+}
+
 }  // namespace ears

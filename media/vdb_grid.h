@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/transform.h"
+#include "core/vec.h"
 #include "media/dense_grid.h"
 
 namespace ears {
@@ -22,5 +23,12 @@ struct VdbGrid {
 // not a float grid, its transform is not affine, it is too large to densify, or it holds
 // negative values (level sets are not densities).
 VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName = "density");
+
+// Writes channel 0 of `grid` as an OpenVDB FloatGrid named `gridName` (only non-zero voxels
+// are stored), voxel (i, j, k) centred at origin + voxelSize * (i, j, k). For generated
+// scenes and tests that must not include OpenVDB themselves. Throws InputError on I/O
+// failure.
+void writeVdbGrid(const std::string& path, const DenseGrid& grid, float voxelSize,
+                  const Vec3& origin, const std::string& gridName = "density");
 
 }  // namespace ears

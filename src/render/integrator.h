@@ -58,6 +58,7 @@ public:
 struct PathSettings {
     int maxDepth = -1;          // Mitsuba semantics; -1 unlimited
     bool hideEmitters = false;
+    bool strictNormals = false;  // see IntegratorSettings::strictNormals
     int workDepthCap = 1000;    // hard bound on path depth when maxDepth is unlimited
     double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
     uint64_t maxMediumCollisions = 1000000;  // work bound per camera sample in media

@@ -36,7 +36,7 @@ struct SampleScope {
 class PathIntegrator final : public Integrator {
 public:
     PathIntegrator(const Scene& scene, RrsPolicy& policy, const PathSettings& settings)
-        : scene_(scene), lighting_(scene), policy_(policy), settings_(settings) {
+        : scene_(scene), lighting_(scene, settings.strictNormals), policy_(policy), settings_(settings) {
         maxDepth_ = settings.maxDepth < 0 ? settings.workDepthCap
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;
@@ -150,9 +150,9 @@ private:
         const std::optional<BsdfSample> bs = bsdf.sample(query, woLocal, uLobe, uDir);
         if (!bs || bs->weight.isBlack() || !mayReachLight) return contribution;
         const Vec3 wi = si.shading.toWorld(bs->wi);
-        // Reject samples whose geometric side disagrees with the shading side: they would
-        // leak light through the surface.
-        if (dot(wi, si.ng) * bs->wi.z <= 0 && !(bs->lobe & kLobeNull)) return contribution;
+        // strictNormals: reject samples whose geometric side disagrees with the shading side.
+        if (settings_.strictNormals && dot(wi, si.ng) * bs->wi.z <= 0 && !(bs->lobe & kLobeNull))
+            return contribution;
 
         SurfaceInteraction next;
         scope.raysSoFar += 1;

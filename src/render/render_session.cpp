@@ -89,6 +89,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     PathSettings ps;
     ps.maxDepth = options.maxDepth.value_or(is.maxDepth);
     ps.hideEmitters = is.hideEmitters;
+    ps.strictNormals = is.strictNormals;
     // A scene without media never runs medium code: the surface integrator serves it even
     // when the file asks for volpath. Media force the volumetric integrator, whatever the
     // file says (a surface integrator would silently ignore them).

@@ -13,8 +13,8 @@ namespace {
 constexpr int kMaxNullCrossings = 256;
 }  // namespace
 
-SurfaceLighting::SurfaceLighting(const Scene& scene)
-    : scene_(scene), hasNull_(scene.hasNullSurfaces()) {}
+SurfaceLighting::SurfaceLighting(const Scene& scene, bool strictNormals)
+    : scene_(scene), hasNull_(scene.hasNullSurfaces()), strictNormals_(strictNormals) {}
 
 bool SurfaceLighting::traceThroughNull(Ray ray, SurfaceInteraction& si, double& rays,
                                        RenderCounters& counters) const {
@@ -63,9 +63,7 @@ Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
     const std::optional<EmitterSample> es = emitter->sample(si.p, uPoint);
     if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
     const Vec3 wiLocal = si.shading.toLocal(es->wi);
-    // Light arriving from the geometric back side must not pass through the surface
-    // (unless the BSDF transmits, which eval() decides).
-    if (dot(es->wi, si.ng) * wiLocal.z <= 0) return {};
+    if (strictNormals_ && dot(es->wi, si.ng) * wiLocal.z <= 0) return {};
     const Rgb f = bsdf.eval(query, woLocal, wiLocal);
     if (f.isBlack()) return {};
     Ray shadow = es->dist < kInfinity ? si.spawnRayTo(es->p) : si.spawnRay(es->wi);

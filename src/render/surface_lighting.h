@@ -15,7 +15,7 @@ class Scene;
 
 class SurfaceLighting {
 public:
-    explicit SurfaceLighting(const Scene& scene);
+    SurfaceLighting(const Scene& scene, bool strictNormals);
 
     // Closest hit that is not a pure null (index-matched, non-emitting) surface. Each
     // extra segment through a null surface is counted as a continuation ray.
@@ -39,6 +39,7 @@ public:
 private:
     const Scene& scene_;
     bool hasNull_ = false;
+    bool strictNormals_ = false;
 };
 
 }  // namespace ears

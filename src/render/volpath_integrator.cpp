@@ -305,7 +305,7 @@ private:
                 bsdf.sample(query, woLocal, scope.rng.nextFloat(), scope.rng.next2D());
             if (bs && !bs->weight.isBlack()) {
                 const Vec3 wi = si.shading.toWorld(bs->wi);
-                if (dot(wi, si.ng) * bs->wi.z > 0) {
+                if (!settings_.strictNormals || dot(wi, si.ng) * bs->wi.z > 0) {
                     child.weights.beta *= bs->weight;
                     child.weights.rL = bs->pdf > 0 ? child.weights.rU / bs->pdf : child.weights.rU;
                     child.specular = bs->isDelta();
@@ -345,7 +345,7 @@ private:
         Vec3 origin = p;
         if (si) {
             const Vec3 wiLocal = si->shading.toLocal(es->wi);
-            if (dot(es->wi, si->ng) * wiLocal.z <= 0) return {};
+            if (settings_.strictNormals && dot(es->wi, si->ng) * wiLocal.z <= 0) return {};
             f = bsdf->eval(query, woLocal, wiLocal);
             scatterPdf = bsdf->pdf(query, woLocal, wiLocal);
             medium = mediumAfterCrossing(*si, es->wi, st.medium);

@@ -121,8 +121,8 @@ private:
     [[noreturn]] void failAt(const Source& src, const pugi::xml_node& node,
                              const std::string& message) const {
         const std::string where = parent_ ? describeElement(*parent_) + ": " : std::string();
-        throw InputError(formatLocation(src.name, src.lineOf(node),
-                                        where + nodeLabel(node) + ": " + message));
+        throw InputError(
+            formatLocation(src.name, src.lineOf(node), where + nodeLabel(node) + ": " + message));
     }
 
     // --- attributes and $-substitution ----------------------------------------------

@@ -1,5 +1,9 @@
 #include "scene/mesh_data.h"
 
+#include <cstring>
+#include <unordered_map>
+#include <vector>
+
 namespace ears {
 
 MeshData makeRectangleMesh() {
@@ -36,6 +40,41 @@ MeshData makeCubeMesh() {
         for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
     }
     return m;
+}
+
+void computeVertexNormals(MeshData& mesh) {
+    // Key vertices by their exact position bits.
+    std::unordered_map<uint64_t, std::vector<uint32_t>> byPosition;
+    auto key = [](const Vec3& p) {
+        uint32_t b[3];
+        std::memcpy(b, &p, sizeof b);
+        uint64_t h = 1469598103934665603ULL;
+        for (uint32_t v : b) h = (h ^ v) * 1099511628211ULL;
+        return h;
+    };
+    std::vector<Vec3> accumulated(mesh.positions.size(), Vec3(0.0f));
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const uint32_t i[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+        const Vec3 n = normalize(cross(mesh.positions[i[1]] - mesh.positions[i[0]],
+                                       mesh.positions[i[2]] - mesh.positions[i[0]]));
+        if (!isFinite(n) || lengthSquared(n) == 0) continue;
+        for (int k = 0; k < 3; ++k) {
+            const Vec3 e1 = normalize(mesh.positions[i[(k + 1) % 3]] - mesh.positions[i[k]]);
+            const Vec3 e2 = normalize(mesh.positions[i[(k + 2) % 3]] - mesh.positions[i[k]]);
+            const float angle = safeAcos(dot(e1, e2));
+            accumulated[i[k]] += n * angle;
+        }
+    }
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) byPosition[key(mesh.positions[v])].push_back(v);
+    mesh.normals.assign(mesh.positions.size(), Vec3(0, 0, 1));
+    for (const auto& [k, verts] : byPosition) {
+        (void)k;
+        Vec3 sum(0.0f);
+        for (uint32_t v : verts) sum += accumulated[v];
+        const float len = length(sum);
+        for (uint32_t v : verts)
+            mesh.normals[v] = len > 0 ? sum / len : Vec3(0, 0, 1);
+    }
 }
 
 }  // namespace ears

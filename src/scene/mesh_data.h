@@ -19,6 +19,9 @@ struct MeshData {
 // Mitsuba's built-in shapes as meshes: rectangle [-1,1]^2 at z = 0 facing +z, and the cube
 // [-1,1]^3 with outward faces.
 MeshData makeRectangleMesh();
+// Smooth per-vertex normals: angle-weighted face normals (Thurmer and Wuthrich 1998),
+// summed over all vertices at the same position so split vertices share a normal.
+void computeVertexNormals(MeshData& mesh);
 MeshData makeCubeMesh();
 
 }  // namespace ears

@@ -28,6 +28,10 @@ struct IntegratorSettings {
     float splittingMin = 0.05f, splittingMax = 20.0f;
     int outlierRejection = -1;   // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)
     bool hideEmitters = false;
+    // Mitsuba 0.5's strictNormals: reject light and BSDF directions on which the geometric
+    // and the shading normal disagree (no light leaks through smooth-shaded meshes, at the
+    // price of darkening near silhouettes). Off by default, as in Mitsuba 3.
+    bool strictNormals = false;
     bool typeWasDefaulted = true;  // true when the scene did not name an integrator
 };
 

@@ -47,12 +47,20 @@ BsdfRef defaultBsdf(const Properties& shapeProps, bool isEmitter, bool isMediumB
     return createBsdf(p);
 }
 
-MeshData readMeshFile(const Properties& props, const std::string& type) {
+MeshData readMeshFile(const Properties& props, const std::string& type, bool* fileFaceNormals) {
     const std::string path = props.resolvePath(props.getString({"filename"}));
     try {
-        if (type == "obj") return readObjMesh(path);
+        if (type == "obj") {
+            MeshData mesh = readObjMesh(path);
+            // Mitsuba flips OBJ texture coordinates by default (flip_tex_coords): OBJ puts
+            // v = 0 at the image's bottom, Mitsuba's textures at its top.
+            if (props.getBool({"flip_tex_coords", "flipTexCoords"}, true))
+                for (Vec2& uv : mesh.uvs) uv.y = 1.0f - uv.y;
+            return mesh;
+        }
         if (type == "ply") return readPlyMesh(path);
-        return readSerializedMesh(path, props.getInt({"shape_index", "shapeIndex"}, 0));
+        return readSerializedMesh(path, props.getInt({"shape_index", "shapeIndex"}, 0),
+                                  fileFaceNormals);
     } catch (const InputError& e) {
         props.fail(e.what());
     }
@@ -63,8 +71,12 @@ ShapeRef makeShapeGeometry(const Properties& props) {
     const Transform toWorld = props.getTransform({"to_world", "toWorld"});
     const bool flip = props.getBool({"flip_normals", "flipNormals"}, false);
     if (type == "obj" || type == "ply" || type == "serialized") {
-        const bool faceNormals = props.getBool({"face_normals", "faceNormals"}, false);
-        MeshData mesh = readMeshFile(props, type);
+        bool fileFaceNormals = false;
+        MeshData mesh = readMeshFile(props, type, &fileFaceNormals);
+        const bool faceNormals =
+            props.getBool({"face_normals", "faceNormals"}, false) || fileFaceNormals;
+        // Like Mitsuba, a mesh file without normals is shaded smoothly unless face_normals.
+        if (!faceNormals && mesh.normals.empty()) computeVertexNormals(mesh);
         return makeTriangleMesh(std::move(mesh), toWorld, flip, faceNormals);
     }
     if (type == "rectangle") return makeTriangleMesh(makeRectangleMesh(), toWorld, flip, false);

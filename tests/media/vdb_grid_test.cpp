@@ -123,6 +123,23 @@ TEST(VdbGrid, TransmittanceEstimatorsAreUnbiasedThroughTheSphere) {
     }
 }
 
+TEST(VdbGrid, WriteRoundTrip) {
+    std::vector<float> data(6 * 5 * 4, 0.0f);
+    for (size_t i = 0; i < data.size(); i += 3) data[i] = 0.5f + float(i);
+    const DenseGrid grid(6, 5, 4, 1, data);
+    const std::string path = tempPath("written.vdb");
+    writeVdbGrid(path, grid, 0.25f, Vec3(-1, 0, 2), "smoke");
+    const VdbGrid g = loadVdbGrid(path, "smoke");
+    std::remove(path.c_str());
+    const GridField f = VolumeGrid::makeVdb(g.grid, g.unitToWorld, path)->place(Transform(), false);
+    for (int z = 0; z < 4; ++z)
+        for (int y = 0; y < 5; ++y)
+            for (int x = 0; x < 6; ++x)
+                ASSERT_NEAR(f.eval(Vec3(-1 + 0.25f * x, 0.25f * y, 2 + 0.25f * z)).r,
+                            grid.voxel(x, y, z).r, 1e-4f)
+                    << x << " " << y << " " << z;
+}
+
 void expectVdbError(const std::string& path, const std::string& grid, const std::string& needle) {
     try {
         loadVdbGrid(path, grid);

@@ -67,5 +67,25 @@ TEST(MitsubaReference, SurfaceAreaLight) {
     runReferenceCase({"test_surf_area_light_volpath.xml", "test_surf_area_light", "path"});
 }
 
+TEST(MitsubaReference, HomogeneousMediumAreaLight) {
+    runReferenceCase({"test_homo_area_light_volpath.xml", "test_homo_area_light", "volpath"});
+}
+
+TEST(MitsubaReference, HomogeneousMediumBehindNullBoundaryEnvmap) {
+    runReferenceCase({"test_homo_null_envmap_volpath.xml", "test_homo_null_envmap", "volpath"});
+}
+
+TEST(MitsubaReference, ObjectInsideHomogeneousMedium) {
+    runReferenceCase({"test_homo_obj_inside_medium_volpath.xml", "test_homo_obj_inside_medium", "volpath"});
+}
+
+TEST(MitsubaReference, ChromaticHomogeneousMediumSpectralMis) {
+    runReferenceCase({"test_homo_spectral_sigmat_volpathmis.xml", "test_homo_spectral_sigmat", "volpathmis"});
+}
+
+TEST(MitsubaReference, HeterogeneousGridMedium) {
+    runReferenceCase({"test_hetero_sigmat_volpath.xml", "test_hetero_sigmat", "volpath"});
+}
+
 }  // namespace
 }  // namespace ears

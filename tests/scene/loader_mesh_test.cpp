@@ -70,9 +70,10 @@ void expectUnitQuad(const MeshData& m) {
 }
 
 // One mesh record of a serialized file: header, then the zlib-compressed body.
-std::string serializedMesh(uint16_t version, bool isDouble, const MeshData& m) {
+std::string serializedMesh(uint16_t version, bool isDouble, const MeshData& m,
+                           uint32_t extraFlags = 0) {
     std::string body;
-    const uint32_t flags = 0x0001 | 0x0002 | (isDouble ? 0x2000u : 0x1000u);
+    const uint32_t flags = 0x0001 | 0x0002 | (isDouble ? 0x2000u : 0x1000u) | extraFlags;
     put(body, flags);
     if (version == 4) body += std::string("mesh") + '\0';
     put(body, uint64_t(m.positions.size()));
@@ -162,11 +163,16 @@ TEST_F(LoaderTest, SerializedRoundTripWithSeveralMeshes) {
     EXPECT_NEAR(scene->shapes[0]->bounds().lo.z, 2.0f, 1e-6f);
     EXPECT_NEAR(scene->shapes[0]->surfaceArea(), 2.0f, 1e-5f);
 
-    // Version 3: no name, 32-bit offsets.
-    std::string v3 = serializedMesh(3, false, triangleAt(5));
+    // Version 3: no name, 32-bit offsets; this one asks for face normals (flag 0x10).
+    std::string v3 = serializedMesh(3, false, triangleAt(5), 0x0010);
     put(v3, uint32_t(0));
     put(v3, uint32_t(1));
-    EXPECT_EQ(readSerializedMesh(write("v3.serialized", v3), 0).positions[0], Vec3(0, 0, 5));
+    bool faceNormals = false;
+    EXPECT_EQ(readSerializedMesh(write("v3.serialized", v3), 0, &faceNormals).positions[0],
+              Vec3(0, 0, 5));
+    EXPECT_TRUE(faceNormals);
+    readSerializedMesh(p, 1, &faceNormals);
+    EXPECT_FALSE(faceNormals);
 }
 
 TEST_F(LoaderTest, SerializedCorruptDataIsAnError) {

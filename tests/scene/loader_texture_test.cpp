@@ -18,12 +18,12 @@ Image fourColours() {
 }
 }  // namespace
 
-TEST(LoaderBitmapTexture, VZeroIsTheBottomRowAndNearestPicksTexels) {
+TEST(LoaderBitmapTexture, VZeroIsTheTopRowAndNearestPicksTexels) {
     const BitmapTexture t(fourColours(), TextureFilter::Nearest, TextureWrap::Repeat, Transform());
-    EXPECT_EQ(t.eval({0.25f, 0.25f}), Rgb(0, 0, 1));  // bottom-left
-    EXPECT_EQ(t.eval({0.75f, 0.25f}), Rgb(1, 1, 1));
-    EXPECT_EQ(t.eval({0.25f, 0.75f}), Rgb(1, 0, 0));  // top-left
-    EXPECT_EQ(t.eval({1.25f, 0.75f}), Rgb(1, 0, 0));  // repeat
+    EXPECT_EQ(t.eval({0.25f, 0.75f}), Rgb(0, 0, 1));  // bottom-left (v = 0.75)
+    EXPECT_EQ(t.eval({0.75f, 0.75f}), Rgb(1, 1, 1));
+    EXPECT_EQ(t.eval({0.25f, 0.25f}), Rgb(1, 0, 0));  // top-left (v = 0.25)
+    EXPECT_EQ(t.eval({1.25f, 0.25f}), Rgb(1, 0, 0));  // repeat
     EXPECT_NEAR(t.mean().r, 0.5f, 1e-6f);
 }
 
@@ -38,13 +38,13 @@ TEST(LoaderBitmapTexture, BilinearInterpolatesBetweenTexelCentres) {
     EXPECT_NEAR(left.b, 0.5f, 1e-6f);
     EXPECT_NEAR(left.g, 0.0f, 1e-6f);
     // Clamp: beyond the edge the edge texel holds.
-    EXPECT_EQ(t.eval({-3.0f, 0.25f}), Rgb(0, 0, 1));
+    EXPECT_EQ(t.eval({-3.0f, 0.75f}), Rgb(0, 0, 1));
 }
 
 TEST(LoaderBitmapTexture, MirrorWrapReflects) {
     const BitmapTexture t(fourColours(), TextureFilter::Nearest, TextureWrap::Mirror, Transform());
-    EXPECT_EQ(t.eval({1.25f, 0.25f}), Rgb(1, 1, 1));  // mirrored: x texel 1
-    EXPECT_EQ(t.eval({1.75f, 0.25f}), Rgb(0, 0, 1));
+    EXPECT_EQ(t.eval({1.25f, 0.75f}), Rgb(1, 1, 1));  // mirrored: x texel 1
+    EXPECT_EQ(t.eval({1.75f, 0.75f}), Rgb(0, 0, 1));
 }
 
 TEST(LoaderCheckerboard, QuartersAndToUv) {

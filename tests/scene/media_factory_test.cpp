@@ -88,6 +88,17 @@ TEST_F(MediaFactoryTest, HeterogeneousMitsuba05GridVolume) {
     EXPECT_TRUE(allWarnings().empty()) << allWarnings();
 }
 
+TEST_F(MediaFactoryTest, GridVolumeMinMaxOverrideTheFileBox) {
+    const auto s = load(scene("0.5.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="density" type="gridvolume"><string name="filename" value="ramp.vol"/>
+            <point name="min" x="10" y="0" z="0"/><point name="max" x="14" y="1" z="1"/>
+        </volume><float name="densityMultiplier" value="2"/></medium>)"));
+    const Medium& m = onlyMedium(*s);
+    EXPECT_NEAR(m.at(Vec3(12.0f, 0.5f, 0.5f)).sigmaT().r, 4.0f, 1e-4f);
+    EXPECT_NEAR(m.bounds().lo.x, 10.0f, 1e-5f);
+    EXPECT_NEAR(m.bounds().hi.x, 14.0f, 1e-5f);
+}
+
 TEST_F(MediaFactoryTest, HeterogeneousMitsuba3SigmaT) {
     const auto s = load(scene("3.0.0", R"(<medium type="heterogeneous" id="m">
         <float name="scale" value="5"/>

@@ -14,6 +14,7 @@ MeshData readObjMesh(const std::string& path);
 // Stanford PLY: ascii, binary_little_endian, binary_big_endian.
 MeshData readPlyMesh(const std::string& path);
 // Mitsuba's zlib-compressed `.serialized` format (versions 3 and 4), mesh number `index`.
-MeshData readSerializedMesh(const std::string& path, int index);
+// `faceNormals`, if given, receives the file's request for flat shading.
+MeshData readSerializedMesh(const std::string& path, int index, bool* faceNormals = nullptr);
 
 }  // namespace ears

@@ -22,6 +22,7 @@ constexpr uint16_t kMagic = 0x041C;
 constexpr uint32_t kHasNormals = 0x0001;
 constexpr uint32_t kHasUvs = 0x0002;
 constexpr uint32_t kHasColors = 0x0008;
+constexpr uint32_t kFaceNormals = 0x0010;
 constexpr uint32_t kSinglePrecision = 0x1000;
 constexpr uint32_t kDoublePrecision = 0x2000;
 
@@ -95,7 +96,7 @@ private:
 
 }  // namespace
 
-MeshData readSerializedMesh(const std::string& path, int index) {
+MeshData readSerializedMesh(const std::string& path, int index, bool* faceNormals) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open serialized mesh file");
     const std::vector<unsigned char> file((std::istreambuf_iterator<char>(in)),
@@ -137,6 +138,7 @@ MeshData readSerializedMesh(const std::string& path, int index) {
     if (version == 4) c.nextCString();  // the mesh name
     const uint64_t vertexCount = c.next<uint64_t>();
     const uint64_t triangleCount = c.next<uint64_t>();
+    if (faceNormals) *faceNormals = (flags & kFaceNormals) != 0;
     const bool isDouble = (flags & kDoublePrecision) != 0;
     if (!isDouble && !(flags & kSinglePrecision))
         throw InputError(path + ": serialized mesh names neither single nor double precision");

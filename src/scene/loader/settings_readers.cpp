@@ -161,8 +161,7 @@ void readIntegrator(const Properties& integrator, IntegratorSettings& out) {
     out.outlierRejection =
         integrator.getInt({"outlierRejection", "outlier_rejection"}, out.outlierRejection);
     out.hideEmitters = integrator.getBool({"hide_emitters", "hideEmitters"}, false);
-    if (integrator.getBool({"strictNormals", "strict_normals"}, false))
-        integrator.warn("strictNormals is accepted but has no effect in this renderer");
+    out.strictNormals = integrator.getBool({"strictNormals", "strict_normals"}, false);
     // lajolla's stage selector; it has no meaning here.
     integrator.getInt({"version"}, 0);
 }

@@ -51,9 +51,10 @@ Rgb BitmapTexture::eval(Vec2 uvIn) const {
         uv = {p.x, p.y};
     }
     const int w = image_.width(), h = image_.height();
-    // Row 0 of the image is its top; v = 0 is the bottom.
+    // Mitsuba's convention: uv (0, 0) is the image's top-left texel corner (OBJ files get
+    // their v flipped at load time instead).
     const float x = uv.x * float(w);
-    const float y = (1.0f - uv.y) * float(h);
+    const float y = uv.y * float(h);
     if (filter_ == TextureFilter::Nearest) return texel(int(std::floor(x)), int(std::floor(y)));
     // Bilinear between the four nearest texel centres.
     const float fx = x - 0.5f, fy = y - 0.5f;

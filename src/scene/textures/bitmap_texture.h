@@ -1,5 +1,5 @@
 // Mitsuba's `bitmap` texture: an image looked up by uv, with uv (0,0) at the image's
-// bottom-left corner (Mitsuba flips v), bilinear or nearest filtering and a wrap mode.
+// top-left corner (as in Mitsuba; OBJ loading flips v), bilinear or nearest filtering and a wrap mode.
 #pragma once
 
 #include "core/image.h"
