@@ -30,6 +30,7 @@ struct Rgb {
     constexpr bool isBlack() const { return r == 0 && g == 0 && b == 0; }
     constexpr float average() const { return (r + g + b) * (1.0f / 3.0f); }
     constexpr float maxValue() const { return r > g ? (r > b ? r : b) : (g > b ? g : b); }
+    constexpr float minValue() const { return r < g ? (r < b ? r : b) : (g < b ? g : b); }
     // Rec. 709 / linear sRGB luminance.
     constexpr float luminance() const { return 0.212671f * r + 0.715160f * g + 0.072169f * b; }
     bool isFinite() const { return std::isfinite(r) && std::isfinite(g) && std::isfinite(b); }

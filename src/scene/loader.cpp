@@ -620,7 +620,9 @@ private:
         Properties props = makeProperties(src, node);
         std::vector<Properties> nested = fillProperties(src, node, props);
         readSensor(props, scene_->cameraDesc);
+        // Mitsuba 0.5 scenes reference the camera's medium unnamed, 3.x ones as "medium".
         scene_->cameraMedium = props.getMedium("");
+        if (!scene_->cameraMedium) scene_->cameraMedium = props.getMedium("medium");
         props.warnUnused();
         for (const Properties& sub : nested) {
             if (sub.tag() == "film") {

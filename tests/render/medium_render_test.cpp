@@ -1,0 +1,191 @@
+// Volumetric renders with analytic answers, checked per pixel by a z-test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render_test_util.h"
+
+namespace ears {
+namespace {
+
+// A non-absorbing medium inside a null-bounded sphere, lit by a uniform environment:
+// radiance stays uniform everywhere, so every pixel equals the environment whatever the
+// path does in the medium. Chromatic sigma_t exercises the spectral MIS of all channels.
+TEST(MediumFurnace, AlbedoOneMediumUnderConstantEnvironmentReturnsTheEnvironment) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <sensor type="perspective">
+    <float name="fov" value="30"/>
+    <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="6"/><integer name="height" value="6"/></film>
+  </sensor>
+  <medium type="homogeneous" id="m">
+    <rgb name="sigma_t" value="0.5, 2, 8"/>
+    <rgb name="albedo" value="1"/>
+    <phase type="hg"><float name="g" value="0.6"/></phase>
+  </medium>
+  <shape type="sphere">
+    <float name="radius" value="1"/>
+    <bsdf type="null"/>
+    <ref name="interior" id="m"/>
+  </shape>
+  <emitter type="constant"><rgb name="radiance" value="1, 0.5, 2"/></emitter>
+</scene>)";
+    auto scene = test::sceneFromXml(xml);
+    SessionOptions options;
+    options.spp = 512;
+    options.rrs = "classic";
+    options.rrDepth = 3;
+    options.seed = 21;
+    const SessionResult r = runRenderSession(*scene, options, nullptr);
+    EXPECT_GT(r.run.counters.realScatterEvents, 0u);
+    test::expectPixelsMatch(*r.film, Rgb(1, 0.5f, 2));
+}
+
+// A purely absorbing slab of thickness d in front of a uniform environment, seen head-on
+// through a narrow field of view: L = Le exp(-sigma_a d) per channel (Beer-Lambert). The
+// narrow view keeps the slant path within 1e-4 of d.
+TEST(MediumSlab, TransmittanceFollowsBeerLambert) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <sensor type="perspective">
+    <float name="fov" value="1"/>
+    <transform name="to_world"><lookat origin="0, 0, 10" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+  </sensor>
+  <medium type="homogeneous" id="m">
+    <rgb name="sigma_a" value="0.2, 1, 3"/>
+    <rgb name="sigma_s" value="0"/>
+  </medium>
+  <shape type="cube">
+    <transform name="to_world"><scale x="5" y="5" z="0.5"/></transform>
+    <bsdf type="null"/>
+    <ref name="interior" id="m"/>
+  </shape>
+  <emitter type="constant"><rgb name="radiance" value="2"/></emitter>
+</scene>)";
+    auto scene = test::sceneFromXml(xml);
+    const SessionResult r = test::renderScene(*scene, 4096, "none", 22);
+    test::expectPixelsMatch(*r.film, Rgb(2 * std::exp(-0.2f), 2 * std::exp(-1.0f), 2 * std::exp(-3.0f)));
+}
+
+// An emitting, absorbing slab (no scattering) against a black background:
+// L = Le (1 - exp(-sigma_a d)).
+TEST(MediumSlab, EmissionOnlyMediumMatchesTheIntegral) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <sensor type="perspective">
+    <float name="fov" value="1"/>
+    <transform name="to_world"><lookat origin="0, 0, 10" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+  </sensor>
+  <medium type="homogeneous" id="m">
+    <rgb name="sigma_a" value="0.5, 1, 2"/>
+    <rgb name="sigma_s" value="0"/>
+    <rgb name="radiance" value="3, 2, 1"/>
+  </medium>
+  <shape type="cube">
+    <transform name="to_world"><scale x="5" y="5" z="0.5"/></transform>
+    <bsdf type="null"/>
+    <ref name="interior" id="m"/>
+  </shape>
+</scene>)";
+    auto scene = test::sceneFromXml(xml);
+    const SessionResult r = test::renderScene(*scene, 4096, "none", 23);
+    test::expectPixelsMatch(*r.film, Rgb(3 * (1 - std::exp(-0.5f)), 2 * (1 - std::exp(-1.0f)),
+                                         1 * (1 - std::exp(-2.0f))));
+}
+
+// A camera inside an infinite, non-absorbing homogeneous medium with an emissive sphere
+// around it: the medium only redirects light inside a closed emitter of radiance Le, so
+// every pixel sees Le (an interior furnace with scattering and NEE through the medium).
+TEST(MediumFurnace, CameraInsideScatteringMediumInsideEmitter) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <medium type="homogeneous" id="fog">
+    <rgb name="sigma_t" value="0.8, 0.3, 1.5"/>
+    <rgb name="albedo" value="1"/>
+    <phase type="hg"><float name="g" value="-0.4"/></phase>
+  </medium>
+  <sensor type="perspective">
+    <float name="fov" value="60"/>
+    <transform name="to_world"><lookat origin="0.2, 0, 0" target="1, 0.3, 1" up="0, 1, 0"/></transform>
+    <ref name="medium" id="fog"/>
+    <film type="hdrfilm"><integer name="width" value="5"/><integer name="height" value="5"/></film>
+  </sensor>
+  <shape type="sphere">
+    <float name="radius" value="3"/>
+    <boolean name="flip_normals" value="true"/>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+    <emitter type="area"><rgb name="radiance" value="1.5"/></emitter>
+  </shape>
+</scene>)";
+    auto scene = test::sceneFromXml(xml);
+    ASSERT_NE(scene->cameraMedium, nullptr);
+    const SessionResult r = test::renderScene(*scene, 1024, "classic", 24);
+    EXPECT_GT(r.run.counters.realScatterEvents, 0u);
+    test::expectPixelsMatch(*r.film, Rgb(1.5f));
+}
+
+// Numerical stress through the whole integrator: extreme densities, albedos, anisotropy and
+// scene scales give finite images and bounded work.
+TEST(MediumStress, ExtremeParametersGiveFiniteImagesAndBoundedWork) {
+    const std::string base = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <float name="near_clip" value="$near"/>
+    <float name="far_clip" value="$far"/>
+    <transform name="to_world"><lookat origin="0, 0, $dist" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+  </sensor>
+  <medium type="homogeneous" id="m">
+    <rgb name="sigma_t" value="$sigma"/>
+    <rgb name="albedo" value="$albedo"/>
+    <phase type="hg"><float name="g" value="$g"/></phase>
+  </medium>
+  <shape type="sphere">
+    <float name="radius" value="$radius"/>
+    <bsdf type="null"/>
+    <ref name="interior" id="m"/>
+  </shape>
+  <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+</scene>)";
+    int cases = 0;
+    for (const char* scale : {"1e-3", "1", "1e4"})
+        for (const char* sigma : {"1e-6", "1", "1e6"})
+            for (const char* albedo : {"0", "0.999999"})
+                for (const char* g : {"-0.999", "0.999"}) {
+                    const double s = std::stod(scale);
+                    // sigma is given per world unit; scale it with the scene so optical
+                    // thicknesses stay extreme but comparable.
+                    const std::string sigmaWorld = std::to_string(std::stod(sigma) / s);
+                    auto scene = test::sceneFromXml(
+                        base, {{"dist", std::to_string(4 * s)}, {"radius", std::to_string(s)}, {"near", std::to_string(1e-2 * s)},
+                               {"far", std::to_string(1e3 * s)},
+                               {"sigma", sigmaWorld}, {"albedo", albedo}, {"g", g}});
+                    SCOPED_TRACE(std::string("scale ") + scale + " sigma " + sigma + " albedo " + albedo + " g " + g);
+                    const SessionResult r = test::renderScene(*scene, 8, "classic", 25);
+                    ASSERT_EQ(r.run.counters.cameraSamples, 16u * 8u);
+                    // The camera sees the sphere: rays cross its boundary.
+                    EXPECT_GT(r.run.counters.continuationRays, 0u);
+                    ++cases;
+                    for (const Rgb& p : r.images.color.pixels()) {
+                        ASSERT_TRUE(p.isFinite());
+                        ASSERT_GE(p.minValue(), 0.0f);
+                    }
+                    // Work is bounded per camera sample by the tracking work limit.
+                    EXPECT_LE(double(r.run.counters.nullCollisions + r.run.counters.realScatterEvents),
+                              1e6 * double(r.run.counters.cameraSamples));
+                    EXPECT_EQ(r.run.counters.nonFiniteSamples, 0u);
+                }
+    EXPECT_EQ(cases, 36);
+}
+
+}  // namespace
+}  // namespace ears
