@@ -46,6 +46,46 @@ inline double chiSquareSurvival(double x, double dof) {
     return 1.0 - regularizedGammaP(dof / 2.0, x / 2.0);
 }
 
+// Regularized incomplete beta I_x(a, b) by Lentz's continued fraction (Numerical Recipes'
+// betacf), with the symmetry I_x(a, b) = 1 - I_{1-x}(b, a) for fast convergence.
+inline double regularizedBeta(double a, double b, double x) {
+    if (x <= 0) return 0.0;
+    if (x >= 1) return 1.0;
+    if (x > (a + 1) / (a + b + 2)) return 1.0 - regularizedBeta(b, a, 1 - x);
+    const double lnFront = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                           a * std::log(x) + b * std::log1p(-x);
+    double c = 1, d = 1 - (a + b) * x / (a + 1);
+    if (std::fabs(d) < 1e-300) d = 1e-300;
+    d = 1 / d;
+    double h = d;
+    for (int m = 1; m < 10000; ++m) {
+        const double m2 = 2.0 * m;
+        double aa = m * (b - m) * x / ((a + m2 - 1) * (a + m2));
+        d = 1 + aa * d;
+        if (std::fabs(d) < 1e-300) d = 1e-300;
+        c = 1 + aa / c;
+        if (std::fabs(c) < 1e-300) c = 1e-300;
+        d = 1 / d;
+        h *= d * c;
+        aa = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1));
+        d = 1 + aa * d;
+        if (std::fabs(d) < 1e-300) d = 1e-300;
+        c = 1 + aa / c;
+        if (std::fabs(c) < 1e-300) c = 1e-300;
+        d = 1 / d;
+        const double del = d * c;
+        h *= del;
+        if (std::fabs(del - 1) < 1e-15) break;
+    }
+    return std::exp(lnFront) * h / a;
+}
+
+// Two-sided p-value of Student's t with `dof` degrees of freedom (for means estimated from
+// a few independent runs, where the normal approximation is anti-conservative).
+inline double twoSidedStudentP(double t, double dof) {
+    return regularizedBeta(dof / 2.0, 0.5, dof / (dof + t * t));
+}
+
 // Two-sided p-value of a standard normal z score.
 inline double twoSidedNormalP(double z) { return std::erfc(std::fabs(z) / std::sqrt(2.0)); }
 

@@ -1,0 +1,105 @@
+// No RRS policy biases the image: per-pixel means of classic, ADRRS and EARS agree with a
+// high-spp reference rendered without roulette.
+//
+// The learning methods merge iterations with data-dependent weights, so a render's
+// per-pixel variance is not a plain sample variance. Instead each method renders K
+// independent images (different seeds); per pixel and channel the K values give a mean and
+// a standard error, compared with the reference by Student's t with K - 1 degrees of
+// freedom at a Sidak-corrected level.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render_test_util.h"
+
+namespace ears {
+namespace {
+
+// A small closed box with diffuse walls, a rough metal sphere and a diffuse sphere, lit by
+// a small area light: multiple bounces, glossy and diffuse vertices, no caustics.
+const char* kBox = R"(
+<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="8"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="45"/>
+    <transform name="to_world"><lookat origin="0, 0, 3.4" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="10"/><integer name="height" value="10"/></film>
+  </sensor>
+  <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.7"/></bsdf>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><translate y="-1"/></transform><ref id="white"/></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1"/></transform><ref id="white"/></shape>
+  <shape type="rectangle"><transform name="to_world"><translate z="-1"/></transform><ref id="white"/></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="90"/><translate x="-1"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.1, 0.1"/></bsdf></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="-90"/><translate x="1"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.5, 0.1"/></bsdf></shape>
+  <shape type="sphere"><point name="center" x="-0.4" y="-0.6" z="-0.2"/><float name="radius" value="0.4"/>
+    <bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf></shape>
+  <shape type="sphere"><point name="center" x="0.45" y="-0.65" z="0.3"/><float name="radius" value="0.35"/>
+    <ref id="white"/></shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="90"/><translate y="0.99"/></transform>
+    <emitter type="area"><rgb name="radiance" value="20"/></emitter>
+  </shape>
+</scene>)";
+
+TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
+    auto scene = test::sceneFromXml(kBox);
+    const SessionResult reference = test::renderScene(*scene, 20000, "none", 1000);
+    const Image refMean = reference.film->mean();
+    const Image refVar = reference.film->sampleVariance();
+    const double refSpp = 20000;
+
+    // 256 spp per run: the learning methods roulette hard in dark pixels (q down to 0.05,
+    // weights up to 20x per vertex), so a run's pixel mean is heavy-tailed at low spp and a
+    // t-test on 24 runs would be invalid (at 48 spp the corner pixel's rare bright paths
+    // are simply not seen yet). At 256 spp the run means are close enough to normal.
+    const int runs = 24, spp = 256;
+    const double pixels = 3.0 * refMean.width() * refMean.height();
+    for (const char* method : {"classic", "adrrs", "ears-rrs"}) {
+        SCOPED_TRACE(method);
+        std::vector<double> sum(size_t(pixels), 0.0), sumSq(size_t(pixels), 0.0);
+        double splitVertices = 0, killedVertices = 0;
+        for (int k = 0; k < runs; ++k) {
+            SessionOptions options;
+            options.spp = spp;
+            options.rrs = method;
+            options.rrDepth = 2;
+            options.seed = uint64_t(k) + 1;
+            const SessionResult r = runRenderSession(*scene, options, nullptr);
+            splitVertices += double(r.run.counters.splitVertices);
+            killedVertices += double(r.run.counters.killedVertices);
+            const auto& px = r.images.color.pixels();
+            for (size_t i = 0; i < px.size(); ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const double v = px[i][c];
+                    ASSERT_TRUE(std::isfinite(v));
+                    sum[3 * i + size_t(c)] += v;
+                    sumSq[3 * i + size_t(c)] += v * v;
+                }
+        }
+        // The learning methods must actually roulette and split here, or the test proves
+        // nothing about them.
+        EXPECT_GT(killedVertices, 0);
+        if (std::string(method) != "classic") EXPECT_GT(splitVertices, 0);
+
+        const double level = test::sidakLevel(1e-3, pixels);
+        int failures = 0;
+        for (size_t i = 0; i < refMean.pixels().size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const size_t j = 3 * i + size_t(c);
+                const double mean = sum[j] / runs;
+                const double var = std::max(0.0, (sumSq[j] - runs * mean * mean) / (runs - 1));
+                const double se = std::sqrt(var / runs + refVar.pixels()[i][c] / refSpp);
+                const double t = (mean - refMean.pixels()[i][c]) / std::max(se, 1e-9);
+                const double p = test::twoSidedStudentP(t, runs - 1);
+                if (p < level && failures++ < 5)
+                    ADD_FAILURE() << method << ": pixel " << i << " channel " << c << " mean " << mean
+                                  << " reference " << refMean.pixels()[i][c] << " t = " << t;
+            }
+        EXPECT_EQ(failures, 0);
+    }
+}
+
+}  // namespace
+}  // namespace ears
