@@ -16,6 +16,8 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/log.h"
+#include "media/procedural_cloud.h"
+#include "media/vdb_grid.h"
 #include "render/method_comparison.h"
 #include "render/render_report.h"
 #include "render/render_session.h"
@@ -53,6 +55,7 @@ struct CommonOptions {
     double memoryCapMiB = 0;
     uint64_t seed = 0;
     bool quiet = false;
+    std::string resolution;  // WxH
 
     void addTo(CLI::App* app) {
         app->add_option("scene", sceneFile, "Mitsuba XML scene file")->required()->check(CLI::ExistingFile);
@@ -78,6 +81,7 @@ struct CommonOptions {
         app->add_option("--integrator", integrator, "Override the scene's integrator (path, volpath)");
         app->add_option("--seed", seed, "Random seed (the image is a function of the seed only)");
         app->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+        app->add_option("--res", resolution, "Override the film size, e.g. 512x512 (drops any crop window)");
         app->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
     }
 
@@ -101,6 +105,15 @@ struct CommonOptions {
     std::unique_ptr<ears::Scene> load() const {
         ears::LoadOptions load;
         load.defines = parseDefines(defines);
+        if (!resolution.empty()) {
+            int w = 0, h = 0;
+            char x = 0;
+            std::istringstream in(resolution);
+            if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || !in.eof())
+                throw ears::InputError("--res expects WIDTHxHEIGHT, e.g. 512x384, got '" + resolution + "'");
+            load.filmWidth = w;
+            load.filmHeight = h;
+        }
         return ears::loadScene(sceneFile, load);
     }
 };
@@ -177,16 +190,41 @@ int main(int argc, char** argv) {
     compare->add_option("--baseline", baseline, "Method the speed-ups are relative to (default classic)");
     compare->add_option("-o,--output", compareOutput, "Output stem: <stem>.csv, <stem>.json, <stem>_<method>.exr");
 
+    std::string cloudPath;
+    ears::CloudParams cloud;
+    CLI::App* generateCloud = app.add_subcommand(
+        "generate-cloud", "Write the procedural cloud density of scenes/cloud.xml as an OpenVDB file");
+    generateCloud->add_option("output", cloudPath, "Output .vdb file")->required();
+    generateCloud->add_option("--resolution", cloud.resolution, "Voxels along the longest axis (default 96)")
+        ->check(CLI::Range(8, 1024));
+    generateCloud->add_option("--seed", cloud.seed, "Noise seed (default 7)");
+
     // `ears scene.xml ...` means `ears render scene.xml ...`.
     std::vector<std::string> args(argv + 1, argv + argc);
     const bool known = !args.empty() && (args[0] == "render" || args[0] == "reference" ||
-                                         args[0] == "compare" || args[0] == "-h" || args[0] == "--help");
+                                         args[0] == "compare" || args[0] == "generate-cloud" || args[0] == "-h" ||
+                                         args[0] == "--help");
     if (!args.empty() && !known) args.insert(args.begin(), "render");
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     try {
         app.parse(reversed);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
+    }
+    if (*generateCloud) {
+        try {
+            const ears::DenseGrid grid = ears::makeCloudDensity(cloud);
+            // The cloud spans x in [-2, 2], y in [0, 2], z in [-1.4, 1.4] (world units).
+            const float voxel = 4.0f / float(grid.nx());
+            ears::writeVdbGrid(cloudPath, grid, voxel,
+                               ears::Vec3(-2.0f + 0.5f * voxel, 0.5f * voxel, -1.4f + 0.5f * voxel));
+            std::cout << "Wrote " << cloudPath << " (" << grid.nx() << "x" << grid.ny() << "x"
+                      << grid.nz() << " voxels)" << std::endl;
+            return 0;
+        } catch (const std::exception& e) {
+            std::cerr << "error: " << e.what() << std::endl;
+            return 1;
+        }
     }
     CommonOptions* active = *render ? &renderOpts : *reference ? &referenceOpts : *compare ? &compareOpts : nullptr;
     if (!active) {

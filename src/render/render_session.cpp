@@ -98,7 +98,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         requested != "recursive_path")
         throw InputError("unknown integrator '" + requested +
                          "' (expected path, volpath, volpathmis or recursive_path)");
-    std::unique_ptr<Integrator> integrator = scene.hasMedia()
+    std::unique_ptr<Integrator> integrator = scene.hasMedia() || options.forceVolumetricIntegrator
                                                  ? makeVolPathIntegrator(scene, *policy, ps)
                                                  : makePathIntegrator(scene, *policy, ps);
 

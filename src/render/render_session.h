@@ -36,6 +36,9 @@ struct SessionOptions {
     bool varianceLayer = false;
     bool factorMaps = false;          // false-colour RRS factor maps at depths 1..3
     bool progress = false;            // progress bar on stderr
+    // Benchmarks only: run the volumetric integrator even without media (to measure what
+    // the automatic choice of the surface integrator saves).
+    bool forceVolumetricIntegrator = false;
 };
 
 struct SessionResult {

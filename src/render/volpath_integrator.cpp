@@ -166,7 +166,10 @@ private:
                 scope.auxiliary->normal = si.shading.n;
                 scope.auxiliary = nullptr;
             }
-            if (st.depth + 1 < maxDepth_) L += scatterAtSurface(si, st, scope);
+            // A BSDF with a pass-through (null) lobe, like thindielectric, may still let the
+            // path continue at the depth limit: crossing it is not a bounce (Mitsuba 3).
+            const bool passable = (bsdf.lobes() & kLobeNull) != 0;
+            if (st.depth + 1 < maxDepth_ || passable) L += scatterAtSurface(si, st, scope);
             else if (unlimited_) scope.counters.depthCapHits++;
             return L;
         }
@@ -292,6 +295,8 @@ private:
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
         if (smooth) countVertex(q, n, vertexDepth, scope);
 
+        // Real (non-null) scattering here would be vertex number vertexDepth.
+        const bool mayScatter = vertexDepth < maxDepth_;
         const double raysBefore = scope.rays;
         Rgb sum, sumSq;
         for (int i = 0; i < n; ++i) {
@@ -300,10 +305,24 @@ private:
             child.depth = vertexDepth;
             child.previous = si.p;
             Rgb c;
-            if (smooth) c += nextEvent(si.p, &si, si.wo, nullptr, &bsdf, query, woLocal, child, scope);
+            if (smooth && mayScatter)
+                c += nextEvent(si.p, &si, si.wo, nullptr, &bsdf, query, woLocal, child, scope);
             const std::optional<BsdfSample> bs =
                 bsdf.sample(query, woLocal, scope.rng.nextFloat(), scope.rng.next2D());
-            if (bs && !bs->weight.isBlack()) {
+            if (bs && !bs->weight.isBlack() && (bs->lobe & kLobeNull)) {
+                // Pass-through (thindielectric transmission, a mask's hole): as in Mitsuba 3
+                // this is no scattering vertex. Depth, the last real vertex, its direction
+                // pdf (rL) and the specular flag stay those of the prefix.
+                const Vec3 wi = si.shading.toWorld(bs->wi);
+                VolPathState through = st;
+                through.weights.beta *= bs->weight / q;
+                through.medium = mediumAfterCrossing(si, wi, st.medium);
+                scope.rays += 1;
+                scope.counters.continuationRays++;
+                c += traceSegment(si.spawnRay(wi), through, scope);
+            } else if (bs && !bs->weight.isBlack() && !mayScatter) {
+                if (unlimited_) scope.counters.depthCapHits++;
+            } else if (bs && !bs->weight.isBlack()) {
                 const Vec3 wi = si.shading.toWorld(bs->wi);
                 if (!settings_.strictNormals || dot(wi, si.ng) * bs->wi.z > 0) {
                     child.weights.beta *= bs->weight;
@@ -369,7 +388,14 @@ private:
             ray.tMax = remaining;
             SurfaceInteraction hit;
             const bool blockedOrCrossed = scene_.intersect(ray, hit);
-            if (blockedOrCrossed && !hit.shape->bsdf->isNull()) return {};
+            if (blockedOrCrossed && !hit.shape->bsdf->isNull()) {
+                // Surfaces with a pass-through lobe (thindielectric, mask) attenuate the
+                // shadow ray by their null transmission (Mitsuba 3's volpath); others block.
+                const Rgb through = hit.shape->bsdf->nullTransmission(
+                    BsdfQuery{hit.uv}, hit.shading.toLocal(hit.wo));
+                if (through.isBlack()) return {};
+                T.Tray *= through;
+            }
             const float tEnd = blockedOrCrossed ? hit.t : remaining;
             if (medium) {
                 const SpectralTransmittance seg = spectralMisTransmittance(

@@ -53,6 +53,12 @@ public:
     // True if some component is not a delta (NEE and EARS apply only then).
     bool hasSmoothComponent() const { return (lobes() & (kLobeDiffuse | kLobeGlossy)) != 0; }
     bool isNull() const { return lobes() == kLobeNull; }
+    // Fraction of light that passes straight through along -wo without scattering (the
+    // weight of a sampled kLobeNull event times its probability; Mitsuba's
+    // eval_null_transmission). Shadow rays through media boundaries are attenuated by it.
+    virtual Rgb nullTransmission(const BsdfQuery&, const Vec3&) const {
+        return isNull() ? Rgb(1.0f) : Rgb();
+    }
 
     // Diffuse + specular reflectance at q: the "albedo" that classic RR multiplies into
     // the throughput (as the EARS authors' baseline does).

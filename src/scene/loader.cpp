@@ -83,7 +83,8 @@ std::string nodeLabel(const pugi::xml_node& node) {
 
 class SceneReader {
 public:
-    explicit SceneReader(const LoadOptions& options) : scene_(std::make_unique<Scene>()) {
+    explicit SceneReader(const LoadOptions& options)
+        : scene_(std::make_unique<Scene>()), options_(options) {
         for (const auto& [name, value] : options.defines) variables_[name] = value;
     }
 
@@ -99,12 +100,19 @@ public:
             logWarning(formatLocation(source.name, 0,
                                       "the scene has no <sensor>; "
                                       "using a default camera"));
+        if (options_.filmWidth > 0 && options_.filmHeight > 0) {
+            scene_->film.width = options_.filmWidth;
+            scene_->film.height = options_.filmHeight;
+            scene_->film.cropX = scene_->film.cropY = 0;
+            scene_->film.cropWidth = scene_->film.cropHeight = 0;
+        }
         scene_->build();
         return std::move(scene_);
     }
 
 private:
     std::unique_ptr<Scene> scene_;
+    LoadOptions options_;
     std::map<std::string, std::string> variables_;
     std::vector<std::string> searchPaths_;
     std::vector<std::string> includeStack_;

@@ -12,6 +12,8 @@ namespace ears {
 struct LoadOptions {
     // `-D name=value` on the command line: overrides <default> values.
     std::map<std::string, std::string> defines;
+    // Film size override (the CLI's --res); 0 keeps the scene's. Drops any crop window.
+    int filmWidth = 0, filmHeight = 0;
 };
 
 // Loads, builds and returns the scene. Throws InputError with file, line and element.

@@ -23,14 +23,35 @@ struct ReferenceCase {
     const char* integrator; // value for -D integrator=...
 };
 
-// Mitsuba's criterion: spp = 2,000,000 / 2,304 at 48x48; per pixel-channel
-// z = |mean - ref| sqrt(spp / max(var, 1e-4)), p = 2 (1 - Phi(z)); the scene passes when
-// at least 99.75 % of pixel-channels have p above the Sidak level for alpha = 0.01.
+// Linear Rec. 709 RGB to CIE XYZ with the matrix of Mitsuba's Bitmap conversion.
+Rgb linearRgbToXyz(const Rgb& c) {
+    return {0.412453f * c.r + 0.357580f * c.g + 0.180423f * c.b,
+            0.212671f * c.r + 0.715160f * c.g + 0.072169f * c.b,
+            0.019334f * c.r + 0.119193f * c.g + 0.950227f * c.b};
+}
+
+Image toXyz(const Image& rgb) {
+    Image xyz(rgb.width(), rgb.height());
+    for (int y = 0; y < rgb.height(); ++y)
+        for (int x = 0; x < rgb.width(); ++x) xyz.at(x, y) = linearRgbToXyz(rgb.at(x, y));
+    return xyz;
+}
+
+// Mitsuba's criterion (src/render/tests/test_renders.py): spp = 2,000,000 / 2,304 at
+// 48x48; per pixel-channel z = |mean - ref| sqrt(spp / max(var, 1e-4)),
+// p = 2 (1 - Phi(z)); the scene passes when at least 99.75 % of pixel-channels have p
+// above the Sidak level for alpha = 0.01. The channels are XYZ, not RGB: Mitsuba's moment
+// integrator accumulates XYZ moments, the reference files hold their linear RGB images,
+// and the test converts mean and variance back to XYZ before comparing. The stored RGB
+// "variance" is therefore a linear mix of XYZ variances with negative coefficients
+// (negative in hundreds of pixels of these scenes) and only means something in XYZ.
 void runReferenceCase(const ReferenceCase& c) {
     const fs::path scenePath = kMediaTests / c.scene;
     if (!fs::exists(scenePath)) GTEST_SKIP() << "shared Mitsuba 3 scenes not found at " << kMediaTests;
-    const Image ref = readImage((kMediaTests / "refs" / (std::string(c.reference) + "_ref_rgb.exr")).string());
-    const Image refVar = readImage((kMediaTests / "refs" / (std::string(c.reference) + "_ref_rgb_var.exr")).string());
+    const Image ref = toXyz(
+        readImage((kMediaTests / "refs" / (std::string(c.reference) + "_ref_rgb.exr")).string()));
+    const Image refVar = toXyz(readImage(
+        (kMediaTests / "refs" / (std::string(c.reference) + "_ref_rgb_var.exr")).string()));
 
     LoadOptions load;
     load.defines = {{"integrator", c.integrator}, {"res", "48"}};
@@ -40,7 +61,7 @@ void runReferenceCase(const ReferenceCase& c) {
     options.spp = spp;
     options.seed = 1;
     const SessionResult r = runRenderSession(*scene, options, nullptr);
-    const Image mean = r.film->mean();
+    const Image mean = toXyz(r.film->mean());
     ASSERT_EQ(mean.width(), ref.width());
     ASSERT_EQ(mean.height(), ref.height());
 

@@ -40,6 +40,11 @@ std::optional<BsdfSample> MaskBsdf::sample(const BsdfQuery& q, const Vec3& wo, f
     return s;
 }
 
+Rgb MaskBsdf::nullTransmission(const BsdfQuery& q, const Vec3& wo) const {
+    const float opacity = opacityAt(q);
+    return Rgb(1.0f - opacity) + nested_->nullTransmission(q, wo) * opacity;
+}
+
 Rgb MaskBsdf::albedo(const BsdfQuery& q) const {
     const float opacity = opacityAt(q);
     return clamp01(nested_->albedo(q) * opacity + Rgb(1.0f - opacity));

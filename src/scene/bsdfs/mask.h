@@ -20,6 +20,8 @@ public:
                                      Vec2 u) const override;
     uint32_t lobes() const override { return nested_->lobes() | kLobeNull; }
     Rgb albedo(const BsdfQuery& q) const override;
+    // 1 - opacity, plus what passes through the nested BSDF where the mask is opaque.
+    Rgb nullTransmission(const BsdfQuery& q, const Vec3& wo) const override;
 
 private:
     float opacityAt(const BsdfQuery& q) const;

@@ -35,9 +35,13 @@ std::optional<BsdfSample> ThinDielectricBsdf::sample(const BsdfQuery& q, const V
         s.wi = -wo;
         s.pdf = 1.0f - r;
         s.weight = specularTransmittance_->eval(q.uv);
-        s.lobe = kLobeDelta | kLobeTransmission;
+        s.lobe = kLobeNull | kLobeDelta | kLobeTransmission;
     }
     return s;
+}
+
+Rgb ThinDielectricBsdf::nullTransmission(const BsdfQuery& q, const Vec3& wo) const {
+    return specularTransmittance_->eval(q.uv) * (1.0f - slabReflectance(wo.z));
 }
 
 Rgb ThinDielectricBsdf::albedo(const BsdfQuery& q) const {

@@ -22,10 +22,17 @@ public:
         }
         if (mesh_.uvs.size() != mesh_.positions.size()) mesh_.uvs.clear();
         std::vector<float> areas(mesh_.triangleCount());
+        faceNormals_.resize(mesh_.triangleCount());
         for (size_t i = 0; i < areas.size(); ++i) {
             const Vec3& p0 = vertex(i, 0);
-            areas[i] = 0.5f * length(cross(vertex(i, 1) - p0, vertex(i, 2) - p0));
+            const Vec3 c = cross(vertex(i, 1) - p0, vertex(i, 2) - p0);
+            const float len = length(c);
+            areas[i] = 0.5f * len;
             totalArea_ += areas[i];
+            // Unit face normals are needed at every hit: computing them once saves a
+            // cross product, a square root and a division per intersection.
+            Vec3 n = len > 0 ? c / len : Vec3(0, 0, 1);
+            faceNormals_[i] = flip_ ? -n : n;
         }
         areaDistribution_ = Distribution1D(std::move(areas));
         for (const Vec3& p : mesh_.positions) bounds_.expand(p);
@@ -60,8 +67,7 @@ public:
         // Barycentric interpolation is more precise than o + t d far from the origin.
         si.p = p0 * b0 + p1 * u + p2 * v;
         si.t = t;
-        Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
-        if (flip_) ng = -ng;
+        const Vec3 ng = faceNormals_[primId];
         si.ng = ng;
         Vec3 ns = ng;
         if (!mesh_.normals.empty()) {
@@ -79,7 +85,16 @@ public:
             si.shading = frameFromUv(ns, p0, p1, p2, uv0, uv1, uv2);
         } else {
             si.uv = Vec2(u, v);  // Mitsuba's fallback parameterization
-            si.shading = frameFromUv(ns, p0, p1, p2, Vec2(0, 0), Vec2(1, 0), Vec2(0, 1));
+            // Tangents along the first edge (dp/du of the barycentric parameterization),
+            // without the general uv solve.
+            const Vec3 s = (p1 - p0) - ns * dot(ns, p1 - p0);
+            const float len2 = lengthSquared(s);
+            if (len2 > 0 && std::isfinite(len2)) {
+                const Vec3 sn = s / std::sqrt(len2);
+                si.shading = Frame(sn, cross(ns, sn), ns);
+            } else {
+                si.shading = Frame::fromNormal(ns);
+            }
         }
         si.wo = -ray.d;
         si.shape = this;
@@ -99,8 +114,7 @@ public:
         const Vec3& p2 = vertex(tri, 2);
         ShapeSample s;
         s.p = p0 * (1.0f - b.x - b.y) + p1 * b.x + p2 * b.y;
-        s.n = normalize(cross(p1 - p0, p2 - p0));
-        if (flip_) s.n = -s.n;
+        s.n = faceNormals_[tri];
         s.uv = Vec2(b.x, b.y);
         const Vec3 d = s.p - ref;
         const float dist2 = lengthSquared(d);
@@ -141,6 +155,7 @@ private:
     }
 
     MeshData mesh_;
+    std::vector<Vec3> faceNormals_;  // unit, already flipped
     bool flip_;
     float totalArea_ = 0;
     Distribution1D areaDistribution_;

@@ -1,0 +1,72 @@
+// Overhead of the learning methods: rays/s of each RRS method on the same scene, the same
+// threads and the same spp budget, measured in one run (machines here are noisy, so only
+// the ratios within one run are meaningful). Usage:
+//   rrs_overhead_bench [scene.xml] [--spp N] [--res N] [--methods a,b,c] [--repeat K]
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/log.h"
+#include "render/render_session.h"
+#include "scene/loader.h"
+#include "scene/scene.h"
+
+using namespace ears;
+
+int main(int argc, char** argv) {
+    CLI::App app{"rays/s of RRS methods relative to classic RR"};
+    std::string scenePath = std::string(EARS_BENCH_SHARED_DIR) + "/scenes/ears-cbox/cbox.xml";
+    if (!std::filesystem::exists(scenePath)) scenePath = std::string(EARS_BENCH_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
+    int spp = 64, res = 256, repeat = 2, threads = 0;
+    std::string methods = "classic,ears-rrs,adrrs";
+    app.add_option("scene", scenePath, "Scene file");
+    app.add_option("--spp", spp, "Samples per pixel per render");
+    app.add_option("--res", res, "Square film resolution");
+    app.add_option("--methods", methods, "Methods; the first is the baseline");
+    app.add_option("--repeat", repeat, "Renders per method, interleaved (the best of each is kept)");
+    app.add_option("--threads", threads, "Threads (default all)");
+    CLI11_PARSE(app, argc, argv);
+    const int nThreads = threads > 0 ? threads : int(tbb::info::default_concurrency());
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(nThreads));
+    setLogQuiet(true);
+    LoadOptions load;
+    load.filmWidth = load.filmHeight = res;
+    auto scene = loadScene(scenePath, load);
+
+    std::vector<std::string> list;
+    std::stringstream ss(methods);
+    for (std::string m; std::getline(ss, m, ',');) list.push_back(m);
+    std::vector<double> best(list.size(), 0.0);
+    std::vector<nlohmann::json> stats(list.size());
+    // Interleave methods so slow drifts of the machine hit all of them alike.
+    for (int r = 0; r < repeat; ++r)
+        for (size_t i = 0; i < list.size(); ++i) {
+            SessionOptions options;
+            options.spp = spp;
+            options.rrs = list[i];
+            options.threads = nThreads;
+            const SessionResult result = runRenderSession(*scene, options, nullptr);
+            const double rate = result.stats["rays_per_second"].get<double>();
+            if (rate > best[i]) {
+                best[i] = rate;
+                stats[i] = result.stats;
+            }
+        }
+    nlohmann::json out;
+    out["scene"] = scenePath;
+    out["threads"] = nThreads;
+    out["resolution"] = res;
+    out["spp"] = spp;
+    for (size_t i = 0; i < list.size(); ++i)
+        out["methods"][list[i]] = {{"rays_per_second", best[i]},
+                                   {"ratio_to_" + list[0], best[i] / best[0]},
+                                   {"wall_seconds", stats[i]["wall_seconds"]},
+                                   {"rays", stats[i]["rays"]}};
+    std::cout << out.dump(2) << std::endl;
+    return 0;
+}
