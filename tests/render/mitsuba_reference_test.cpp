@@ -3,6 +3,7 @@
 // (../shared/scenes/README.md). Skips when the shared scenes are absent.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "core/image.h"
@@ -80,6 +81,8 @@ void runReferenceCase(const ReferenceCase& c) {
                 worstZ = std::max(worstZ, z);
             }
     const double fraction = double(passed) / total;
+    std::printf("%s: %.2f %% of pixel-channels pass (worst z %.1f)\n", c.scene, 100.0 * fraction,
+                worstZ);
     EXPECT_GE(fraction, 0.9975) << c.scene << ": " << passed << " of " << total
                                 << " pixel-channels pass (worst z " << worstZ << ")";
 }
