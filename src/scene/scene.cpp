@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/error.h"
 #include "core/log.h"
 
 namespace ears {
@@ -66,9 +67,42 @@ void Scene::build() {
     lightPmf_.assign(lights_.size(), lights_.empty() ? 0.0f : 1.0f / float(lights_.size()));
     lightDistribution_ = Distribution1D(std::vector<float>(lights_.size(), 1.0f));
 
+    warnAboutOverlappingMedia();
+
     hasNullSurfaces_ = false;
     for (const ShapeRef& shape : shapes)
         if (shape->bsdf && shape->bsdf->isNull()) hasNullSurfaces_ = true;
+}
+
+void Scene::warnAboutOverlappingMedia() const {
+    // Media are switched by the last boundary crossed (Mitsuba's rule). That is exact for
+    // disjoint and nested media, but two interiors that partly overlap are resolved by
+    // crossing order, not by any mixing: say so instead of rendering it silently.
+    auto boxesOverlap = [](const Bounds3& a, const Bounds3& b) {
+        return a.lo.x < b.hi.x && b.lo.x < a.hi.x && a.lo.y < b.hi.y && b.lo.y < a.hi.y &&
+               a.lo.z < b.hi.z && b.lo.z < a.hi.z;
+    };
+    auto contains = [](const Bounds3& outer, const Bounds3& inner) {
+        return outer.contains(inner.lo) && outer.contains(inner.hi);
+    };
+    std::vector<const Shape*> withInterior;
+    for (const ShapeRef& s : shapes)
+        if (s->interior) withInterior.push_back(s.get());
+    for (size_t i = 0; i < withInterior.size(); ++i)
+        for (size_t j = i + 1; j < withInterior.size(); ++j) {
+            const Shape& a = *withInterior[i];
+            const Shape& b = *withInterior[j];
+            if (a.interior == b.interior) continue;  // one medium split into pieces
+            const Bounds3 ba = a.bounds(), bb = b.bounds();
+            if (!boxesOverlap(ba, bb) || contains(ba, bb) || contains(bb, ba)) continue;
+            // A nested shape declares the outer medium as its exterior.
+            if (a.exterior == b.interior || b.exterior == a.interior) continue;
+            logWarning(formatLocation(sourceFile, 0,
+                                      "shapes '" + a.name + "' and '" + b.name +
+                                          "' have different interior media and their bounds "
+                                          "overlap; where the interiors overlap, the medium is "
+                                          "the one of the boundary crossed last"));
+        }
 }
 
 bool Scene::intersect(const Ray& ray, SurfaceInteraction& si) const {

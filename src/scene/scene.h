@@ -61,6 +61,8 @@ public:
     bool hasNullSurfaces() const { return hasNullSurfaces_; }
 
 private:
+    void warnAboutOverlappingMedia() const;
+
     RTCDevice device_ = nullptr;
     RTCScene rtcScene_ = nullptr;
     std::vector<const Shape*> shapeByGeomId_;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "core/log.h"
 #include "render_test_util.h"
 
 namespace ears {
@@ -185,6 +186,66 @@ TEST(MediumStress, ExtremeParametersGiveFiniteImagesAndBoundedWork) {
                     EXPECT_EQ(r.run.counters.nonFiniteSamples, 0u);
                 }
     EXPECT_EQ(cases, 36);
+}
+
+}  // namespace
+}  // namespace ears
+
+namespace ears {
+namespace {
+
+// Partly overlapping interiors are resolved by the boundary crossed last; the loader says so.
+TEST(MediumBinding, PartlyOverlappingMediaAreReported) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <medium type="homogeneous" id="a"><rgb name="sigma_t" value="1"/></medium>
+  <medium type="homogeneous" id="b"><rgb name="sigma_t" value="2"/></medium>
+  <shape type="sphere" id="left"><point name="center" x="-0.5" y="0" z="0"/><float name="radius" value="1"/>
+    <bsdf type="null"/><ref name="interior" id="a"/></shape>
+  <shape type="sphere" id="right"><point name="center" x="0.5" y="0" z="0"/><float name="radius" value="1"/>
+    <bsdf type="null"/><ref name="interior" id="b"/></shape>
+</scene>)";
+    std::vector<std::string> warnings;
+    setLogSink([&](const std::string& level, const std::string& message) {
+        if (level == "warning") warnings.push_back(message);
+    });
+    auto scene = test::sceneFromXml(xml);
+    setLogSink(nullptr);
+    bool reported = false;
+    for (const std::string& w : warnings) reported |= w.find("overlap") != std::string::npos;
+    EXPECT_TRUE(reported);
+}
+
+// Nested media (the inner shape declares the outer medium as its exterior) are exact and
+// not reported: an inner absorbing ball inside an outer one, seen head-on, transmits
+// exp(-(sigma_out (2 R_out - 2 R_in) + sigma_in 2 R_in)).
+TEST(MediumBinding, NestedMediaFollowBeerLambertThroughBoth) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <sensor type="perspective">
+    <float name="fov" value="0.2"/>
+    <transform name="to_world"><lookat origin="0, 0, 10" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="2"/><integer name="height" value="2"/></film>
+  </sensor>
+  <medium type="homogeneous" id="outer"><rgb name="sigma_a" value="0.3"/><rgb name="sigma_s" value="0"/></medium>
+  <medium type="homogeneous" id="inner"><rgb name="sigma_a" value="1.2"/><rgb name="sigma_s" value="0"/></medium>
+  <shape type="sphere"><float name="radius" value="2"/><bsdf type="null"/><ref name="interior" id="outer"/></shape>
+  <shape type="sphere"><float name="radius" value="0.5"/><bsdf type="null"/>
+    <ref name="interior" id="inner"/><ref name="exterior" id="outer"/></shape>
+  <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+</scene>)";
+    std::vector<std::string> warnings;
+    setLogSink([&](const std::string& level, const std::string& message) {
+        if (level == "warning") warnings.push_back(message);
+    });
+    auto scene = test::sceneFromXml(xml);
+    setLogSink(nullptr);
+    for (const std::string& w : warnings) EXPECT_EQ(w.find("overlap"), std::string::npos) << w;
+    const SessionResult r = test::renderScene(*scene, 8192, "none", 26);
+    // The narrow view keeps chords within 1e-5 of the diameters.
+    test::expectPixelsMatch(*r.film, Rgb(std::exp(-(0.3f * 3.0f + 1.2f * 1.0f))));
 }
 
 }  // namespace
