@@ -385,6 +385,32 @@ inline MediumEvent chooseMediumEvent(const MediumSample& ms, const Rgb& sigmaMaj
     return MediumEvent::Null;
 }
 
+// Mitsuba 3's volpath choice: a real collision (hero probability sigma_t / sigma_maj)
+// always scatters and carries the single-scattering albedo in its weight, instead of ending
+// the path with probability sigma_a / sigma_maj. Same expectation as chooseMediumEvent; far
+// less variance for low or chromatic albedos (roulette decides later whether to go on).
+// Returns Absorb only when the weight is zero (no scattering at all) or a pdf vanishes.
+inline MediumEvent chooseCollisionAlbedoWeighted(const MediumSample& ms, const Rgb& sigmaMaj,
+                                                 const Rgb& Tmaj, int hero, float u,
+                                                 SpectralMisPath& path) {
+    const Rgb sigmaT = ms.sigmaT();
+    if (u < sigmaT[hero] / sigmaMaj[hero]) {
+        const float pdf = Tmaj[hero] * sigmaT[hero];
+        if (!(pdf > 0)) return MediumEvent::Absorb;
+        path.beta *= Tmaj * ms.sigmaS / pdf;
+        path.rU *= Tmaj * sigmaT / pdf;
+        return path.beta.isBlack() ? MediumEvent::Absorb : MediumEvent::Scatter;
+    }
+    Rgb sigmaN = sigmaMaj - sigmaT;
+    for (int c = 0; c < 3; ++c) sigmaN[c] = std::max(sigmaN[c], 0.0f);
+    const float pdf = Tmaj[hero] * sigmaN[hero];
+    if (!(pdf > 0)) return MediumEvent::Absorb;
+    path.beta *= Tmaj * sigmaN / pdf;
+    path.rU *= Tmaj * sigmaN / pdf;
+    path.rL *= Tmaj * sigmaMaj / pdf;
+    return MediumEvent::Null;
+}
+
 // After sampleMajorantWalk returned `Tmaj` because the walk passed tMax: divides by the
 // hero channel's probability of that. Returns false (path has zero weight) if it is 0.
 inline bool applyEscape(const Rgb& Tmaj, int hero, SpectralMisPath& path) {

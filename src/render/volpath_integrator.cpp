@@ -24,11 +24,11 @@ namespace {
 constexpr int kMaxBoundaryCrossings = 256;
 
 struct VolPathState {
-    SpectralMisPath weights;           // beta, rU, rL
-    const Medium* medium = nullptr;    // medium the current ray travels in
-    int depth = 0;                     // index of the last real scattering vertex (0 = camera)
-    bool specular = true;              // the current ray's direction came from a delta lobe
-    Vec3 previous;                     // position of the last real vertex (for light pdfs)
+    SpectralMisPath weights;         // beta, rU, rL
+    const Medium* medium = nullptr;  // medium the current ray travels in
+    int depth = 0;                   // index of the last real scattering vertex (0 = camera)
+    bool specular = true;            // the current ray's direction came from a delta lobe
+    Vec3 previous;                   // position of the last real vertex (for light pdfs)
     Rgb relativeScale{1.0f};
 };
 
@@ -45,7 +45,8 @@ struct SampleScope {
 // The medium on the far side of a boundary crossed in direction `d`. Only shapes that
 // declare an interior or exterior medium change it (Mitsuba's rule); the others are
 // surfaces inside the current medium.
-const Medium* mediumAfterCrossing(const SurfaceInteraction& si, const Vec3& d, const Medium* current) {
+const Medium* mediumAfterCrossing(const SurfaceInteraction& si, const Vec3& d,
+                                  const Medium* current) {
     const Shape& s = *si.shape;
     if (!s.interior && !s.exterior) return current;
     return dot(d, si.ng) > 0 ? s.exterior : s.interior;
@@ -120,9 +121,12 @@ private:
                 const Rgb Tmaj = sampleMajorantWalk(
                     medium, ray, ray.tMin, tEnd, scope.hero, scope.rng, scope.work,
                     [&](const Vec3& p, const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tm) {
-                        if (emissive) L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
-                        const MediumEvent e = chooseMediumEvent(ms, sigmaMaj, Tm, scope.hero,
-                                                                scope.rng.nextFloat(), st.weights);
+                        if (emissive)
+                            L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
+                        // Real collisions always scatter, weighted by the albedo (as in
+                        // Mitsuba 3's volpath); roulette and splitting act at the vertex.
+                        const MediumEvent e = chooseCollisionAlbedoWeighted(
+                            ms, sigmaMaj, Tm, scope.hero, scope.rng.nextFloat(), st.weights);
                         if (e == MediumEvent::Null) return true;
                         ++scope.work.realCollisions;
                         if (e == MediumEvent::Absorb) {
@@ -169,8 +173,10 @@ private:
             // A BSDF with a pass-through (null) lobe, like thindielectric, may still let the
             // path continue at the depth limit: crossing it is not a bounce (Mitsuba 3).
             const bool passable = (bsdf.lobes() & kLobeNull) != 0;
-            if (st.depth + 1 < maxDepth_ || passable) L += scatterAtSurface(si, st, scope);
-            else if (unlimited_) scope.counters.depthCapHits++;
+            if (st.depth + 1 < maxDepth_ || passable)
+                L += scatterAtSurface(si, st, scope);
+            else if (unlimited_)
+                scope.counters.depthCapHits++;
             return L;
         }
         return L;
@@ -184,7 +190,8 @@ private:
             if (st.specular) {
                 L += st.weights.beta * Le / st.weights.rU.average();
             } else {
-                const Rgb rL = st.weights.rL * (scene_.emitterPmf(e) * e->pdfEscaped(st.previous, d));
+                const Rgb rL =
+                    st.weights.rL * (scene_.emitterPmf(e) * e->pdfEscaped(st.previous, d));
                 L += st.weights.beta * Le / (st.weights.rU + rL).average();
             }
         }
@@ -219,8 +226,8 @@ private:
     }
 
     // Splats the vertex's statistics in radiance units relative to the vertex.
-    void record(const VertexContext& ctx, const Rgb& sum, const Rgb& sumSq, float q,
-                double cost, int n) const {
+    void record(const VertexContext& ctx, const Rgb& sum, const Rgb& sumSq, float q, double cost,
+                int n) const {
         // Contributions were computed with beta / q; undo both to get Lr samples.
         const Rgb toVertex = safeRatio(Rgb(q), ctx.throughput);
         policy_.record(ctx, sum * toVertex, sumSq * toVertex * toVertex, cost, n);
@@ -235,9 +242,13 @@ private:
         ctx.direction = -wo;
         ctx.kind = VertexKind::Medium;
         ctx.depth = vertexDepth;
-        ctx.throughput = st.weights.beta / st.weights.rU.average();
-        ctx.relativeWeight = ctx.throughput * st.relativeScale;
+        // The collision weight already holds the albedo; like a surface vertex, the
+        // context's throughput is the prefix before it, so that throughput x albedo (classic
+        // RR) and the recorded vertex radiance (which then includes the albedo) keep their
+        // surface meaning.
         ctx.albedo = safeRatio(ms.sigmaS, ms.sigmaT());
+        ctx.throughput = safeRatio(st.weights.beta, ctx.albedo) / st.weights.rU.average();
+        ctx.relativeWeight = ctx.throughput * st.relativeScale;
         ctx.smooth = true;
         const float q = rrsFactor(ctx, scope);
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
@@ -391,8 +402,8 @@ private:
             if (blockedOrCrossed && !hit.shape->bsdf->isNull()) {
                 // Surfaces with a pass-through lobe (thindielectric, mask) attenuate the
                 // shadow ray by their null transmission (Mitsuba 3's volpath); others block.
-                const Rgb through = hit.shape->bsdf->nullTransmission(
-                    BsdfQuery{hit.uv}, hit.shading.toLocal(hit.wo));
+                const Rgb through = hit.shape->bsdf->nullTransmission(BsdfQuery{hit.uv},
+                                                                      hit.shading.toLocal(hit.wo));
                 if (through.isBlack()) return {};
                 T.Tray *= through;
             }
