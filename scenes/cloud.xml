@@ -2,7 +2,7 @@
 <!-- A heterogeneous cumulus cloud over a plain, lit by a low sun and a blue sky. The density
      is procedural: generate it once with
          ./build/ears generate-cloud scenes/cloud.vdb
-     (scripts/render-default.sh and the tests do this for you). Mitsuba 3 dialect. -->
+     (the tests generate their own copy in a temporary folder). Mitsuba 3 dialect. -->
 <scene version="3.0.0">
     <default name="spp" value="64"/>
     <default name="res" value="384"/>

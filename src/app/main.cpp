@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -21,6 +22,8 @@
 #include "render/method_comparison.h"
 #include "render/render_report.h"
 #include "render/render_session.h"
+#include "rrs/policy_factory.h"
+#include "scene/scene.h"
 #include "scene/loader.h"
 
 namespace {
@@ -53,7 +56,7 @@ struct CommonOptions {
     int rrDepth = -1, maxDepth = -2, threads = 0, outlierRejection = -1;
     float splittingMin = 0, splittingMax = 0;
     double memoryCapMiB = 0;
-    uint64_t seed = 0;
+    std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
 
@@ -66,20 +69,32 @@ struct CommonOptions {
             ->check(CLI::PositiveNumber);
         app->add_option("--rrs", rrs, "Russian roulette / splitting method: " + ears::rrsNamesHelp());
         app->add_option("--rr-depth", rrDepth, "First depth of classic RR, also during pre-training (default: scene's, or 5)")
-            ->check(CLI::NonNegativeNumber);
-        app->add_option("--max-depth", maxDepth, "Maximum path depth, Mitsuba semantics (-1 unlimited)")
-            ->check(CLI::Range(-1, 1 << 20));
+            ->check(CLI::Range(1, 1 << 20));
+        app->add_option("--max-depth", maxDepth, "Maximum path depth, Mitsuba semantics (-1 unlimited, 1 = emitters only)")
+            ->check(CLI::Validator(
+                [](const std::string& v) {
+                    try {
+                        const int d = std::stoi(v);
+                        return d == -1 || d >= 1 ? std::string() : std::string("expected -1 or a depth >= 1");
+                    } catch (...) {
+                        return std::string("expected an integer");
+                    }
+                },
+                "-1 or >= 1"));
         app->add_option("--splitting-min", splittingMin, "Smallest learned RRS factor (default 0.05)")
             ->check(CLI::Range(1e-6, 1.0));
         app->add_option("--splitting-max", splittingMax, "Largest learned RRS factor (default 20)")
             ->check(CLI::Range(1.0, 1e6));
         app->add_option("--outlier-rejection", outlierRejection,
-                        "Camera samples with the largest error dropped per pass from V and C (default 10)")
+                        "Camera samples with the largest error dropped per pass from V and C "
+                        "(default: 0.001 % of the pixels, i.e. 10 at 1 Mpx and 0 below 50,000 pixels)")
             ->check(CLI::NonNegativeNumber);
         app->add_option("--memory-cap", memoryCapMiB, "Statistics cache memory cap in MiB (default 24)")
             ->check(CLI::PositiveNumber);
-        app->add_option("--integrator", integrator, "Override the scene's integrator (path, volpath)");
-        app->add_option("--seed", seed, "Random seed (the image is a function of the seed only)");
+        app->add_option("--integrator", integrator,
+                        "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
+                        "the scene: with media the volumetric one, without media the surface one)");
+        app->add_option("--seed", seed, "Random seed (default: the sampler's seed in the scene; the image depends only on it)");
         app->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
         app->add_option("--res", resolution, "Override the film size, e.g. 512x512 (drops any crop window)");
         app->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
@@ -138,8 +153,14 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     ears::ComparisonOptions options;
     std::stringstream list(methods);
     for (std::string m; std::getline(list, m, ',');)
-        if (!m.empty()) options.methods.push_back(m);
-    options.baseline = baseline;
+        if (!m.empty()) options.methods.push_back(ears::canonicalRrsName(m));  // fails before any render
+    if (options.methods.empty()) throw ears::InputError("--methods names no method");
+    options.baseline = ears::canonicalRrsName(baseline);
+    if (reference.width() != scene->film.regionWidth() || reference.height() != scene->film.regionHeight())
+        throw ears::InputError(referencePath + ": reference is " + std::to_string(reference.width()) + "x" +
+                               std::to_string(reference.height()) + ", the render is " +
+                               std::to_string(scene->film.regionWidth()) + "x" +
+                               std::to_string(scene->film.regionHeight()) + " (use the same --res)");
     options.session = common.session();
     options.session.progress = false;
     options.outputStem = output;
@@ -209,7 +230,8 @@ int main(int argc, char** argv) {
     try {
         app.parse(reversed);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // Help and version requests exit 0; every command-line mistake exits 2, like a bad scene.
+        return app.exit(e) == 0 ? 0 : 2;
     }
     if (*generateCloud) {
         try {

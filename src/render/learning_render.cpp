@@ -63,7 +63,9 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         iterationBudget.wholePasses = true;
         if (budget.spp > 0) {
             if (iteration >= int(sppSchedule.size())) break;
+            if (budget.seconds > 0 && elapsed >= budget.seconds) break;
             iterationBudget.spp = sppSchedule[size_t(iteration)];
+            if (budget.seconds > 0) iterationBudget.seconds = budget.seconds - elapsed;
         } else {
             const double left = budget.seconds - elapsed;
             if (left <= 0.01) break;

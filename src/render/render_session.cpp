@@ -117,7 +117,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     SessionResult result;
     const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
     PassOptions pass;
-    pass.seed = options.seed;
+    const uint64_t seed = options.seed.value_or(scene.sampler.seed);
+    pass.seed = seed;
     pass.recordFactors = options.factorMaps;
     ProgressBar bar;
     ProgressCallback progress;
@@ -128,12 +129,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ctx.integrator = integrator->name();
     ctx.rrs = policy->name();
     ctx.threads = options.threads;
-    ctx.seed = options.seed;
+    ctx.seed = seed;
 
     if (policy->learns()) {
         LearningBudget lb;
         lb.spp = budget.spp;
-        lb.seconds = budget.spp > 0 ? 0 : budget.seconds;
+        lb.seconds = budget.seconds;  // with both, the render stops at whichever comes first
         LearningResult lr = renderLearning(scene, *integrator, *policy, lb, pass,
                                            params.outlierRejection, cancel, progress);
         bar.finish();

@@ -30,7 +30,7 @@ struct SessionOptions {
     std::optional<float> splittingMin, splittingMax;
     std::optional<int> outlierRejection;
     std::optional<double> memoryCapMiB;
-    uint64_t seed = 0;
+    std::optional<uint64_t> seed;     // default: the scene's sampler seed
     int threads = 0;                  // for the report; the caller sets TBB's limit
     bool auxiliary = false;           // albedo + normal layers
     bool varianceLayer = false;

@@ -263,6 +263,8 @@ private:
         } else if (tag == "shape") {
             readShape(src, node);
         } else if (tag == "emitter") {
+            if (std::string(node.attribute("type").value()) == "area")
+                failAt(src, node, "an area emitter must be nested in the <shape> that emits");
             const Child c = buildObject(src, node);
             if (c.emitter) scene_->emitters.push_back(c.emitter);
         } else if (tag == "alias") {

@@ -76,8 +76,8 @@ public:
     // Volume data children (`<volume name="density" type="gridvolume">`), by name.
     std::shared_ptr<const VolumeGrid> getVolume(Names names) const;
 
-    // Resolves a file name against the scene's search paths (the scene file's folder,
-    // included files' folders and <path> entries). Throws naming every path tried.
+    // Resolves a file name against the scene's search paths (the scene file's folder and
+    // <path> entries). Throws naming every path tried.
     std::string resolvePath(const std::string& filename) const;
 
     [[noreturn]] void fail(const std::string& message) const;

@@ -1,5 +1,6 @@
 // createShape: the shape plugins by scene-file type, with the BSDF, area light and media
 // the loader attached to the element.
+#include <cmath>
 #include <algorithm>
 #include <filesystem>
 
@@ -85,6 +86,12 @@ ShapeRef makeShapeGeometry(const Properties& props) {
         const Vec3 center = props.getPoint({"center"}, Vec3(0.0f));
         const float radius = props.getFloat({"radius"}, 1.0f);
         if (!(radius > 0)) props.failParam("radius", "expected a positive radius");
+        const float sx = length(toWorld.applyVector(Vec3(1, 0, 0)));
+        const float sy = length(toWorld.applyVector(Vec3(0, 1, 0)));
+        const float sz = length(toWorld.applyVector(Vec3(0, 0, 1)));
+        if (std::fabs(sx - sy) > 1e-4f * sx || std::fabs(sx - sz) > 1e-4f * sx)
+            props.warn("a sphere's to_world must scale uniformly; the x-axis scale " +
+                       std::to_string(sx) + " is used for the radius");
         return makeSphere(center, radius, toWorld, flip);
     }
     if (type == "disk") return makeDisk(toWorld, flip);

@@ -81,7 +81,9 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
         // The learning methods must actually roulette and split here, or the test proves
         // nothing about them.
         EXPECT_GT(killedVertices, 0);
-        if (std::string(method) != "classic") EXPECT_GT(splitVertices, 0);
+        if (std::string(method) != "classic") {
+            EXPECT_GT(splitVertices, 0);
+        }
 
         const double level = test::sidakLevel(1e-3, pixels);
         int failures = 0;

@@ -59,7 +59,7 @@ TextureRef createBitmap(const Properties& props) {
         props.failParam("wrap_mode", "expected repeat, mirror or clamp, got '" + wrapName + "'");
     // 8-bit images are sRGB-encoded unless `raw`; EXR data is linear anyway.
     const float gamma = props.getFloat({"gamma"}, 0.0f);
-    if (gamma != 0 && gamma != -1 && gamma != 2.2f)
+    if (gamma != 0 && gamma != -1 && gamma != 2.2f && gamma != 1.0f)
         props.warn("gamma " + std::to_string(gamma) + " is treated as sRGB");
     Image image;
     try {
