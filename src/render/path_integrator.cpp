@@ -116,7 +116,10 @@ private:
         }
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
         if (n == 0) scope.counters.killedVertices++;
-        if (n > 1) scope.counters.splitVertices++;
+        if (n > 1) {
+            scope.counters.splitVertices++;
+            scope.counters.extraBranches += uint64_t(n - 1);
+        }
 
         const double raysBefore = scope.raysSoFar;
         Rgb sum, sumSq;

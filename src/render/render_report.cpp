@@ -58,6 +58,8 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     // every branch of the tree.
     j["mean_path_length"] = double(c.cameraRays + c.continuationRays) / samples;
     j["mean_cost_per_sample"] = run.costSum / samples;
+    // Leaves of the splitting tree: every camera sample is one path, each split adds n - 1.
+    j["paths_per_camera_sample"] = 1.0 + double(c.extraBranches) / samples;
     j["scattering_vertices"] = c.scatteringVertices;
     j["split_vertices"] = c.splitVertices;
     j["roulette_killed_vertices"] = c.killedVertices;
@@ -126,6 +128,8 @@ std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths)
       << double(stats["rays"]["shadow"].get<uint64_t>()) / 1e6 << " M shadow, "
       << double(stats["rays"]["continuation"].get<uint64_t>()) / 1e6
       << " M continuation), mean path length " << stats["mean_path_length"].get<double>()
+      << ", " << stats["paths_per_camera_sample"].get<double>() << " paths per camera sample, mean primary RRS factor "
+      << stats["mean_primary_rrs_factor"].get<double>()
       << (stats["interrupted"].get<bool>() ? ". Interrupted: the image holds the samples rendered so far" : "")
       << ". Wrote " << paths.exr << ", " << paths.png << " and " << paths.json << ".";
     return s.str();

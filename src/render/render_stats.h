@@ -12,6 +12,7 @@ struct RenderCounters {
     uint64_t continuationRays = 0;
     uint64_t scatteringVertices = 0;  // vertices at which a policy was consulted
     uint64_t splitVertices = 0;       // vertices that got more than one continuation
+    uint64_t extraBranches = 0;       // sum of (n - 1) over split vertices: paths added
     uint64_t killedVertices = 0;      // vertices whose path roulette ended (n == 0)
     uint64_t depthCapHits = 0;        // paths stopped by the work bound, not by max_depth
     uint64_t nonFiniteSamples = 0;    // camera samples discarded for NaN/Inf (should stay 0)
@@ -31,6 +32,7 @@ struct RenderCounters {
         continuationRays += o.continuationRays;
         scatteringVertices += o.scatteringVertices;
         splitVertices += o.splitVertices;
+        extraBranches += o.extraBranches;
         killedVertices += o.killedVertices;
         depthCapHits += o.depthCapHits;
         nonFiniteSamples += o.nonFiniteSamples;

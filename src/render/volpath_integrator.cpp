@@ -222,7 +222,10 @@ private:
             scope.counters.primaryVertices++;
         }
         if (n == 0) scope.counters.killedVertices++;
-        if (n > 1) scope.counters.splitVertices++;
+        if (n > 1) {
+            scope.counters.splitVertices++;
+            scope.counters.extraBranches += uint64_t(n - 1);
+        }
     }
 
     // Splats the vertex's statistics in radiance units relative to the vertex.

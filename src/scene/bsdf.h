@@ -60,6 +60,10 @@ public:
         return isNull() ? Rgb(1.0f) : Rgb();
     }
 
+    // True if the BSDF depends on the tangent direction (anisotropic roughness): only then
+    // must the shading frame follow dp/du, which costs a uv solve at every hit.
+    virtual bool isAnisotropic() const { return false; }
+
     // Diffuse + specular reflectance at q: the "albedo" that classic RR multiplies into
     // the throughput (as the EARS authors' baseline does).
     virtual Rgb albedo(const BsdfQuery& q) const = 0;

@@ -37,6 +37,7 @@ private:
     Transform toWorld_;
     Vec3 origin_;
     Vec3 axisX_, axisY_, axisZ_;  // camera basis in world space (float: one ray per sample)
+    bool orthonormal_ = true;
     float tanHalfX_ = 1, tanHalfY_ = 1;
     int width_ = 1, height_ = 1;
     float nearClip_ = 0, farClip_ = kInfinity;

@@ -35,6 +35,7 @@ void Scene::build() {
 
     bounds_ = Bounds3();
     for (const ShapeRef& shape : shapes) {
+        shape->prepare();
         const unsigned id = shape->addToEmbree(device_, rtcScene_);
         if (id >= shapeByGeomId_.size()) shapeByGeomId_.resize(id + 1, nullptr);
         shapeByGeomId_[id] = shape.get();

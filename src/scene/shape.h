@@ -36,6 +36,8 @@ public:
     virtual void fillInteraction(const Ray& ray, float t, unsigned primId, float u, float v,
                                  SurfaceInteraction& si) const = 0;
     virtual Bounds3 bounds() const = 0;
+    // Called once by Scene::build after the BSDF is bound (shapes may specialise on it).
+    virtual void prepare() {}
     virtual float surfaceArea() const = 0;
 
     // Samples a point on the shape as seen from `ref` (density in solid angle).

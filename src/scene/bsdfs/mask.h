@@ -18,6 +18,7 @@ public:
     float pdf(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
     std::optional<BsdfSample> sample(const BsdfQuery& q, const Vec3& wo, float uLobe,
                                      Vec2 u) const override;
+    bool isAnisotropic() const override { return nested_->isAnisotropic(); }
     uint32_t lobes() const override { return nested_->lobes() | kLobeNull; }
     Rgb albedo(const BsdfQuery& q) const override;
     // 1 - opacity, plus what passes through the nested BSDF where the mask is opaque.

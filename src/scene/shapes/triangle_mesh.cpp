@@ -82,7 +82,11 @@ public:
             const Vec2 uv1 = mesh_.uvs[index(primId, 1)];
             const Vec2 uv2 = mesh_.uvs[index(primId, 2)];
             si.uv = uv0 * b0 + uv1 * u + uv2 * v;
-            si.shading = frameFromUv(ns, p0, p1, p2, uv0, uv1, uv2);
+            // Isotropic BSDFs do not care about the tangent: skip the uv solve.
+            si.shading = tangentFrame_ ? frameFromUv(ns, p0, p1, p2, uv0, uv1, uv2) : Frame::fromNormal(ns);
+        } else if (!tangentFrame_) {
+            si.uv = Vec2(u, v);
+            si.shading = Frame::fromNormal(ns);
         } else {
             si.uv = Vec2(u, v);  // Mitsuba's fallback parameterization
             // Tangents along the first edge (dp/du of the barycentric parameterization),
@@ -100,6 +104,8 @@ public:
         si.shape = this;
         si.primId = primId;
     }
+
+    void prepare() override { tangentFrame_ = bsdf && bsdf->isAnisotropic(); }
 
     Bounds3 bounds() const override { return bounds_; }
     float surfaceArea() const override { return totalArea_; }
@@ -157,6 +163,7 @@ private:
     MeshData mesh_;
     std::vector<Vec3> faceNormals_;  // unit, already flipped
     bool flip_;
+    bool tangentFrame_ = true;  // shading frame along dp/du (anisotropic BSDFs only)
     float totalArea_ = 0;
     Distribution1D areaDistribution_;
     Bounds3 bounds_;
