@@ -33,7 +33,9 @@ AdrrsPolicy::AdrrsPolicy(const RrsParams& params, bool allowSplitting)
 float AdrrsPolicy::factor(const VertexContext& ctx) const {
     if (pretraining_) return classic_.factor(ctx);
     if (ctx.depth < params_.adrrsStartDepth || !ctx.smooth) return 1.0f;
-    const BinEstimate e = cache_.lookup(ctx.kind, ctx.position, ctx.direction);
+    const size_t slot = cache_.slotOf(ctx.kind, ctx.position, ctx.direction);
+    ctx.cacheSlot = int64_t(slot);
+    const BinEstimate& e = cache_.estimateAt(slot);
     if (!e.valid) return 1.0f;
     double r = 0;
     for (int c = 0; c < 3; ++c) {
@@ -46,7 +48,8 @@ float AdrrsPolicy::factor(const VertexContext& ctx) const {
 void AdrrsPolicy::record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq,
                          double cost, int n) {
     if (!ctx.smooth) return;
-    cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
+    if (ctx.cacheSlot >= 0) cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
+    else cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
 }
 
 void AdrrsPolicy::beginIteration(int iteration) {

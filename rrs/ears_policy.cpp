@@ -24,7 +24,9 @@ EarsPolicy::EarsPolicy(const RrsParams& params, bool allowSplitting)
 float EarsPolicy::factor(const VertexContext& ctx) const {
     if (pretraining_) return classic_.factor(ctx);
     if (ctx.depth < params_.earsStartDepth || !ctx.smooth) return 1.0f;
-    const BinEstimate e = cache_.lookup(ctx.kind, ctx.position, ctx.direction);
+    const size_t slot = cache_.slotOf(ctx.kind, ctx.position, ctx.direction);
+    ctx.cacheSlot = int64_t(slot);
+    const BinEstimate& e = cache_.estimateAt(slot);
     // No sample has reached this region yet: nothing to decide from.
     if (!e.valid) return 1.0f;
     return earsFactor(ctx.relativeWeight, e.factorR, e.factorS, imageFactor_, allowSplitting_,
@@ -35,7 +37,8 @@ void EarsPolicy::record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& l
                         int n) {
     // Delta vertices never get a factor, so their statistics would never be read.
     if (!ctx.smooth) return;
-    cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
+    if (ctx.cacheSlot >= 0) cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
+    else cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
 }
 
 void EarsPolicy::beginIteration(int iteration) {

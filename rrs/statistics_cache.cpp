@@ -86,13 +86,38 @@ void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& d
     if (n <= 0) return;
     // A non-finite sample would poison the bin for the rest of the render.
     if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
-    TrainingBin& bin = nodes_[findLeaf(kind, position)].training[directionBin(direction)];
-    bin.count.fetch_add(uint64_t(n), kRelaxed);
+    splatAt(slotOf(kind, position, direction), sum, sumSq, cost, n);
+}
+
+void StatisticsCache::splatAt(size_t index, const Rgb& sum, const Rgb& sumSq, double cost, int n) {
+    if (n <= 0) return;
+    if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
+    std::vector<LocalBin>& mine = threadBins_.local();
+    if (mine.size() <= index) mine.resize(nodes_.size() * kBinCount);
+    LocalBin& bin = mine[index];
+    bin.count += uint64_t(n);
     for (int c = 0; c < 3; ++c) {
-        bin.sum[c].fetch_add(double(sum[c]), kRelaxed);
-        bin.sumSq[c].fetch_add(double(sumSq[c]), kRelaxed);
+        bin.sum[c] += double(sum[c]);
+        bin.sumSq[c] += double(sumSq[c]);
     }
-    bin.cost.fetch_add(cost, kRelaxed);
+    bin.cost += cost;
+}
+
+void StatisticsCache::flushThreadBins() {
+    for (std::vector<LocalBin>& bins : threadBins_) {
+        for (size_t i = 0; i < bins.size(); ++i) {
+            LocalBin& b = bins[i];
+            if (b.count == 0) continue;
+            TrainingBin& t = nodes_[i / kBinCount].training[i % kBinCount];
+            t.count.fetch_add(b.count, kRelaxed);
+            for (int c = 0; c < 3; ++c) {
+                t.sum[c].fetch_add(b.sum[c], kRelaxed);
+                t.sumSq[c].fetch_add(b.sumSq[c], kRelaxed);
+            }
+            t.cost.fetch_add(b.cost, kRelaxed);
+            b = LocalBin{};
+        }
+    }
 }
 
 BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position,
@@ -179,6 +204,7 @@ void StatisticsCache::split(int node) {
 }
 
 void StatisticsCache::rebuild() {
+    flushThreadBins();
     for (int k = 0; k < kKindCount; ++k) accumulate(k);
 
     // Leaves whose busiest bin passed the split threshold; the busiest split first, so that

@@ -5,7 +5,8 @@
 //
 // Concurrency: splat() is called from every render thread during a pass. The tree shape is
 // frozen during a pass (only rebuild() changes it), so a splat is a lock-free descent plus
-// relaxed atomic adds into one 64-byte bin. rebuild(), between iterations, sums the
+// plain adds into the calling thread's own copy of the bin; rebuild() folds the
+// per-thread copies into the shared bins, so hot bins never bounce between cores. rebuild(), between iterations, sums the
 // subtrees, derives the per-bin decision factors and splits leaves; lookups read only
 // those derived values, so decisions of iteration i use the statistics up to i - 1, as
 // the fixed-point scheme requires.
@@ -23,6 +24,8 @@
 #include <cstdint>
 #include <deque>
 #include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
 
 #include "core/rgb.h"
 #include "core/vec.h"
@@ -79,6 +82,13 @@ public:
     // usableThreshold samples; the root's children are always accepted as a fallback.
     // Thread-safe against other lookups and splats (not against rebuild()).
     BinEstimate lookup(VertexKind kind, const Vec3& position, const Vec3& direction) const;
+    // The same in two steps, for callers that also splat at the vertex: the slot (leaf and
+    // bin) is valid until the next rebuild().
+    size_t slotOf(VertexKind kind, const Vec3& position, const Vec3& direction) const {
+        return size_t(findLeaf(kind, position)) * kBinCount + size_t(directionBin(direction));
+    }
+    const BinEstimate& estimateAt(size_t slot) const { return resolved_[slot]; }
+    void splatAt(size_t slot, const Rgb& sum, const Rgb& sumSq, double cost, int n);
 
     // Single-threaded, between passes: subtree sums, derived estimates, leaf splits.
     void rebuild();
@@ -94,6 +104,15 @@ public:
     const CacheParams& params() const { return params_; }
 
 private:
+    // One thread's unsynchronized sums for a bin, folded into TrainingBin at rebuild().
+    struct alignas(64) LocalBin {
+        uint64_t count = 0;
+        double sum[3] = {0, 0, 0};
+        double sumSq[3] = {0, 0, 0};
+        double cost = 0;
+    };
+    void flushThreadBins();
+
     struct alignas(64) TrainingBin {
         std::atomic<uint64_t> count{0};
         std::array<std::atomic<double>, 3> sum{};
@@ -136,6 +155,8 @@ private:
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
     std::vector<BinEstimate> resolved_;
+    // Per-thread splat buffers, indexed node * kBinCount + bin, grown on demand.
+    tbb::enumerable_thread_specific<std::vector<LocalBin>> threadBins_;
 };
 
 }  // namespace ears

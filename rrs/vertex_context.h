@@ -2,6 +2,8 @@
 // continuations the vertex gets.
 #pragma once
 
+#include <cstdint>
+
 #include "core/rgb.h"
 #include "core/vec.h"
 
@@ -20,6 +22,9 @@ struct VertexContext {
     Rgb albedo;           // diffuse + specular reflectance (surface) or single-scattering
                           // albedo (medium), for classic RR
     bool smooth = true;   // the vertex has a non-delta component (RRS applies only then)
+    // Scratch for learning policies: the cache slot factor() looked up, so that record()
+    // for the same vertex splats there without a second octree descent (-1: not looked up).
+    mutable int64_t cacheSlot = -1;
 };
 
 }  // namespace ears

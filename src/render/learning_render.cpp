@@ -53,6 +53,7 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
     Image pixelEstimate(width, height);
     for (auto& p : pixelEstimate.pixels()) p = Rgb(0.5f);
     double auxiliarySpp = 0;
+    int sppAtLastEstimate = 0;
 
     const std::vector<int> sppSchedule = budget.spp > 0 ? learningSppSchedule(budget.spp) : std::vector<int>{};
     const auto start = Clock::now();
@@ -138,8 +139,14 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         }
         policy.endIteration(estimate.imageFactor);
         if (run.interrupted) break;
-        // The next iteration's pixel estimate: the denoised merged image.
-        pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());
+        // The next iteration's pixel estimate: the denoised merged image. Denoising costs
+        // about as much as a 1-spp pass at high resolution, so it runs whenever the merged
+        // image has doubled its samples since the last estimate (log2 of the spp in all),
+        // not after every iteration: a coarse surrogate is all the fixed point needs.
+        if (result.totalSpp >= 2 * sppAtLastEstimate || sppAtLastEstimate == 0) {
+            pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());
+            sppAtLastEstimate = result.totalSpp;
+        }
     }
     result.merged = merger.merged();
     if (result.merged.empty()) result.merged = Image(width, height);
