@@ -53,8 +53,7 @@ public:
         counters.cameraSamples++;
         if (maxDepth_ == 0) return result;
         SurfaceInteraction si;
-        scope.raysSoFar += 1;
-        counters.cameraRays++;
+        chargeRay(RayKind::Camera, scope.raysSoFar, counters);
         const bool hit = lighting_.traceThroughNull(in.ray, si, scope.raysSoFar, counters);
         if (!hit) {
             if (!settings_.hideEmitters) result.radiance = lighting_.escapedRadiance(in.ray.d);
@@ -158,8 +157,7 @@ private:
             return contribution;
 
         SurfaceInteraction next;
-        scope.raysSoFar += 1;
-        scope.counters.continuationRays++;
+        chargeRay(RayKind::Continuation, scope.raysSoFar, scope.counters);
         const Ray ray = si.spawnRay(wi);
         const bool hit = lighting_.traceThroughNull(ray, next, scope.raysSoFar, scope.counters);
         const bool useMis = !bs->isDelta();

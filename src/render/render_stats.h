@@ -46,4 +46,22 @@ struct RenderCounters {
     }
 };
 
+enum class RayKind { Camera, Shadow, Continuation };
+
+// The cost model of the RRS decisions, in one place: what tracing one ray adds to the cost
+// of the vertex subtree it belongs to. As in the EARS authors' implementation every ray
+// costs the same (wall-clock time is too noisy to learn from). A model that also charges
+// tracking work in media would extend this function and its callers' arguments.
+inline double rayCost(RayKind) { return 1.0; }
+
+// Counts a traced ray in the statistics and charges its cost.
+inline void chargeRay(RayKind kind, double& cost, RenderCounters& counters) {
+    cost += rayCost(kind);
+    switch (kind) {
+        case RayKind::Camera: counters.cameraRays++; break;
+        case RayKind::Shadow: counters.shadowRays++; break;
+        case RayKind::Continuation: counters.continuationRays++; break;
+    }
+}
+
 }  // namespace ears

@@ -25,8 +25,7 @@ bool SurfaceLighting::traceThroughNull(Ray ray, SurfaceInteraction& si, double& 
         ray.o = si.spawnOrigin(ray.d);
         ray.tMin = 0;
         ray.tMax = remaining;
-        rays += 1;
-        counters.continuationRays++;
+        chargeRay(RayKind::Continuation, rays, counters);
     }
     return false;
 }
@@ -40,8 +39,7 @@ bool SurfaceLighting::visible(Ray ray, double& rays, RenderCounters& counters) c
         const float remaining = ray.tMax - si.t;
         ray.o = si.spawnOrigin(ray.d);
         ray.tMax = remaining;
-        rays += 1;
-        counters.shadowRays++;
+        chargeRay(RayKind::Shadow, rays, counters);
     }
     return false;
 }
@@ -58,8 +56,7 @@ Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
     if (!emitter) return {};
     // The shadow ray is counted even when the sample is rejected: the EARS cost model
     // charges one light sample per continuation.
-    rays += 1;
-    counters.shadowRays++;
+    chargeRay(RayKind::Shadow, rays, counters);
     const std::optional<EmitterSample> es = emitter->sample(si.p, uPoint);
     if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
     const Vec3 wiLocal = si.shading.toLocal(es->wi);

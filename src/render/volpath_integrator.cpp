@@ -83,8 +83,7 @@ public:
             st.medium = scene_.cameraMedium;
             st.relativeScale = in.relativeScale;
             st.previous = in.ray.o;
-            scope.rays += 1;
-            counters.cameraRays++;
+            chargeRay(RayKind::Camera, scope.rays, counters);
             result.radiance = traceSegment(in.ray, st, scope);
         }
         result.cost = scope.rays;
@@ -161,8 +160,7 @@ private:
                 ray.o = si.spawnOrigin(ray.d);
                 ray.tMin = 0;
                 ray.tMax = kInfinity;
-                scope.rays += 1;
-                scope.counters.continuationRays++;
+                chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                 continue;
             }
             if (scope.auxiliary) {
@@ -274,8 +272,7 @@ private:
                 Ray ray;
                 ray.o = p;
                 ray.d = ps.wi;
-                scope.rays += 1;
-                scope.counters.continuationRays++;
+                chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                 c += traceSegment(ray, child, scope);
             }
             sum += c;
@@ -331,8 +328,7 @@ private:
                 VolPathState through = st;
                 through.weights.beta *= bs->weight / q;
                 through.medium = mediumAfterCrossing(si, wi, st.medium);
-                scope.rays += 1;
-                scope.counters.continuationRays++;
+                chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                 c += traceSegment(si.spawnRay(wi), through, scope);
             } else if (bs && !bs->weight.isBlack() && !mayScatter) {
                 if (unlimited_) scope.counters.depthCapHits++;
@@ -343,8 +339,7 @@ private:
                     child.weights.rL = bs->pdf > 0 ? child.weights.rU / bs->pdf : child.weights.rU;
                     child.specular = bs->isDelta();
                     child.medium = mediumAfterCrossing(si, wi, st.medium);
-                    scope.rays += 1;
-                    scope.counters.continuationRays++;
+                    chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                     c += traceSegment(si.spawnRay(wi), child, scope);
                 }
             }
@@ -367,8 +362,7 @@ private:
         float pmf = 0;
         const Emitter* emitter = scene_.sampleEmitter(uLight, &pmf);
         if (!emitter) return {};
-        scope.rays += 1;
-        scope.counters.shadowRays++;
+        chargeRay(RayKind::Shadow, scope.rays, scope.counters);
         const std::optional<EmitterSample> es = emitter->sample(p, uPoint);
         if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
 
@@ -423,8 +417,7 @@ private:
             medium = mediumAfterCrossing(hit, es->wi, medium);
             origin = hit.spawnOrigin(es->wi);
             if (finite) remaining -= hit.t;
-            scope.rays += 1;
-            scope.counters.shadowRays++;
+            chargeRay(RayKind::Shadow, scope.rays, scope.counters);
         }
         const float lightPdf = es->pdf * pmf;
         const Rgb rL = st.weights.rU * T.rL * lightPdf;
