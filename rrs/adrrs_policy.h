@@ -4,10 +4,7 @@
 // window around 1 by roulette (below) or splitting (above).
 #pragma once
 
-#include "rrs/fixed_point.h"
-#include "rrs/policy.h"
-#include "rrs/rrs_params.h"
-#include "rrs/statistics_cache.h"
+#include "rrs/cached_learning_policy.h"
 
 namespace ears {
 
@@ -22,32 +19,17 @@ struct WeightWindow {
 float adrrsFactor(double relativeContribution, const WeightWindow& window, bool allowSplitting,
                   const RrsClamp& clamp);
 
-class AdrrsPolicy final : public RrsPolicy {
+class AdrrsPolicy final : public CachedLearningPolicy {
 public:
     // allowSplitting = true: "adrrs"; false: "adrr".
-    AdrrsPolicy(const RrsParams& params, bool allowSplitting);
+    AdrrsPolicy(const RrsParams& params, bool allowSplitting)
+        : CachedLearningPolicy(params, allowSplitting) {}
 
     std::string name() const override { return allowSplitting_ ? "adrrs" : "adrr"; }
     float factor(const VertexContext& ctx) const override;
-    bool learns() const override { return true; }
-    bool needsPixelEstimate() const override { return true; }
-    void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
-                int n) override;
-    void beginIteration(int iteration) override;
-    void endIteration(double imageFactor) override;
-    bool pretraining() const override { return pretraining_; }
-
-    const StatisticsCache* statisticsCache() const override { return &cache_; }
-    const StatisticsCache& cache() const { return cache_; }
 
 private:
-    RrsParams params_;
-    bool allowSplitting_;
-    RrsClamp clamp_;
     WeightWindow window_;
-    ClassicRrPolicy classic_;
-    StatisticsCache cache_;
-    bool pretraining_ = true;
 };
 
 }  // namespace ears

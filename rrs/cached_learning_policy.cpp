@@ -1,0 +1,42 @@
+#include "rrs/cached_learning_policy.h"
+
+namespace ears {
+
+CacheParams cacheParamsFrom(const RrsParams& params) {
+    CacheParams c;
+    c.bounds = params.sceneBounds;
+    c.usableThreshold = params.usableThreshold;
+    c.splitThreshold = params.splitThreshold;
+    c.memoryCapBytes = params.memoryCapBytes;
+    return c;
+}
+
+CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSplitting)
+    : params_(params),
+      allowSplitting_(allowSplitting),
+      clamp_{params.splittingMin, params.splittingMax},
+      classic_(params.rrDepth, params.classicMaxSurvival),
+      cache_(cacheParamsFrom(params)),
+      pretraining_(params.pretrainIterations > 0) {}
+
+const BinEstimate& CachedLearningPolicy::lookup(const VertexContext& ctx) const {
+    const size_t slot = cache_.slotOf(ctx.kind, ctx.position, ctx.direction);
+    ctx.cacheSlot = int64_t(slot);
+    return cache_.estimateAt(slot);
+}
+
+void CachedLearningPolicy::record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq,
+                                  double cost, int n) {
+    // Delta vertices never get a factor, so their statistics would never be read.
+    if (!ctx.smooth) return;
+    if (ctx.cacheSlot >= 0) cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
+    else cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
+}
+
+void CachedLearningPolicy::beginIteration(int iteration) {
+    pretraining_ = iteration < params_.pretrainIterations;
+}
+
+void CachedLearningPolicy::endIteration(double) { cache_.rebuild(); }
+
+}  // namespace ears

@@ -1,0 +1,45 @@
+// What the learning policies (ADRRS, EARS) share: the statistics cache they splat into at
+// every smooth vertex and rebuild after each iteration, the classic RR they answer with
+// during pre-training, and the clamp of their factors. A subclass supplies only its
+// decision from the cached bin estimate.
+#pragma once
+
+#include "rrs/fixed_point.h"
+#include "rrs/policy.h"
+#include "rrs/rrs_params.h"
+#include "rrs/statistics_cache.h"
+
+namespace ears {
+
+// The cache parameters from the RRS parameters.
+CacheParams cacheParamsFrom(const RrsParams& params);
+
+class CachedLearningPolicy : public RrsPolicy {
+public:
+    CachedLearningPolicy(const RrsParams& params, bool allowSplitting);
+
+    bool learns() const override { return true; }
+    bool needsPixelEstimate() const override { return true; }
+    // Splats the vertex into its bin (reusing the slot factor() looked up, if any).
+    void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
+                int n) override;
+    void beginIteration(int iteration) override;
+    void endIteration(double imageFactor) override;
+    bool pretraining() const override { return pretraining_; }
+
+    const StatisticsCache* statisticsCache() const override { return &cache_; }
+    const StatisticsCache& cache() const { return cache_; }
+
+protected:
+    // The bin estimate of the vertex, remembering its cache slot for record().
+    const BinEstimate& lookup(const VertexContext& ctx) const;
+
+    RrsParams params_;
+    bool allowSplitting_;
+    RrsClamp clamp_;
+    ClassicRrPolicy classic_;
+    StatisticsCache cache_;
+    bool pretraining_ = true;
+};
+
+}  // namespace ears
