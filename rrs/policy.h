@@ -55,6 +55,9 @@ public:
     // True if record() stores anything: the integrator skips computing second moments
     // and costs per vertex when it is false.
     virtual bool learns() const { return false; }
+    // True if the policy reads VertexContext::albedo: the integrator evaluates it (a BSDF
+    // texture lookup per vertex) only then.
+    virtual bool usesAlbedo() const { return false; }
     // True if the policy reads VertexContext::relativeWeight (needs a pixel estimate).
     virtual bool needsPixelEstimate() const { return false; }
 
@@ -92,6 +95,7 @@ public:
     explicit ClassicRrPolicy(int startDepth = 5, float maxSurvival = 0.95f)
         : startDepth_(startDepth), maxSurvival_(maxSurvival) {}
     std::string name() const override { return "classic"; }
+    bool usesAlbedo() const override { return true; }
     float factor(const VertexContext& ctx) const override;
 
 private:

@@ -41,6 +41,7 @@ public:
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;
         learns_ = policy.learns();
+        usesAlbedo_ = policy.usesAlbedo();
     }
 
     const char* name() const override { return "path"; }
@@ -101,7 +102,7 @@ private:
 
         float q = 1.0f;
         if (smooth) {
-            ctx.albedo = bsdf.albedo(query);
+            if (usesAlbedo_) ctx.albedo = bsdf.albedo(query);
             q = policy_.factor(ctx);
             // The splitting budget: once a camera sample's tree is large, stop splitting.
             // Any rule that depends only on the past keeps the estimator unbiased.
@@ -188,6 +189,7 @@ private:
     int maxDepth_ = 0;
     bool unlimited_ = true;
     bool learns_ = false;
+    bool usesAlbedo_ = true;
 };
 
 }  // namespace

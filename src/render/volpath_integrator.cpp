@@ -62,6 +62,7 @@ public:
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;
         learns_ = policy.learns();
+        usesAlbedo_ = policy.usesAlbedo();
     }
 
     const char* name() const override { return "volpath"; }
@@ -300,7 +301,7 @@ private:
         ctx.smooth = smooth;
         float q = 1.0f;
         if (smooth) {
-            ctx.albedo = bsdf.albedo(query);
+            if (usesAlbedo_) ctx.albedo = bsdf.albedo(query);
             q = rrsFactor(ctx, scope);
         }
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
@@ -433,6 +434,7 @@ private:
     int maxDepth_ = 0;
     bool unlimited_ = true;
     bool learns_ = false;
+    bool usesAlbedo_ = true;
 };
 
 }  // namespace
