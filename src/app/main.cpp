@@ -138,6 +138,8 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     if (output.empty()) output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
     const ears::OutputPaths paths = ears::outputPathsFor(output);
     std::signal(SIGINT, onInterrupt);
+    // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
+    ears::logInfo("rendering " + common.sceneFile + " (Ctrl-C writes the image rendered so far)");
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
     ears::writeRenderOutputs(paths, result.images, result.stats);

@@ -2,12 +2,20 @@
 // input exits non-zero with a message naming the file. Runs the real `ears` binary.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "core/image.h"
 
@@ -21,15 +29,49 @@ int runShell(const std::string& command) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Starts `ears` with stdout and stderr in `log`, returns its pid.
+pid_t spawnRender(const std::vector<std::string>& args, const fs::path& log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    const int err = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    return err == 0 ? pid : -1;
+}
+
+bool logContains(const fs::path& log, const std::string& needle) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str().find(needle) != std::string::npos;
+}
+
 TEST(CommandLine, InterruptWritesThePartialImage) {
     const fs::path out = fs::temp_directory_path() / "ears_interrupt_test";
     fs::remove_all(out);
+    fs::create_directories(out);
     const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
-    // SIGINT after 3 s of a 120 s render.
-    const int code = runShell("timeout --preserve-status -s INT 3 " + std::string(EARS_BINARY) + " " + scene +
-                              " --time 120 --res 64x64 -q -o " + (out / "partial.exr").string() +
-                              " > /dev/null 2>&1");
-    EXPECT_EQ(code, 130);
+    const fs::path log = out / "log.txt";
+    const pid_t pid = spawnRender({EARS_BINARY, scene, "--time", "120", "--res", "64x64", "-o",
+                                   (out / "partial.exr").string()},
+                                  log);
+    ASSERT_GT(pid, 0);
+    // SIGINT once the renderer says it is rendering (scene loading on a loaded machine can take
+    // seconds, and an interrupt then rightly writes nothing), plus a second of samples.
+    const auto start = std::chrono::steady_clock::now();
+    while (!logContains(log, "rendering ") && std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    kill(pid, SIGINT);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of writing the image";
+    EXPECT_EQ(WEXITSTATUS(status), 130);
     ASSERT_TRUE(fs::exists(out / "partial.exr"));
     ASSERT_TRUE(fs::exists(out / "partial.png"));
     ASSERT_TRUE(fs::exists(out / "partial.json"));
