@@ -8,6 +8,7 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     c.usableThreshold = params.usableThreshold;
     c.splitThreshold = params.splitThreshold;
     c.memoryCapBytes = params.memoryCapBytes;
+    c.historyWeight = params.cacheHistoryWeight;
     return c;
 }
 

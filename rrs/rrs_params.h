@@ -30,6 +30,7 @@ struct RrsParams {
     size_t memoryCapBytes = size_t(24) << 20;
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;
+    double cacheHistoryWeight = 1.0;  // see CacheParams::historyWeight
 };
 
 }  // namespace ears

@@ -8,8 +8,6 @@ namespace ears {
 
 namespace {
 
-constexpr std::memory_order kRelaxed = std::memory_order_relaxed;
-
 // Decision factors are stored as floats; a huge ratio (e.g. a zero cost) must not become
 // inf, so that products with a zero prefix weight stay defined.
 float toFiniteFloat(double v) { return static_cast<float>(std::min(v, double(FLT_MAX))); }
@@ -104,17 +102,30 @@ void StatisticsCache::splatAt(size_t index, const Rgb& sum, const Rgb& sumSq, do
 }
 
 void StatisticsCache::flushThreadBins() {
+    if (params_.historyWeight != 1.0) {
+        const double w = params_.historyWeight;
+        for (Node& node : nodes_) {
+            for (TrainingBin& t : node.training) {
+                t.count *= w;
+                for (int c = 0; c < 3; ++c) {
+                    t.sum[c] *= w;
+                    t.sumSq[c] *= w;
+                }
+                t.cost *= w;
+            }
+        }
+    }
     for (std::vector<LocalBin>& bins : threadBins_) {
         for (size_t i = 0; i < bins.size(); ++i) {
             LocalBin& b = bins[i];
             if (b.count == 0) continue;
             TrainingBin& t = nodes_[i / kBinCount].training[i % kBinCount];
-            t.count.fetch_add(b.count, kRelaxed);
+            t.count += double(b.count);
             for (int c = 0; c < 3; ++c) {
-                t.sum[c].fetch_add(b.sum[c], kRelaxed);
-                t.sumSq[c].fetch_add(b.sumSq[c], kRelaxed);
+                t.sum[c] += b.sum[c];
+                t.sumSq[c] += b.sumSq[c];
             }
-            t.cost.fetch_add(b.cost, kRelaxed);
+            t.cost += b.cost;
             b = LocalBin{};
         }
     }
@@ -152,12 +163,10 @@ void StatisticsCache::accumulate(int node) {
     for (int b = 0; b < kBinCount; ++b) {
         const TrainingBin& tb = n.training[b];
         BinTotals& t = n.totals[b];
-        t.count = double(tb.count.load(kRelaxed));
-        for (int c = 0; c < 3; ++c) {
-            t.sum[c] = tb.sum[c].load(kRelaxed);
-            t.sumSq[c] = tb.sumSq[c].load(kRelaxed);
-        }
-        t.cost = tb.cost.load(kRelaxed);
+        t.count = tb.count;
+        t.sum = tb.sum;
+        t.sumSq = tb.sumSq;
+        t.cost = tb.cost;
     }
     if (tree_[node].firstChild >= 0) {
         for (int i = 0; i < 8; ++i) {

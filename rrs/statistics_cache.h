@@ -6,7 +6,8 @@
 // Concurrency: splat() is called from every render thread during a pass. The tree shape is
 // frozen during a pass (only rebuild() changes it), so a splat is a lock-free descent plus
 // plain adds into the calling thread's own copy of the bin; rebuild() folds the
-// per-thread copies into the shared bins, so hot bins never bounce between cores. rebuild(), between iterations, sums the
+// per-thread copies into the shared bins, so hot bins never bounce between cores.
+// rebuild(), between iterations, sums the
 // subtrees, derives the per-bin decision factors and splits leaves; lookups read only
 // those derived values, so decisions of iteration i use the statistics up to i - 1, as
 // the fixed-point scheme requires.
@@ -19,7 +20,6 @@
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -40,6 +40,10 @@ struct CacheParams {
     size_t memoryCapBytes = size_t(24) << 20;  // no split beyond it
     int presplitDepth = 3;                     // initial uniform 8^3 grid of leaves
     int maxDepth = 24;
+    // Weight of the statistics of earlier iterations at each rebuild(): 1 keeps them all
+    // (the authors' choice), w < 1 decays them geometrically so the estimates follow the
+    // current RRS factors (the fixed point asks for the previous iteration's statistics).
+    double historyWeight = 1.0;
 };
 
 // Sums of one bin (double accumulators).
@@ -113,16 +117,17 @@ private:
     };
     void flushThreadBins();
 
-    struct alignas(64) TrainingBin {
-        std::atomic<uint64_t> count{0};
-        std::array<std::atomic<double>, 3> sum{};
-        std::array<std::atomic<double>, 3> sumSq{};
-        std::atomic<double> cost{0};
+    // Written only by rebuild() (single-threaded), from the per-thread buffers.
+    struct TrainingBin {
+        double count = 0;
+        std::array<double, 3> sum{};
+        std::array<double, 3> sumSq{};
+        double cost = 0;
     };
     struct Node {
         Bounds3 bounds;
         int depth = 0;
-        // Samples that arrived while this node was a leaf (never reset: no decay).
+        // Samples that arrived while this node was a leaf (decayed by historyWeight).
         std::array<TrainingBin, kBinCount> training;
         // Training of the whole subtree, as of the last rebuild.
         std::array<BinTotals, kBinCount> totals;

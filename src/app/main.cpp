@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <nlohmann/json.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -56,6 +57,7 @@ struct CommonOptions {
     int rrDepth = -1, maxDepth = -2, threads = 0, outlierRejection = -1;
     float splittingMin = 0, splittingMax = 0;
     double memoryCapMiB = 0;
+    double cacheHistory = -1;
     std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
@@ -91,6 +93,10 @@ struct CommonOptions {
             ->check(CLI::NonNegativeNumber);
         app->add_option("--memory-cap", memoryCapMiB, "Statistics cache memory cap in MiB (default 24)")
             ->check(CLI::PositiveNumber);
+        app->add_option("--cache-history", cacheHistory,
+                        "Weight of earlier iterations' statistics at each cache rebuild (default 1: "
+                        "keep all, as the authors; below 1 decays them geometrically)")
+            ->check(CLI::Range(0.0, 1.0));
         app->add_option("--integrator", integrator,
                         "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
                         "the scene: with media the volumetric one, without media the surface one)");
@@ -112,6 +118,7 @@ struct CommonOptions {
         if (splittingMax > 0) o.splittingMax = splittingMax;
         if (outlierRejection >= 0) o.outlierRejection = outlierRejection;
         if (memoryCapMiB > 0) o.memoryCapMiB = memoryCapMiB;
+        if (cacheHistory >= 0) o.cacheHistory = cacheHistory;
         o.seed = seed;
         o.progress = !quiet;
         return o;
@@ -133,8 +140,11 @@ struct CommonOptions {
     }
 };
 
-int renderCommand(const CommonOptions& common, std::string output, ears::SessionOptions options) {
+// independentSeed: a reference's own random sequence, unless --seed chose one.
+int renderCommand(const CommonOptions& common, std::string output, ears::SessionOptions options,
+                  bool independentSeed = false) {
     std::unique_ptr<ears::Scene> scene = common.load();
+    if (independentSeed && !options.seed) options.seed = scene->sampler.seed + ears::kReferenceSeedOffset;
     if (output.empty()) output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
     const ears::OutputPaths paths = ears::outputPathsFor(output);
     std::signal(SIGINT, onInterrupt);
@@ -146,6 +156,23 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     if (!result.iterations.empty() && !common.quiet) std::cout << ears::iterationTable(result.iterations);
     std::cout << ears::renderSummary(result.stats, paths) << std::endl;
     return result.run.interrupted ? 130 : 0;
+}
+
+// A reference rendered with the same seed shares its first samples with the compared
+// renders, which then look better than they are; `ears reference` avoids it by default.
+void warnIfReferenceSharesSeed(const std::string& referencePath, uint64_t seed) {
+    const std::filesystem::path stats = std::filesystem::path(referencePath).replace_extension(".json");
+    std::ifstream in(stats);
+    if (!in) return;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        if (j.contains("seed") && j["seed"].get<uint64_t>() == seed)
+            ears::logWarning(referencePath + " was rendered with seed " + std::to_string(seed) +
+                             ", the seed of these renders: they share its first samples and their "
+                             "errors are underestimated (render the reference with another --seed)");
+    } catch (const std::exception&) {
+        // Not our statistics file: nothing to check.
+    }
 }
 
 int compareCommand(const CommonOptions& common, const std::string& referencePath,
@@ -165,6 +192,7 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
                                std::to_string(scene->film.regionHeight()) + " (use the same --res)");
     options.session = common.session();
     options.session.progress = false;
+    warnIfReferenceSharesSeed(referencePath, options.session.seed.value_or(scene->sampler.seed));
     options.outputStem = output;
     std::signal(SIGINT, onInterrupt);
     const std::vector<ears::ComparisonRow> rows = ears::compareMethods(*scene, reference, options, &gCancel);
@@ -271,7 +299,7 @@ int main(int argc, char** argv) {
             std::string out = referenceOutput.empty()
                                   ? "out/" + std::filesystem::path(active->sceneFile).stem().string() + "_ref.exr"
                                   : referenceOutput;
-            return renderCommand(*active, out, options);
+            return renderCommand(*active, out, options, /*independentSeed=*/true);
         }
         options.auxiliary = aov;
         options.varianceLayer = variance;

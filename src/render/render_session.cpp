@@ -38,6 +38,7 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
         p.outlierRejection = int(std::lround(1e-5 * pixels));
     }
     if (options.memoryCapMiB) p.memoryCapBytes = size_t(*options.memoryCapMiB * 1024.0 * 1024.0);
+    if (options.cacheHistory) p.cacheHistoryWeight = *options.cacheHistory;
     p.sceneBounds = scene.bounds();
     if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
         throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +

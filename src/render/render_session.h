@@ -30,6 +30,7 @@ struct SessionOptions {
     std::optional<float> splittingMin, splittingMax;
     std::optional<int> outlierRejection;
     std::optional<double> memoryCapMiB;
+    std::optional<double> cacheHistory;  // weight of earlier iterations' cache statistics
     std::optional<uint64_t> seed;     // default: the scene's sampler seed
     int threads = 0;                  // for the report; the caller sets TBB's limit
     bool auxiliary = false;           // albedo + normal layers
@@ -40,6 +41,12 @@ struct SessionOptions {
     // the automatic choice of the surface integrator saves).
     bool forceVolumetricIntegrator = false;
 };
+
+// `ears reference` renders with the scene's seed plus this offset unless --seed is given: a
+// reference that reuses the random sequence of the renders it judges shares their first
+// samples, so their measured error shrinks (classic RR at 852 of 2048 shared spp looked
+// 2.4x better than it is).
+constexpr uint64_t kReferenceSeedOffset = 0x9E3779B97F4A7C15ULL;
 
 struct SessionResult {
     // The plain loop's film (per-pixel counts and variances); null for learning methods,

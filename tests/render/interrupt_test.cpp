@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "render/render_session.h"
 
 namespace ears {
 namespace {
@@ -85,6 +86,44 @@ TEST(CommandLine, InterruptWritesThePartialImage) {
     text << json.rdbuf();
     EXPECT_NE(text.str().find("\"interrupted\": true"), std::string::npos);
     fs::remove_all(out);
+}
+
+std::string readText(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// A reference must not reuse the random sequence of the renders it judges: they would share
+// its first samples and their measured error would shrink.
+TEST(CommandLine, ReferenceRendersWithItsOwnRandomSequence) {
+    const fs::path dir = fs::temp_directory_path() / "ears_reference_seed_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
+    const std::string ears = EARS_BINARY;
+    ASSERT_EQ(runShell(ears + " reference " + scene + " --spp 2 --res 16x12 -q -o " + (dir / "ref.exr").string() +
+                       " > /dev/null 2>&1"),
+              0);
+    const std::string refStats = readText(dir / "ref.json");
+    // The scene's sampler seed is 0; the reference's is offset from it.
+    EXPECT_EQ(refStats.find("\"seed\": 0,"), std::string::npos) << refStats;
+    EXPECT_NE(refStats.find("\"seed\": " + std::to_string(kReferenceSeedOffset)), std::string::npos) << refStats;
+
+    // Comparing against it with the default seed is quiet; with the reference's seed, warned.
+    const fs::path quietLog = dir / "quiet.txt", warnLog = dir / "warn.txt";
+    ASSERT_EQ(runShell(ears + " compare " + scene + " --spp 1 --res 16x12 --methods classic --reference " +
+                       (dir / "ref.exr").string() + " -o " + (dir / "cmp").string() + " > " + quietLog.string() +
+                       " 2>&1"),
+              0);
+    EXPECT_EQ(readText(quietLog).find("share"), std::string::npos) << readText(quietLog);
+    ASSERT_EQ(runShell(ears + " compare " + scene + " --spp 1 --res 16x12 --methods classic --seed " +
+                       std::to_string(kReferenceSeedOffset) + " --reference " + (dir / "ref.exr").string() +
+                       " -o " + (dir / "cmp").string() + " > " + warnLog.string() + " 2>&1"),
+              0);
+    EXPECT_NE(readText(warnLog).find("share its first samples"), std::string::npos) << readText(warnLog);
+    fs::remove_all(dir);
 }
 
 TEST(CommandLine, BadSceneExitsWithTwoAndNamesTheFile) {

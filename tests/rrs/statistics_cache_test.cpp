@@ -210,6 +210,26 @@ TEST(StatisticsCache, AccumulatesAcrossIterations) {
     expectMatchesBruteForce(cache, stream);
 }
 
+TEST(StatisticsCache, HistoryWeightDecaysEarlierIterations) {
+    // Two iterations at one point and bin: with weight w the totals are w * first + second.
+    CacheParams params = noSplitParams();
+    params.historyWeight = 0.25;
+    StatisticsCache cache(params);
+    const Vec3 p = kBounds.center(), d(0, 0, 1);
+    cache.splat(VertexKind::Surface, p, d, Rgb(4.0f), Rgb(20.0f), 8.0, 2);
+    cache.rebuild();
+    cache.splat(VertexKind::Surface, p, d, Rgb(1.0f), Rgb(1.0f), 3.0, 1);
+    cache.rebuild();
+    const BinTotals t = cache.totals(VertexKind::Surface, p, d, 99);
+    EXPECT_DOUBLE_EQ(t.count, 0.25 * 2 + 1);
+    EXPECT_DOUBLE_EQ(t.sum[1], 0.25 * 4 + 1);
+    EXPECT_DOUBLE_EQ(t.sumSq[2], 0.25 * 20 + 1);
+    EXPECT_DOUBLE_EQ(t.cost, 0.25 * 8 + 3);
+    // A rebuild without new samples decays again: the weights are per iteration.
+    cache.rebuild();
+    EXPECT_DOUBLE_EQ(cache.totals(VertexKind::Surface, p, d, 99).count, 0.25 * (0.25 * 2 + 1));
+}
+
 TEST(StatisticsCache, IgnoresEmptyAndNonFiniteSplats) {
     StatisticsCache cache(noSplitParams());
     const Vec3 p = kBounds.center(), d(0, 1, 0);
