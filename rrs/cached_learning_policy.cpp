@@ -9,6 +9,7 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     c.splitThreshold = params.splitThreshold;
     c.memoryCapBytes = params.memoryCapBytes;
     c.historyWeight = params.cacheHistoryWeight;
+    c.withinVertexVariance = params.withinVertexVariance;
     return c;
 }
 

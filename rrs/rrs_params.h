@@ -31,6 +31,9 @@ struct RrsParams {
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;
     double cacheHistoryWeight = 1.0;  // see CacheParams::historyWeight
+    // EARS' splitting variance: the pooled variance among the continuations of split vertices
+    // (true) or the authors' bin variance (false); see CacheParams::withinVertexVariance.
+    bool withinVertexVariance = false;
 };
 
 }  // namespace ears

@@ -15,7 +15,7 @@ float toFiniteFloat(double v) { return static_cast<float>(std::min(v, double(FLT
 // A continuation traces at least one ray; a recorded cost below this is treated as this.
 constexpr double kMinMeanCost = 1e-6;
 
-BinEstimate deriveEstimate(const BinTotals& t, int depth) {
+BinEstimate deriveEstimate(const BinTotals& t, int depth, const CacheParams& params) {
     BinEstimate e;
     e.depth = depth;
     e.count = t.count;
@@ -28,7 +28,10 @@ BinEstimate deriveEstimate(const BinTotals& t, int depth) {
         const double second = t.sumSq[c] / t.count;
         e.mean[c] = toFiniteFloat(mean);
         e.factorR[c] = toFiniteFloat(std::max(second, 0.0) / meanCost);
-        e.factorS[c] = toFiniteFloat(std::max(second - mean * mean, 0.0) / meanCost);
+        double variance = std::max(second - mean * mean, 0.0);
+        if (params.withinVertexVariance && t.splitDegrees >= params.minSplitDegrees)
+            variance = std::min(variance, std::max(t.withinSq[c] / t.splitDegrees, 0.0));
+        e.factorS[c] = toFiniteFloat(variance / meanCost);
     }
     return e;
 }
@@ -90,15 +93,31 @@ void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& d
 void StatisticsCache::splatAt(size_t index, const Rgb& sum, const Rgb& sumSq, double cost, int n) {
     if (n <= 0) return;
     if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
-    std::vector<LocalBin>& mine = threadBins_.local();
-    if (mine.size() <= index) mine.resize(nodes_.size() * kBinCount);
-    LocalBin& bin = mine[index];
-    bin.count += uint64_t(n);
-    for (int c = 0; c < 3; ++c) {
-        bin.sum[c] += double(sum[c]);
-        bin.sumSq[c] += double(sumSq[c]);
+    ThreadSplats& mine = threadBins_.local();
+    if (mine.pending.capacity() == 0) mine.pending.reserve(kSplatBatch);
+    mine.pending.push_back({index, sum, sumSq, n, cost});
+    if (mine.pending.size() >= kSplatBatch) drain(mine);
+}
+
+void StatisticsCache::drain(ThreadSplats& splats) const {
+    if (splats.bins.size() < nodes_.size() * kBinCount) splats.bins.resize(nodes_.size() * kBinCount);
+    for (const PendingSplat& p : splats.pending) {
+        LocalBin& bin = splats.bins[p.slot];
+        bin.count += uint64_t(p.n);
+        for (int c = 0; c < 3; ++c) {
+            bin.sum[c] += double(p.sum[c]);
+            bin.sumSq[c] += double(p.sumSq[c]);
+        }
+        bin.cost += p.cost;
+        if (p.n >= 2) {
+            bin.splitDegrees += double(p.n - 1);
+            for (int c = 0; c < 3; ++c) {
+                const double sum = double(p.sum[c]);
+                bin.withinSq[c] += std::max(double(p.sumSq[c]) - sum * sum / double(p.n), 0.0);
+            }
+        }
     }
-    bin.cost += cost;
+    splats.pending.clear();
 }
 
 void StatisticsCache::flushThreadBins() {
@@ -112,10 +131,14 @@ void StatisticsCache::flushThreadBins() {
                     t.sumSq[c] *= w;
                 }
                 t.cost *= w;
+                t.splitDegrees *= w;
+                for (int c = 0; c < 3; ++c) t.withinSq[c] *= w;
             }
         }
     }
-    for (std::vector<LocalBin>& bins : threadBins_) {
+    for (ThreadSplats& splats : threadBins_) {
+        drain(splats);
+        std::vector<LocalBin>& bins = splats.bins;
         for (size_t i = 0; i < bins.size(); ++i) {
             LocalBin& b = bins[i];
             if (b.count == 0) continue;
@@ -126,6 +149,8 @@ void StatisticsCache::flushThreadBins() {
                 t.sumSq[c] += b.sumSq[c];
             }
             t.cost += b.cost;
+            t.splitDegrees += b.splitDegrees;
+            for (int c = 0; c < 3; ++c) t.withinSq[c] += b.withinSq[c];
             b = LocalBin{};
         }
     }
@@ -161,12 +186,7 @@ void StatisticsCache::resolve(int node, std::array<const BinEstimate*, kBinCount
 void StatisticsCache::accumulate(int node) {
     Node& n = nodes_[node];
     for (int b = 0; b < kBinCount; ++b) {
-        const TrainingBin& tb = n.training[b];
-        BinTotals& t = n.totals[b];
-        t.count = tb.count;
-        t.sum = tb.sum;
-        t.sumSq = tb.sumSq;
-        t.cost = tb.cost;
+        n.totals[b] = n.training[b];
     }
     if (tree_[node].firstChild >= 0) {
         for (int i = 0; i < 8; ++i) {
@@ -181,6 +201,8 @@ void StatisticsCache::accumulate(int node) {
                     t.sumSq[c] += ct.sumSq[c];
                 }
                 t.cost += ct.cost;
+                t.splitDegrees += ct.splitDegrees;
+                for (int c = 0; c < 3; ++c) t.withinSq[c] += ct.withinSq[c];
             }
         }
     }
@@ -238,7 +260,7 @@ void StatisticsCache::rebuild() {
     std::vector<BinEstimate> derived(nodes_.size() * kBinCount);
     for (size_t i = 0; i < nodes_.size(); ++i)
         for (int b = 0; b < kBinCount; ++b)
-            derived[i * kBinCount + b] = deriveEstimate(nodes_[i].totals[b], nodes_[i].depth);
+            derived[i * kBinCount + b] = deriveEstimate(nodes_[i].totals[b], nodes_[i].depth, params_);
     resolved_.assign(nodes_.size() * kBinCount, BinEstimate{});
     for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived);
 }

@@ -25,6 +25,7 @@
 #include <deque>
 #include <vector>
 
+#include <tbb/cache_aligned_allocator.h>
 #include <tbb/enumerable_thread_specific.h>
 
 #include "core/rgb.h"
@@ -44,6 +45,13 @@ struct CacheParams {
     // (the authors' choice), w < 1 decays them geometrically so the estimates follow the
     // current RRS factors (the fixed point asks for the previous iteration's statistics).
     double historyWeight = 1.0;
+    // The splitting factor needs the variance of a continuation at a fixed vertex. The bin
+    // variance the authors use adds the spread of the vertices' means across the bin
+    // (positions and directions), which splitting cannot reduce, so coarse bins over-split.
+    // When set, factorS uses the pooled variance among the continuations of split vertices
+    // once a bin has `minSplitDegrees` of them (the bin variance before that).
+    bool withinVertexVariance = false;
+    double minSplitDegrees = 1000;
 };
 
 // Sums of one bin (double accumulators).
@@ -52,6 +60,11 @@ struct BinTotals {
     std::array<double, 3> sum{};
     std::array<double, 3> sumSq{};
     double cost = 0;
+    // Over vertices that were split (n >= 2): sum of (n - 1), and per channel the sum of
+    // sumSq - sum^2 / n, so that withinSq / splitDegrees estimates the variance of one
+    // continuation at a fixed vertex (see CacheParams::withinVertexVariance).
+    double splitDegrees = 0;
+    std::array<double, 3> withinSq{};
 };
 
 // What a decision needs from a bin, derived at rebuild() time (the authors' per-bin
@@ -109,21 +122,33 @@ public:
 
 private:
     // One thread's unsynchronized sums for a bin, folded into TrainingBin at rebuild().
-    struct alignas(64) LocalBin {
+    struct LocalBin {
         uint64_t count = 0;
         double sum[3] = {0, 0, 0};
         double sumSq[3] = {0, 0, 0};
         double cost = 0;
+        double splitDegrees = 0;
+        double withinSq[3] = {0, 0, 0};
     };
+    // A splat waiting to be added to its bin. Splats are logged and added in batches: the
+    // bin add misses the cache almost always (the vertex's subtree ran in between), and a
+    // tight loop of independent adds overlaps those misses where the render code cannot.
+    struct PendingSplat {
+        size_t slot;
+        Rgb sum, sumSq;
+        int n;
+        double cost;
+    };
+    struct ThreadSplats {
+        std::vector<LocalBin> bins;  // indexed node * kBinCount + bin, grown on demand
+        std::vector<PendingSplat> pending;
+    };
+    static constexpr size_t kSplatBatch = 2048;
+    void drain(ThreadSplats& splats) const;
     void flushThreadBins();
 
     // Written only by rebuild() (single-threaded), from the per-thread buffers.
-    struct TrainingBin {
-        double count = 0;
-        std::array<double, 3> sum{};
-        std::array<double, 3> sumSq{};
-        double cost = 0;
-    };
+    using TrainingBin = BinTotals;
     struct Node {
         Bounds3 bounds;
         int depth = 0;
@@ -160,8 +185,11 @@ private:
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
     std::vector<BinEstimate> resolved_;
-    // Per-thread splat buffers, indexed node * kBinCount + bin, grown on demand.
-    tbb::enumerable_thread_specific<std::vector<LocalBin>> threadBins_;
+    // Per-thread splat buffers; native thread-local storage keys (ets_key_per_instance)
+    // make local() a TLS read rather than a hash lookup, since it runs once per vertex.
+    tbb::enumerable_thread_specific<ThreadSplats, tbb::cache_aligned_allocator<ThreadSplats>,
+                                    tbb::ets_key_per_instance>
+        threadBins_;
 };
 
 }  // namespace ears

@@ -58,6 +58,7 @@ struct CommonOptions {
     float splittingMin = 0, splittingMax = 0;
     double memoryCapMiB = 0;
     double cacheHistory = -1;
+    std::string splitVariance;
     std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
@@ -97,6 +98,10 @@ struct CommonOptions {
                         "Weight of earlier iterations' statistics at each cache rebuild (default 1: "
                         "keep all, as the authors; below 1 decays them geometrically)")
             ->check(CLI::Range(0.0, 1.0));
+        app->add_option("--split-variance", splitVariance,
+                        "Variance behind EARS' splitting factor: 'within' (among the continuations of "
+                        "split vertices) or 'bin' (the whole cache bin, as the authors; the default)")
+            ->check(CLI::IsMember({"within", "bin"}));
         app->add_option("--integrator", integrator,
                         "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
                         "the scene: with media the volumetric one, without media the surface one)");
@@ -119,6 +124,7 @@ struct CommonOptions {
         if (outlierRejection >= 0) o.outlierRejection = outlierRejection;
         if (memoryCapMiB > 0) o.memoryCapMiB = memoryCapMiB;
         if (cacheHistory >= 0) o.cacheHistory = cacheHistory;
+        if (!splitVariance.empty()) o.withinVertexVariance = splitVariance == "within";
         o.seed = seed;
         o.progress = !quiet;
         return o;

@@ -39,6 +39,7 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     }
     if (options.memoryCapMiB) p.memoryCapBytes = size_t(*options.memoryCapMiB * 1024.0 * 1024.0);
     if (options.cacheHistory) p.cacheHistoryWeight = *options.cacheHistory;
+    if (options.withinVertexVariance) p.withinVertexVariance = *options.withinVertexVariance;
     p.sceneBounds = scene.bounds();
     if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
         throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +

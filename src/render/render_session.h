@@ -31,6 +31,7 @@ struct SessionOptions {
     std::optional<int> outlierRejection;
     std::optional<double> memoryCapMiB;
     std::optional<double> cacheHistory;  // weight of earlier iterations' cache statistics
+    std::optional<bool> withinVertexVariance;  // --split-variance within (true) / bin (false)
     std::optional<uint64_t> seed;     // default: the scene's sampler seed
     int threads = 0;                  // for the report; the caller sets TBB's limit
     bool auxiliary = false;           // albedo + normal layers

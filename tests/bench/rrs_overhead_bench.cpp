@@ -1,7 +1,9 @@
 // Overhead of the learning methods: rays/s of each RRS method on the same scene, the same
 // threads and the same spp budget, measured in one run (machines here are noisy, so only
 // the ratios within one run are meaningful). Usage:
-//   rrs_overhead_bench [scene.xml] [--spp N] [--res N] [--methods a,b,c] [--repeat K]
+//   rrs_overhead_bench [scene.xml] [--spp N | --time S] [--res N] [--methods a,b,c] [--repeat K]
+// A time budget runs the learning loop's real schedule (1 s iterations, doubling every 8);
+// an spp budget of a few dozen spp is mostly 1-spp iterations and their per-iteration work.
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -25,7 +27,9 @@ int main(int argc, char** argv) {
     int spp = 64, res = 256, repeat = 2, threads = 0;
     std::string methods = "classic,ears-rrs,adrrs";
     app.add_option("scene", scenePath, "Scene file");
+    double seconds = 0;
     app.add_option("--spp", spp, "Samples per pixel per render");
+    app.add_option("--time", seconds, "Seconds per render instead of an spp budget");
     app.add_option("--res", res, "Square film resolution");
     app.add_option("--methods", methods, "Methods; the first is the baseline");
     app.add_option("--repeat", repeat, "Renders per method, interleaved (the best of each is kept)");
@@ -47,7 +51,8 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeat; ++r)
         for (size_t i = 0; i < list.size(); ++i) {
             SessionOptions options;
-            options.spp = spp;
+            if (seconds > 0) options.seconds = seconds;
+            else options.spp = spp;
             options.rrs = list[i];
             options.threads = nThreads;
             const SessionResult result = runRenderSession(*scene, options, nullptr);
@@ -61,7 +66,8 @@ int main(int argc, char** argv) {
     out["scene"] = scenePath;
     out["threads"] = nThreads;
     out["resolution"] = res;
-    out["spp"] = spp;
+    if (seconds > 0) out["seconds"] = seconds;
+    else out["spp"] = spp;
     for (size_t i = 0; i < list.size(); ++i)
         out["methods"][list[i]] = {{"rays_per_second", best[i]},
                                    {"ratio_to_" + list[0], best[i] / best[0]},

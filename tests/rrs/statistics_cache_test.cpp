@@ -230,6 +230,66 @@ TEST(StatisticsCache, HistoryWeightDecaysEarlierIterations) {
     EXPECT_DOUBLE_EQ(cache.totals(VertexKind::Surface, p, d, 99).count, 0.25 * (0.25 * 2 + 1));
 }
 
+// Vertices in one bin whose conditional means differ (1 or 9, so the spread of the means has
+// variance 16) and whose continuations scatter around them with variance 1. Splitting can only
+// reduce the latter: with withinVertexVariance the splitting factor must see 1, not 17.
+TEST(StatisticsCache, WithinVertexVarianceExcludesTheSpreadOfVertexMeans) {
+    constexpr int kVertices = 5000, kSplit = 4;
+    constexpr double kCostPerContinuation = 2.0;
+    const Vec3 p = kBounds.center(), d(0, 0, 1);
+    for (bool within : {false, true}) {
+        CacheParams params = noSplitParams();
+        params.withinVertexVariance = within;
+        StatisticsCache cache(params);
+        Pcg32 rng(77, 3);
+        for (int v = 0; v < kVertices; ++v) {
+            const double mean = rng.nextFloat() < 0.5f ? 1.0 : 9.0;
+            Rgb sum, sumSq;
+            for (int k = 0; k < kSplit; ++k) {
+                // Box-Muller: a unit normal.
+                const double u1 = 1.0 - rng.nextFloat(), u2 = rng.nextFloat();
+                const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+                const float value = float(mean + z);
+                sum += Rgb(value);
+                sumSq += Rgb(value * value);
+            }
+            cache.splat(VertexKind::Surface, p, d, sum, sumSq, kSplit * kCostPerContinuation, kSplit);
+        }
+        cache.rebuild();
+        const BinEstimate e = cache.lookup(VertexKind::Surface, p, d);
+        ASSERT_TRUE(e.valid);
+        if (within) {
+            // Pooled variance of normals with D = V (n - 1) degrees of freedom: standard
+            // error sqrt(2 / D) relative; 4 standard errors.
+            const double degrees = double(kVertices) * (kSplit - 1);
+            const double expected = 1.0 / kCostPerContinuation;
+            EXPECT_NEAR(e.factorS[1], expected, 4.0 * expected * std::sqrt(2.0 / degrees));
+        } else {
+            // The bin variance: 1 + 16 (mixture of two means 8 apart with equal weights).
+            EXPECT_NEAR(e.factorS[1], 17.0 / kCostPerContinuation, 0.1 * 17.0 / kCostPerContinuation);
+        }
+        // factorR is the second moment either way: E[Lr^2] = 1 + (1 + 81) / 2 = 42.
+        EXPECT_NEAR(e.factorR[0], 42.0 / kCostPerContinuation, 0.05 * 42.0 / kCostPerContinuation);
+    }
+}
+
+TEST(StatisticsCache, WithinVertexVarianceNeedsEnoughSplitVertices) {
+    // Unsplit vertices carry no within-vertex information: the bin variance is kept.
+    CacheParams params = noSplitParams();
+    params.withinVertexVariance = true;
+    params.minSplitDegrees = 10;
+    StatisticsCache cache(params);
+    const Vec3 p = kBounds.center(), d(0, 0, 1);
+    cache.splat(VertexKind::Surface, p, d, Rgb(1.0f), Rgb(1.0f), 1.0, 1);
+    cache.splat(VertexKind::Surface, p, d, Rgb(3.0f), Rgb(9.0f), 1.0, 1);
+    // Two split vertices with zero spread among their continuations: 2 degrees, below 10.
+    cache.splat(VertexKind::Surface, p, d, Rgb(4.0f), Rgb(8.0f), 2.0, 2);
+    cache.splat(VertexKind::Surface, p, d, Rgb(4.0f), Rgb(8.0f), 2.0, 2);
+    cache.rebuild();
+    // Six continuations: 1, 3, 2, 2, 2, 2 -> mean 2, second moment 26 / 6, variance 1/3.
+    EXPECT_NEAR(cache.lookup(VertexKind::Surface, p, d).factorS[0], 1.0 / 3.0, 1e-6);
+}
+
 TEST(StatisticsCache, IgnoresEmptyAndNonFiniteSplats) {
     StatisticsCache cache(noSplitParams());
     const Vec3 p = kBounds.center(), d(0, 1, 0);
