@@ -19,10 +19,14 @@ float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& facto
         if (factorS[c] != 0) sumS += t2 * double(factorS[c]);
         if (factorR[c] != 0) sumR += t2 * double(factorR[c]);
     }
-    const double qS = std::sqrt(sumS / 3.0) * imageFactor;
-    const double qR = std::sqrt(sumR / 3.0) * imageFactor;
-    if (std::isnan(qS) || std::isnan(qR) || !(imageFactor >= 0)) return clamped(1.0);
-    return clamped(combineRrs(qS, qR, allowSplitting));
+    // Compared squared, so at most one square root is taken (this runs at every vertex).
+    if (!(imageFactor >= 0)) return clamped(1.0);
+    const double scale = imageFactor * imageFactor / 3.0;
+    const double qS2 = sumS * scale, qR2 = sumR * scale;
+    if (std::isnan(qS2) || std::isnan(qR2)) return clamped(1.0);
+    // combineRrs() on the squares: qS if qS > 1 (splitting allowed), else min(qR, 1).
+    if (allowSplitting && qS2 > 1.0) return clamped(std::sqrt(qS2));
+    return clamped(qR2 < 1.0 ? std::sqrt(qR2) : 1.0);
 }
 
 double toyIntegral(const ToyProblem& problem) {

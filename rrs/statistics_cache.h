@@ -69,7 +69,8 @@ struct BinTotals {
 
 // What a decision needs from a bin, derived at rebuild() time (the authors' per-bin
 // factors): E = M1/n, factorR = (M2/n)/(cost/n), factorS = max(M2/n - E^2, 0)/(cost/n).
-struct BinEstimate {
+// One cache line each, so that the one lookup per vertex costs at most one miss.
+struct alignas(64) BinEstimate {
     bool valid = false;  // the bin has samples
     double count = 0;
     Rgb mean;     // E[Lr]
@@ -78,6 +79,7 @@ struct BinEstimate {
     float meanCost = 0;
     int depth = -1;  // octree depth of the node the estimate comes from
 };
+static_assert(sizeof(BinEstimate) == 64, "a bin estimate fills exactly one cache line");
 
 class StatisticsCache {
 public:
