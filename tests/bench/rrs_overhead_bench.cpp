@@ -4,6 +4,7 @@
 //   rrs_overhead_bench [scene.xml] [--spp N | --time S] [--res N] [--methods a,b,c] [--repeat K]
 // A time budget runs the learning loop's real schedule (1 s iterations, doubling every 8);
 // an spp budget of a few dozen spp is mostly 1-spp iterations and their per-iteration work.
+#include <algorithm>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -46,8 +47,10 @@ int main(int argc, char** argv) {
     std::stringstream ss(methods);
     for (std::string m; std::getline(ss, m, ',');) list.push_back(m);
     std::vector<double> best(list.size(), 0.0);
+    std::vector<std::vector<double>> rates(list.size());
     std::vector<nlohmann::json> stats(list.size());
-    // Interleave methods so slow drifts of the machine hit all of them alike.
+    // Interleave methods so slow drifts of the machine hit all of them alike; the ratio of
+    // each round is taken within the round, and the median over rounds is reported.
     for (int r = 0; r < repeat; ++r)
         for (size_t i = 0; i < list.size(); ++i) {
             SessionOptions options;
@@ -57,22 +60,34 @@ int main(int argc, char** argv) {
             options.threads = nThreads;
             const SessionResult result = runRenderSession(*scene, options, nullptr);
             const double rate = result.stats["rays_per_second"].get<double>();
+            rates[i].push_back(rate);
             if (rate > best[i]) {
                 best[i] = rate;
                 stats[i] = result.stats;
             }
         }
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
     nlohmann::json out;
     out["scene"] = scenePath;
     out["threads"] = nThreads;
     out["resolution"] = res;
+    out["repeat"] = repeat;
     if (seconds > 0) out["seconds"] = seconds;
     else out["spp"] = spp;
-    for (size_t i = 0; i < list.size(); ++i)
-        out["methods"][list[i]] = {{"rays_per_second", best[i]},
-                                   {"ratio_to_" + list[0], best[i] / best[0]},
+    for (size_t i = 0; i < list.size(); ++i) {
+        std::vector<double> ratios;
+        for (int r = 0; r < repeat; ++r) ratios.push_back(rates[i][size_t(r)] / rates[0][size_t(r)]);
+        out["methods"][list[i]] = {{"rays_per_second_best", best[i]},
+                                   {"ratio_to_" + list[0] + "_of_best", best[i] / best[0]},
+                                   {"ratio_to_" + list[0] + "_per_round", ratios},
+                                   {"ratio_to_" + list[0] + "_median", median(ratios)},
                                    {"wall_seconds", stats[i]["wall_seconds"]},
                                    {"rays", stats[i]["rays"]}};
+    }
     std::cout << out.dump(2) << std::endl;
     return 0;
 }
