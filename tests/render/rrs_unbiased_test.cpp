@@ -56,14 +56,21 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
     // are simply not seen yet). At 256 spp the run means are close enough to normal.
     const int runs = 24, spp = 256;
     const double pixels = 3.0 * refMean.width() * refMean.height();
-    for (const char* method : {"classic", "adrrs", "ears-rrs"}) {
-        SCOPED_TRACE(method);
+    struct Variant {
+        const char* method;
+        bool withinVertexVariance;  // --split-variance within
+    };
+    for (const Variant variant : {Variant{"classic", false}, Variant{"adrrs", false}, Variant{"ears-rrs", false},
+                                  Variant{"ears-rrs", true}}) {
+        const char* method = variant.method;
+        SCOPED_TRACE(std::string(method) + (variant.withinVertexVariance ? " (within-vertex variance)" : ""));
         std::vector<double> sum(size_t(pixels), 0.0), sumSq(size_t(pixels), 0.0);
         double splitVertices = 0, killedVertices = 0;
         for (int k = 0; k < runs; ++k) {
             SessionOptions options;
             options.spp = spp;
             options.rrs = method;
+            options.withinVertexVariance = variant.withinVertexVariance;
             options.rrDepth = 2;
             options.seed = uint64_t(k) + 1;
             const SessionResult r = runRenderSession(*scene, options, nullptr);
