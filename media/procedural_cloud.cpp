@@ -36,7 +36,8 @@ float valueNoise(float x, float y, float z, uint64_t seed) {
 float fbm(float x, float y, float z, int octaves, uint64_t seed) {
     float sum = 0, amplitude = 0.5f, frequency = 1;
     for (int o = 0; o < octaves; ++o) {
-        sum += amplitude * valueNoise(x * frequency, y * frequency, z * frequency, seed + uint64_t(o));
+        sum +=
+            amplitude * valueNoise(x * frequency, y * frequency, z * frequency, seed + uint64_t(o));
         amplitude *= 0.5f;
         frequency *= 2.03f;  // not exactly 2: avoids aligned lattice artefacts
     }
@@ -52,8 +53,10 @@ DenseGrid makeCloudDensity(const CloudParams& params) {
     struct Puff {
         float x, y, z, r;
     };
-    const Puff puffs[] = {{0.5f, 0.42f, 0.5f, 0.30f}, {0.30f, 0.38f, 0.45f, 0.22f},
-                          {0.70f, 0.40f, 0.55f, 0.24f}, {0.45f, 0.62f, 0.5f, 0.20f},
+    const Puff puffs[] = {{0.5f, 0.42f, 0.5f, 0.30f},
+                          {0.30f, 0.38f, 0.45f, 0.22f},
+                          {0.70f, 0.40f, 0.55f, 0.24f},
+                          {0.45f, 0.62f, 0.5f, 0.20f},
                           {0.60f, 0.58f, 0.42f, 0.17f}};
     std::vector<float> data(size_t(nx) * ny * nz);
     for (int k = 0; k < nz; ++k)
@@ -71,7 +74,8 @@ DenseGrid makeCloudDensity(const CloudParams& params) {
                 }
                 // Flat base: fade out below a third of the height.
                 const float base = clampValue((y - 0.18f) / 0.12f, 0.0f, 1.0f);
-                const float noise = fbm(px * 4.0f, py * 4.0f, pz * 4.0f, params.octaves, params.seed);
+                const float noise =
+                    fbm(px * 4.0f, py * 4.0f, pz * 4.0f, params.octaves, params.seed);
                 const float density = (shape + params.coverage * (noise - 0.5f)) * base;
                 data[(size_t(k) * ny + j) * nx + i] = clampValue(density * 3.0f, 0.0f, 1.0f);
             }

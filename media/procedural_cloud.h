@@ -9,7 +9,7 @@
 namespace ears {
 
 struct CloudParams {
-    int resolution = 96;     // voxels along the longest axis
+    int resolution = 96;  // voxels along the longest axis
     uint64_t seed = 7;
     float coverage = 0.55f;  // higher: fuller cloud
     int octaves = 5;

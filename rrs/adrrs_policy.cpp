@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace ears {
 
 float adrrsFactor(double r, const WeightWindow& window, bool allowSplitting,

@@ -31,8 +31,10 @@ void CachedLearningPolicy::record(const VertexContext& ctx, const Rgb& lrSum, co
                                   double cost, int n) {
     // Delta vertices never get a factor, so their statistics would never be read.
     if (!ctx.smooth) return;
-    if (ctx.cacheSlot >= 0) cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
-    else cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
+    if (ctx.cacheSlot >= 0)
+        cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
+    else
+        cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
 }
 
 void CachedLearningPolicy::beginIteration(int iteration) {

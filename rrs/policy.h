@@ -64,8 +64,8 @@ public:
     // One splat per vertex: `lrSum`/`lrSumSq` are the sums over the n continuations of the
     // vertex's reflected-radiance estimate and its square (per channel, before dividing
     // by q); `cost` is the cost of the vertex's whole subtree.
-    virtual void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq,
-                        double cost, int n) {
+    virtual void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
+                        int n) {
         (void)ctx, (void)lrSum, (void)lrSumSq, (void)cost, (void)n;
     }
 

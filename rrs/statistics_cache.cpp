@@ -100,7 +100,8 @@ void StatisticsCache::splatAt(size_t index, const Rgb& sum, const Rgb& sumSq, do
 }
 
 void StatisticsCache::drain(ThreadSplats& splats) const {
-    if (splats.bins.size() < nodes_.size() * kBinCount) splats.bins.resize(nodes_.size() * kBinCount);
+    if (splats.bins.size() < nodes_.size() * kBinCount)
+        splats.bins.resize(nodes_.size() * kBinCount);
     for (const PendingSplat& p : splats.pending) {
         LocalBin& bin = splats.bins[p.slot];
         bin.count += uint64_t(p.n);
@@ -260,7 +261,8 @@ void StatisticsCache::rebuild() {
     std::vector<BinEstimate> derived(nodes_.size() * kBinCount);
     for (size_t i = 0; i < nodes_.size(); ++i)
         for (int b = 0; b < kBinCount; ++b)
-            derived[i * kBinCount + b] = deriveEstimate(nodes_[i].totals[b], nodes_[i].depth, params_);
+            derived[i * kBinCount + b] =
+                deriveEstimate(nodes_[i].totals[b], nodes_[i].depth, params_);
     resolved_.assign(nodes_.size() * kBinCount, BinEstimate{});
     for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived);
 }

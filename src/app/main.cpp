@@ -6,11 +6,11 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
-#include <nlohmann/json.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -24,8 +24,8 @@
 #include "render/render_report.h"
 #include "render/render_session.h"
 #include "rrs/policy_factory.h"
-#include "scene/scene.h"
 #include "scene/loader.h"
+#include "scene/scene.h"
 
 namespace {
 
@@ -64,50 +64,70 @@ struct CommonOptions {
     std::string resolution;  // WxH
 
     void addTo(CLI::App* app) {
-        app->add_option("scene", sceneFile, "Mitsuba XML scene file")->required()->check(CLI::ExistingFile);
-        app->add_option("-D,--define", defines, "Set a scene <default> value: -D name=value (repeatable)");
+        app->add_option("scene", sceneFile, "Mitsuba XML scene file")
+            ->required()
+            ->check(CLI::ExistingFile);
+        app->add_option("-D,--define", defines,
+                        "Set a scene <default> value: -D name=value (repeatable)");
         app->add_option("--spp", spp, "Samples per pixel (default: the scene's sample_count)")
             ->check(CLI::PositiveNumber);
-        app->add_option("--time", seconds, "Time budget in seconds (default: the scene's recursive_path budget, if any)")
+        app->add_option(
+               "--time", seconds,
+               "Time budget in seconds (default: the scene's recursive_path budget, if any)")
             ->check(CLI::PositiveNumber);
-        app->add_option("--rrs", rrs, "Russian roulette / splitting method: " + ears::rrsNamesHelp());
-        app->add_option("--rr-depth", rrDepth, "First depth of classic RR, also during pre-training (default: scene's, or 5)")
+        app->add_option("--rrs", rrs,
+                        "Russian roulette / splitting method: " + ears::rrsNamesHelp());
+        app->add_option(
+               "--rr-depth", rrDepth,
+               "First depth of classic RR, also during pre-training (default: scene's, or 5)")
             ->check(CLI::Range(1, 1 << 20));
-        app->add_option("--max-depth", maxDepth, "Maximum path depth, Mitsuba semantics (-1 unlimited, 1 = emitters only)")
+        app->add_option("--max-depth", maxDepth,
+                        "Maximum path depth, Mitsuba semantics (-1 unlimited, 1 = emitters only)")
             ->check(CLI::Validator(
                 [](const std::string& v) {
                     try {
                         const int d = std::stoi(v);
-                        return d == -1 || d >= 1 ? std::string() : std::string("expected -1 or a depth >= 1");
+                        return d == -1 || d >= 1 ? std::string()
+                                                 : std::string("expected -1 or a depth >= 1");
                     } catch (...) {
                         return std::string("expected an integer");
                     }
                 },
                 "-1 or >= 1"));
-        app->add_option("--splitting-min", splittingMin, "Smallest learned RRS factor (default 0.05)")
+        app->add_option("--splitting-min", splittingMin,
+                        "Smallest learned RRS factor (default 0.05)")
             ->check(CLI::Range(1e-6, 1.0));
         app->add_option("--splitting-max", splittingMax, "Largest learned RRS factor (default 20)")
             ->check(CLI::Range(1.0, 1e6));
-        app->add_option("--outlier-rejection", outlierRejection,
-                        "Camera samples with the largest error dropped per pass from V and C "
-                        "(default: 0.001 % of the pixels, i.e. 10 at 1 Mpx and 0 below 50,000 pixels)")
+        app->add_option(
+               "--outlier-rejection", outlierRejection,
+               "Camera samples with the largest error dropped per pass from V and C "
+               "(default: 0.001 % of the pixels, i.e. 10 at 1 Mpx and 0 below 50,000 pixels)")
             ->check(CLI::NonNegativeNumber);
-        app->add_option("--memory-cap", memoryCapMiB, "Statistics cache memory cap in MiB (default 24)")
+        app->add_option("--memory-cap", memoryCapMiB,
+                        "Statistics cache memory cap in MiB (default 24)")
             ->check(CLI::PositiveNumber);
-        app->add_option("--cache-history", cacheHistory,
-                        "Weight of earlier iterations' statistics at each cache rebuild (default 1: "
-                        "keep all, as the authors; below 1 decays them geometrically)")
+        app->add_option(
+               "--cache-history", cacheHistory,
+               "Weight of earlier iterations' statistics at each cache rebuild (default 1: "
+               "keep all, as the authors; below 1 decays them geometrically)")
             ->check(CLI::Range(0.0, 1.0));
-        app->add_option("--split-variance", splitVariance,
-                        "Variance behind EARS' splitting factor: 'within' (among the continuations of "
-                        "split vertices) or 'bin' (the whole cache bin, as the authors; the default)")
+        app->add_option(
+               "--split-variance", splitVariance,
+               "Variance behind EARS' splitting factor: 'within' (among the continuations of "
+               "split vertices) or 'bin' (the whole cache bin, as the authors; the default)")
             ->check(CLI::IsMember({"within", "bin"}));
-        app->add_option("--integrator", integrator,
-                        "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
-                        "the scene: with media the volumetric one, without media the surface one)");
-        app->add_option("--seed", seed, "Random seed (default: the sampler's seed in the scene; the image depends only on it)");
-        app->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-        app->add_option("--res", resolution, "Override the film size, e.g. 512x512 (drops any crop window)");
+        app->add_option(
+            "--integrator", integrator,
+            "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
+            "the scene: with media the volumetric one, without media the surface one)");
+        app->add_option(
+            "--seed", seed,
+            "Random seed (default: the sampler's seed in the scene; the image depends only on it)");
+        app->add_option("--threads", threads, "Worker threads (default: all cores)")
+            ->check(CLI::NonNegativeNumber);
+        app->add_option("--res", resolution,
+                        "Override the film size, e.g. 512x512 (drops any crop window)");
         app->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
     }
 
@@ -138,7 +158,8 @@ struct CommonOptions {
             char x = 0;
             std::istringstream in(resolution);
             if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || !in.eof())
-                throw ears::InputError("--res expects WIDTHxHEIGHT, e.g. 512x384, got '" + resolution + "'");
+                throw ears::InputError("--res expects WIDTHxHEIGHT, e.g. 512x384, got '" +
+                                       resolution + "'");
             load.filmWidth = w;
             load.filmHeight = h;
         }
@@ -150,8 +171,10 @@ struct CommonOptions {
 int renderCommand(const CommonOptions& common, std::string output, ears::SessionOptions options,
                   bool independentSeed = false) {
     std::unique_ptr<ears::Scene> scene = common.load();
-    if (independentSeed && !options.seed) options.seed = scene->sampler.seed + ears::kReferenceSeedOffset;
-    if (output.empty()) output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
+    if (independentSeed && !options.seed)
+        options.seed = scene->sampler.seed + ears::kReferenceSeedOffset;
+    if (output.empty())
+        output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
     const ears::OutputPaths paths = ears::outputPathsFor(output);
     std::signal(SIGINT, onInterrupt);
     // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
@@ -159,7 +182,8 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
     ears::writeRenderOutputs(paths, result.images, result.stats);
-    if (!result.iterations.empty() && !common.quiet) std::cout << ears::iterationTable(result.iterations);
+    if (!result.iterations.empty() && !common.quiet)
+        std::cout << ears::iterationTable(result.iterations);
     std::cout << ears::renderSummary(result.stats, paths) << std::endl;
     return result.run.interrupted ? 130 : 0;
 }
@@ -167,41 +191,48 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
 // A reference rendered with the same seed shares its first samples with the compared
 // renders, which then look better than they are; `ears reference` avoids it by default.
 void warnIfReferenceSharesSeed(const std::string& referencePath, uint64_t seed) {
-    const std::filesystem::path stats = std::filesystem::path(referencePath).replace_extension(".json");
+    const std::filesystem::path stats =
+        std::filesystem::path(referencePath).replace_extension(".json");
     std::ifstream in(stats);
     if (!in) return;
     try {
         const nlohmann::json j = nlohmann::json::parse(in);
         if (j.contains("seed") && j["seed"].get<uint64_t>() == seed)
-            ears::logWarning(referencePath + " was rendered with seed " + std::to_string(seed) +
-                             ", the seed of these renders: they share its first samples and their "
-                             "errors are underestimated (render the reference with another --seed)");
+            ears::logWarning(
+                referencePath + " was rendered with seed " + std::to_string(seed) +
+                ", the seed of these renders: they share its first samples and their "
+                "errors are underestimated (render the reference with another --seed)");
     } catch (const std::exception&) {
         // Not our statistics file: nothing to check.
     }
 }
 
 int compareCommand(const CommonOptions& common, const std::string& referencePath,
-                   const std::string& methods, const std::string& baseline, const std::string& output) {
+                   const std::string& methods, const std::string& baseline,
+                   const std::string& output) {
     std::unique_ptr<ears::Scene> scene = common.load();
     const ears::Image reference = ears::readImage(referencePath);
     ears::ComparisonOptions options;
     std::stringstream list(methods);
     for (std::string m; std::getline(list, m, ',');)
-        if (!m.empty()) options.methods.push_back(ears::canonicalRrsName(m));  // fails before any render
+        if (!m.empty())
+            options.methods.push_back(ears::canonicalRrsName(m));  // fails before any render
     if (options.methods.empty()) throw ears::InputError("--methods names no method");
     options.baseline = ears::canonicalRrsName(baseline);
-    if (reference.width() != scene->film.regionWidth() || reference.height() != scene->film.regionHeight())
-        throw ears::InputError(referencePath + ": reference is " + std::to_string(reference.width()) + "x" +
-                               std::to_string(reference.height()) + ", the render is " +
-                               std::to_string(scene->film.regionWidth()) + "x" +
-                               std::to_string(scene->film.regionHeight()) + " (use the same --res)");
+    if (reference.width() != scene->film.regionWidth() ||
+        reference.height() != scene->film.regionHeight())
+        throw ears::InputError(
+            referencePath + ": reference is " + std::to_string(reference.width()) + "x" +
+            std::to_string(reference.height()) + ", the render is " +
+            std::to_string(scene->film.regionWidth()) + "x" +
+            std::to_string(scene->film.regionHeight()) + " (use the same --res)");
     options.session = common.session();
     options.session.progress = false;
     warnIfReferenceSharesSeed(referencePath, options.session.seed.value_or(scene->sampler.seed));
     options.outputStem = output;
     std::signal(SIGINT, onInterrupt);
-    const std::vector<ears::ComparisonRow> rows = ears::compareMethods(*scene, reference, options, &gCancel);
+    const std::vector<ears::ComparisonRow> rows =
+        ears::compareMethods(*scene, reference, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
     std::cout << ears::comparisonTable(rows);
     const std::filesystem::path dir = std::filesystem::path(output).parent_path();
@@ -215,8 +246,9 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"ears: a path tracer for surfaces and participating media with "
-                 "efficiency-aware Russian roulette and splitting"};
+    CLI::App app{
+        "ears: a path tracer for surfaces and participating media with "
+        "efficiency-aware Russian roulette and splitting"};
     app.require_subcommand(0, 1);
 
     CommonOptions renderOpts, referenceOpts, compareOpts;
@@ -224,43 +256,54 @@ int main(int argc, char** argv) {
     std::string methods = "classic,adrrs,ears-rrs", baseline = "classic";
     bool aov = false, variance = false, factorMaps = false;
 
-    CLI::App* render = app.add_subcommand("render", "Render a Mitsuba XML scene (the default command)");
+    CLI::App* render =
+        app.add_subcommand("render", "Render a Mitsuba XML scene (the default command)");
     renderOpts.addTo(render);
     render->add_option("-o,--output", renderOutput,
-                       "Output path; writes <stem>.exr, <stem>.png and <stem>.json (default out/<scene name>.exr)");
+                       "Output path; writes <stem>.exr, <stem>.png and <stem>.json (default "
+                       "out/<scene name>.exr)");
     render->add_flag("--aov", aov, "Add albedo and normal layers to the EXR");
     render->add_flag("--variance", variance, "Add a per-pixel sample-variance layer to the EXR");
-    render->add_flag("--rrs-maps", factorMaps,
-                     "Write false-colour maps of the mean RRS factor at depths 1-3 (<stem>_rrs_d1.png ...)");
+    render->add_flag(
+        "--rrs-maps", factorMaps,
+        "Write false-colour maps of the mean RRS factor at depths 1-3 (<stem>_rrs_d1.png ...)");
 
     CLI::App* reference = app.add_subcommand(
         "reference", "Render a long, low-noise reference image (default 4096 spp, classic RR)");
     referenceOpts.addTo(reference);
-    reference->add_option("-o,--output", referenceOutput, "Output EXR (default out/<scene name>_ref.exr)");
+    reference->add_option("-o,--output", referenceOutput,
+                          "Output EXR (default out/<scene name>_ref.exr)");
 
     CLI::App* compare = app.add_subcommand(
-        "compare", "Render with several RRS methods at equal time or spp and report relMSE and speed-ups");
+        "compare",
+        "Render with several RRS methods at equal time or spp and report relMSE and speed-ups");
     compareOpts.addTo(compare);
     compare->add_option("--reference", referenceImage, "Reference EXR (from `ears reference`)")
-        ->required()->check(CLI::ExistingFile);
-    compare->add_option("--methods", methods, "Comma-separated methods (default classic,adrrs,ears-rrs)");
-    compare->add_option("--baseline", baseline, "Method the speed-ups are relative to (default classic)");
-    compare->add_option("-o,--output", compareOutput, "Output stem: <stem>.csv, <stem>.json, <stem>_<method>.exr");
+        ->required()
+        ->check(CLI::ExistingFile);
+    compare->add_option("--methods", methods,
+                        "Comma-separated methods (default classic,adrrs,ears-rrs)");
+    compare->add_option("--baseline", baseline,
+                        "Method the speed-ups are relative to (default classic)");
+    compare->add_option("-o,--output", compareOutput,
+                        "Output stem: <stem>.csv, <stem>.json, <stem>_<method>.exr");
 
     std::string cloudPath;
     ears::CloudParams cloud;
     CLI::App* generateCloud = app.add_subcommand(
-        "generate-cloud", "Write the procedural cloud density of scenes/cloud.xml as an OpenVDB file");
+        "generate-cloud",
+        "Write the procedural cloud density of scenes/cloud.xml as an OpenVDB file");
     generateCloud->add_option("output", cloudPath, "Output .vdb file")->required();
-    generateCloud->add_option("--resolution", cloud.resolution, "Voxels along the longest axis (default 96)")
+    generateCloud
+        ->add_option("--resolution", cloud.resolution, "Voxels along the longest axis (default 96)")
         ->check(CLI::Range(8, 1024));
     generateCloud->add_option("--seed", cloud.seed, "Noise seed (default 7)");
 
     // `ears scene.xml ...` means `ears render scene.xml ...`.
     std::vector<std::string> args(argv + 1, argv + argc);
-    const bool known = !args.empty() && (args[0] == "render" || args[0] == "reference" ||
-                                         args[0] == "compare" || args[0] == "generate-cloud" || args[0] == "-h" ||
-                                         args[0] == "--help");
+    const bool known =
+        !args.empty() && (args[0] == "render" || args[0] == "reference" || args[0] == "compare" ||
+                          args[0] == "generate-cloud" || args[0] == "-h" || args[0] == "--help");
     if (!args.empty() && !known) args.insert(args.begin(), "render");
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     try {
@@ -274,8 +317,9 @@ int main(int argc, char** argv) {
             const ears::DenseGrid grid = ears::makeCloudDensity(cloud);
             // The cloud spans x in [-2, 2], y in [0, 2], z in [-1.4, 1.4] (world units).
             const float voxel = 4.0f / float(grid.nx());
-            ears::writeVdbGrid(cloudPath, grid, voxel,
-                               ears::Vec3(-2.0f + 0.5f * voxel, 0.5f * voxel, -1.4f + 0.5f * voxel));
+            ears::writeVdbGrid(
+                cloudPath, grid, voxel,
+                ears::Vec3(-2.0f + 0.5f * voxel, 0.5f * voxel, -1.4f + 0.5f * voxel));
             std::cout << "Wrote " << cloudPath << " (" << grid.nx() << "x" << grid.ny() << "x"
                       << grid.nz() << " voxels)" << std::endl;
             return 0;
@@ -284,13 +328,17 @@ int main(int argc, char** argv) {
             return 1;
         }
     }
-    CommonOptions* active = *render ? &renderOpts : *reference ? &referenceOpts : *compare ? &compareOpts : nullptr;
+    CommonOptions* active = *render      ? &renderOpts
+                            : *reference ? &referenceOpts
+                            : *compare   ? &compareOpts
+                                         : nullptr;
     if (!active) {
         std::cout << app.help();
         return 0;
     }
     ears::setLogQuiet(active->quiet);
-    const int threads = active->threads > 0 ? active->threads : int(tbb::info::default_concurrency());
+    const int threads =
+        active->threads > 0 ? active->threads : int(tbb::info::default_concurrency());
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     try {
         if (*compare) {
@@ -302,9 +350,10 @@ int main(int argc, char** argv) {
         if (*reference) {
             if (!options.spp && !options.seconds) options.spp = 4096;
             if (!options.rrs) options.rrs = "classic";
-            std::string out = referenceOutput.empty()
-                                  ? "out/" + std::filesystem::path(active->sceneFile).stem().string() + "_ref.exr"
-                                  : referenceOutput;
+            std::string out =
+                referenceOutput.empty()
+                    ? "out/" + std::filesystem::path(active->sceneFile).stem().string() + "_ref.exr"
+                    : referenceOutput;
             return renderCommand(*active, out, options, /*independentSeed=*/true);
         }
         options.auxiliary = aov;

@@ -15,7 +15,8 @@ Distribution1D::Distribution1D(std::vector<float> weights) {
     total_ = cdf_[n];
     pmf_.assign(n, 0.0f);
     if (total_ > 0) {
-        for (size_t i = 0; i < n; ++i) pmf_[i] = static_cast<float>((cdf_[i + 1] - cdf_[i]) / total_);
+        for (size_t i = 0; i < n; ++i)
+            pmf_[i] = static_cast<float>((cdf_[i + 1] - cdf_[i]) / total_);
         for (size_t i = 1; i <= n; ++i) cdf_[i] /= total_;
         cdf_[n] = 1.0;
     }
@@ -67,7 +68,8 @@ Vec2 Distribution2D::sample(Vec2 u, float* pdf) const {
 
 float Distribution2D::pdf(Vec2 uv) const {
     const size_t col = std::min(static_cast<size_t>(uv.x * static_cast<float>(width_)), width_ - 1);
-    const size_t row = std::min(static_cast<size_t>(uv.y * static_cast<float>(height_)), height_ - 1);
+    const size_t row =
+        std::min(static_cast<size_t>(uv.y * static_cast<float>(height_)), height_ - 1);
     return marginal_.pmf(row) * static_cast<float>(height_) * conditional_[row].pmf(col) *
            static_cast<float>(width_);
 }

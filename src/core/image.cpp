@@ -29,7 +29,8 @@ namespace {
 
 std::string lowerExtension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     return ext;
 }
 
@@ -40,8 +41,8 @@ Image readExr(const std::string& path) {
         const int width = dw.max.x - dw.min.x + 1;
         const int height = dw.max.y - dw.min.y + 1;
         const Imf::ChannelList& channels = file.header().channels();
-        const bool hasRgb = channels.findChannel("R") && channels.findChannel("G") &&
-                            channels.findChannel("B");
+        const bool hasRgb =
+            channels.findChannel("R") && channels.findChannel("G") && channels.findChannel("B");
         const bool hasY = channels.findChannel("Y") != nullptr;
         if (!hasRgb && !hasY)
             throw InputError(path + ": EXR file has neither R,G,B nor Y channels");
@@ -49,8 +50,9 @@ Image readExr(const std::string& path) {
         Imf::FrameBuffer fb;
         const size_t xs = sizeof(float), ys = sizeof(float) * width;
         auto slice = [&](std::vector<float>& v) {
-            char* base = reinterpret_cast<char*>(v.data()) -
-                         (ptrdiff_t(dw.min.x) + ptrdiff_t(dw.min.y) * width) * ptrdiff_t(sizeof(float));
+            char* base =
+                reinterpret_cast<char*>(v.data()) -
+                (ptrdiff_t(dw.min.x) + ptrdiff_t(dw.min.y) * width) * ptrdiff_t(sizeof(float));
             return Imf::Slice(Imf::FLOAT, base, xs, ys, 1, 1, 0.0);
         };
         if (hasRgb) {

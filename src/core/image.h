@@ -13,7 +13,8 @@ namespace ears {
 class Image {
 public:
     Image() = default;
-    Image(int width, int height) : width_(width), height_(height), pixels_(size_t(width) * height) {}
+    Image(int width, int height)
+        : width_(width), height_(height), pixels_(size_t(width) * height) {}
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -37,7 +38,8 @@ Image readImage(const std::string& path, bool linear = false);
 using ImageLayer = std::pair<std::string, const Image*>;
 
 // Writes 32-bit float RGB with optional extra layers. Throws on I/O failure.
-void writeExr(const std::string& path, const Image& rgb, const std::vector<ImageLayer>& layers = {});
+void writeExr(const std::string& path, const Image& rgb,
+              const std::vector<ImageLayer>& layers = {});
 // Writes an 8-bit sRGB PNG (values clamped to [0,1] after exposure scaling).
 void writePng(const std::string& path, const Image& rgb, float exposureScale = 1.0f);
 

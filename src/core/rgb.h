@@ -21,10 +21,30 @@ struct Rgb {
     constexpr Rgb operator/(const Rgb& o) const { return {r / o.r, g / o.g, b / o.b}; }
     constexpr Rgb operator*(float s) const { return {r * s, g * s, b * s}; }
     constexpr Rgb operator/(float s) const { return {r / s, g / s, b / s}; }
-    constexpr Rgb& operator+=(const Rgb& o) { r += o.r; g += o.g; b += o.b; return *this; }
-    constexpr Rgb& operator*=(const Rgb& o) { r *= o.r; g *= o.g; b *= o.b; return *this; }
-    constexpr Rgb& operator*=(float s) { r *= s; g *= s; b *= s; return *this; }
-    constexpr Rgb& operator/=(float s) { r /= s; g /= s; b /= s; return *this; }
+    constexpr Rgb& operator+=(const Rgb& o) {
+        r += o.r;
+        g += o.g;
+        b += o.b;
+        return *this;
+    }
+    constexpr Rgb& operator*=(const Rgb& o) {
+        r *= o.r;
+        g *= o.g;
+        b *= o.b;
+        return *this;
+    }
+    constexpr Rgb& operator*=(float s) {
+        r *= s;
+        g *= s;
+        b *= s;
+        return *this;
+    }
+    constexpr Rgb& operator/=(float s) {
+        r /= s;
+        g /= s;
+        b /= s;
+        return *this;
+    }
     constexpr bool operator==(const Rgb& o) const = default;
 
     constexpr bool isBlack() const { return r == 0 && g == 0 && b == 0; }

@@ -30,9 +30,24 @@ struct Vec3 {
     constexpr Vec3 operator*(const Vec3& o) const { return {x * o.x, y * o.y, z * o.z}; }
     constexpr Vec3 operator*(float s) const { return {x * s, y * s, z * s}; }
     constexpr Vec3 operator/(float s) const { return {x / s, y / s, z / s}; }
-    constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-    constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-    constexpr Vec3& operator*=(float s) { x *= s; y *= s; z *= s; return *this; }
+    constexpr Vec3& operator+=(const Vec3& o) {
+        x += o.x;
+        y += o.y;
+        z += o.z;
+        return *this;
+    }
+    constexpr Vec3& operator-=(const Vec3& o) {
+        x -= o.x;
+        y -= o.y;
+        z -= o.z;
+        return *this;
+    }
+    constexpr Vec3& operator*=(float s) {
+        x *= s;
+        y *= s;
+        z *= s;
+        return *this;
+    }
     constexpr bool operator==(const Vec3& o) const = default;
 };
 
@@ -65,8 +80,14 @@ inline Vec3 reflect(const Vec3& w, const Vec3& n) { return 2.0f * dot(w, n) * n 
 struct Bounds3 {
     Vec3 lo{kInfinity, kInfinity, kInfinity};
     Vec3 hi{-kInfinity, -kInfinity, -kInfinity};
-    void expand(const Vec3& p) { lo = minVec(lo, p); hi = maxVec(hi, p); }
-    void expand(const Bounds3& b) { lo = minVec(lo, b.lo); hi = maxVec(hi, b.hi); }
+    void expand(const Vec3& p) {
+        lo = minVec(lo, p);
+        hi = maxVec(hi, p);
+    }
+    void expand(const Bounds3& b) {
+        lo = minVec(lo, b.lo);
+        hi = maxVec(hi, b.hi);
+    }
     bool valid() const { return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z; }
     Vec3 extent() const { return hi - lo; }
     Vec3 center() const { return (lo + hi) * 0.5f; }

@@ -47,9 +47,7 @@ Vec3 squareToUniformCone(Vec2 u, float cosThetaMax) {
     return {std::cos(phi) * sinTheta, std::sin(phi) * sinTheta, cosTheta};
 }
 
-float uniformConePdf(float cosThetaMax) {
-    return 1.0f / (kTwoPi * (1.0f - cosThetaMax));
-}
+float uniformConePdf(float cosThetaMax) { return 1.0f / (kTwoPi * (1.0f - cosThetaMax)); }
 
 Vec2 squareToUniformTriangle(Vec2 u) {
     // Heitz 2019 low-distortion square-to-triangle map.

@@ -42,7 +42,7 @@ private:
     bool auxiliary_;
     std::vector<double> sum_, sumSq_;  // 3 per pixel
     std::vector<uint64_t> count_;
-    std::vector<float> albedo_, normal_;  // 3 per pixel, summed
+    std::vector<float> albedo_, normal_;          // 3 per pixel, summed
     std::vector<float> factorSum_, factorCount_;  // DepthFactorSums::kDepths per pixel
 };
 

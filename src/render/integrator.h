@@ -39,8 +39,8 @@ struct DepthFactorSums {
 
 struct CameraSampleResult {
     Rgb radiance;
-    double cost = 0;      // rays traced for this camera sample (the whole tree)
-    Rgb albedo;           // auxiliary features (when requested)
+    double cost = 0;  // rays traced for this camera sample (the whole tree)
+    Rgb albedo;       // auxiliary features (when requested)
     Vec3 normal;
     DepthFactorSums factors;  // when requested
 };
@@ -56,10 +56,10 @@ public:
 };
 
 struct PathSettings {
-    int maxDepth = -1;          // Mitsuba semantics; -1 unlimited
+    int maxDepth = -1;  // Mitsuba semantics; -1 unlimited
     bool hideEmitters = false;
-    bool strictNormals = false;  // see IntegratorSettings::strictNormals
-    int workDepthCap = 1000;    // hard bound on path depth when maxDepth is unlimited
+    bool strictNormals = false;     // see IntegratorSettings::strictNormals
+    int workDepthCap = 1000;        // hard bound on path depth when maxDepth is unlimited
     double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
     uint64_t maxMediumCollisions = 1000000;  // work bound per camera sample in media
 };

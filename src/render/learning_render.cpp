@@ -36,7 +36,8 @@ void blendInto(Image& into, double wInto, const Image& from, double wFrom) {
     const double total = wInto + wFrom;
     if (!(total > 0)) return;
     for (size_t i = 0; i < into.pixels().size(); ++i)
-        into.pixels()[i] = into.pixels()[i] * float(wInto / total) + from.pixels()[i] * float(wFrom / total);
+        into.pixels()[i] =
+            into.pixels()[i] * float(wInto / total) + from.pixels()[i] * float(wFrom / total);
 }
 
 }  // namespace
@@ -55,7 +56,8 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
     double auxiliarySpp = 0;
     int sppAtLastEstimate = 0;
 
-    const std::vector<int> sppSchedule = budget.spp > 0 ? learningSppSchedule(budget.spp) : std::vector<int>{};
+    const std::vector<int> sppSchedule =
+        budget.spp > 0 ? learningSppSchedule(budget.spp) : std::vector<int>{};
     const auto start = Clock::now();
     uint64_t sampleIndex = baseOptions.firstSampleIndex;
     for (int iteration = 0;; ++iteration) {
@@ -71,7 +73,8 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
             const double left = budget.seconds - elapsed;
             if (left <= 0.01) break;
             double length = budget.firstIterationSeconds * double(1 << std::min(20, iteration / 8));
-            const double nextLength = budget.firstIterationSeconds * double(1 << std::min(20, (iteration + 1) / 8));
+            const double nextLength =
+                budget.firstIterationSeconds * double(1 << std::min(20, (iteration + 1) / 8));
             if (left - length < nextLength) length = left;  // the last one ends at the budget
             iterationBudget.seconds = std::min(length, left);
         }
@@ -80,8 +83,9 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         policy.beginIteration(iteration);
         statistics.beginIteration();
         Film film(width, height, policy.pretraining());
-        const bool lastIteration = budget.spp > 0 ? iteration + 1 == int(sppSchedule.size())
-                                                  : iterationBudget.seconds >= budget.seconds - elapsed - 1e-9;
+        const bool lastIteration = budget.spp > 0
+                                       ? iteration + 1 == int(sppSchedule.size())
+                                       : iterationBudget.seconds >= budget.seconds - elapsed - 1e-9;
         if (baseOptions.recordFactors && lastIteration) film.enableFactorMaps();
         PassOptions options = baseOptions;
         options.statistics = &statistics;
@@ -102,7 +106,8 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
                 g.budgetSeconds = budget.seconds;
                 progress(g);
             };
-        const RenderRun run = renderPasses(scene, integrator, film, iterationBudget, options, cancel, overall);
+        const RenderRun run =
+            renderPasses(scene, integrator, film, iterationBudget, options, cancel, overall);
         sampleIndex += uint64_t(run.passes) + 1;
         result.run.counters += run.counters;
         result.run.costSum += run.costSum;
@@ -117,7 +122,8 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         record.seconds = std::chrono::duration<double>(Clock::now() - iterationStart).count();
         record.cost = estimate.cost;
         record.variance = estimate.variance;
-        record.efficiency = estimate.cost * estimate.variance > 0 ? 1.0 / (estimate.cost * estimate.variance) : 0.0;
+        record.efficiency =
+            estimate.cost * estimate.variance > 0 ? 1.0 / (estimate.cost * estimate.variance) : 0.0;
         record.imageFactor = estimate.imageFactor;
         record.pretraining = policy.pretraining();
         record.rejected = estimate.rejected;

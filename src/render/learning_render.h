@@ -21,27 +21,27 @@ struct IterationRecord {
     int index = 0;
     int spp = 0;
     double seconds = 0;
-    double cost = 0;          // C: mean rays per camera sample (after outlier rejection)
-    double variance = 0;      // V: mean squared relative error per camera sample
-    double efficiency = 0;    // 1 / (C V)
-    double imageFactor = 1;   // sqrt(C / V), used by the next iteration
-    double mergeWeight = 0;   // final weight of the iteration in the merged image
+    double cost = 0;         // C: mean rays per camera sample (after outlier rejection)
+    double variance = 0;     // V: mean squared relative error per camera sample
+    double efficiency = 0;   // 1 / (C V)
+    double imageFactor = 1;  // sqrt(C / V), used by the next iteration
+    double mergeWeight = 0;  // final weight of the iteration in the merged image
     bool pretraining = false;
-    size_t rejected = 0;      // outlier samples dropped
+    size_t rejected = 0;  // outlier samples dropped
 };
 
 struct LearningBudget {
-    int spp = 0;              // total samples per pixel over all iterations (0 = none)
-    double seconds = 0;       // total time (0 = none); iteration lengths follow the schedule
+    int spp = 0;         // total samples per pixel over all iterations (0 = none)
+    double seconds = 0;  // total time (0 = none); iteration lengths follow the schedule
     double firstIterationSeconds = 1.0;  // doubles after every 8 iterations
 };
 
 struct LearningResult {
-    Image merged;             // the final image
-    Image albedo, normal;     // auxiliary features (rendered during pre-training)
+    Image merged;                      // the final image
+    Image albedo, normal;              // auxiliary features (rendered during pre-training)
     std::unique_ptr<Film> factorFilm;  // RRS factor maps of the last iteration
     std::vector<IterationRecord> iterations;
-    RenderRun run;            // summed over iterations
+    RenderRun run;  // summed over iterations
     int totalSpp = 0;
 };
 

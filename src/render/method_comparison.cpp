@@ -74,9 +74,13 @@ std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
 nlohmann::json comparisonJson(const std::vector<ComparisonRow>& rows) {
     nlohmann::json arr = nlohmann::json::array();
     for (const ComparisonRow& r : rows)
-        arr.push_back({{"method", r.method}, {"seconds", r.seconds}, {"spp", r.spp},
-                       {"rays_per_second", r.raysPerSecond}, {"rays_per_sample", r.meanCost},
-                       {"relmse", r.relMse}, {"speedup", r.speedup}});
+        arr.push_back({{"method", r.method},
+                       {"seconds", r.seconds},
+                       {"spp", r.spp},
+                       {"rays_per_second", r.raysPerSecond},
+                       {"rays_per_sample", r.meanCost},
+                       {"relmse", r.relMse},
+                       {"speedup", r.speedup}});
     return arr;
 }
 

@@ -20,16 +20,16 @@ struct ComparisonRow {
     double seconds = 0;
     double spp = 0;
     double raysPerSecond = 0;
-    double meanCost = 0;       // rays per camera sample
+    double meanCost = 0;  // rays per camera sample
     double relMse = 0;
-    double speedup = 1;        // relative to the baseline: (relMSE x time) ratio
+    double speedup = 1;  // relative to the baseline: (relMSE x time) ratio
 };
 
 struct ComparisonOptions {
     std::vector<std::string> methods;
     std::string baseline = "classic";  // speed-ups are relative to it (first method if absent)
-    SessionOptions session;             // budget, seed, depth... shared by every method
-    std::string outputStem;             // when set: <stem>_<method>.exr per method
+    SessionOptions session;            // budget, seed, depth... shared by every method
+    std::string outputStem;            // when set: <stem>_<method>.exr per method
 };
 
 // Renders the scene once per method and measures relMSE against `reference`. Speed-up is

@@ -36,7 +36,10 @@ struct SampleScope {
 class PathIntegrator final : public Integrator {
 public:
     PathIntegrator(const Scene& scene, RrsPolicy& policy, const PathSettings& settings)
-        : scene_(scene), lighting_(scene, settings.strictNormals), policy_(policy), settings_(settings) {
+        : scene_(scene),
+          lighting_(scene, settings.strictNormals),
+          policy_(policy),
+          settings_(settings) {
         maxDepth_ = settings.maxDepth < 0 ? settings.workDepthCap
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;

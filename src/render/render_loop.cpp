@@ -57,52 +57,57 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     for (int pass = 0; budget.spp <= 0 || pass < budget.spp; ++pass) {
         if (budget.spp <= 0 && budget.seconds <= 0) break;  // no budget: nothing to do
         if (stopRequested()) break;
-        if (budget.wholePasses && pass > 0 && budget.seconds > 0 && secondsSince(start) >= budget.seconds)
+        if (budget.wholePasses && pass > 0 && budget.seconds > 0 &&
+            secondsSince(start) >= budget.seconds)
             break;
         const uint64_t sampleIndex = options.firstSampleIndex + uint64_t(pass);
         bool passComplete = true;
         std::atomic<bool> aborted{false};
-        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
-            TileCounters& local = perThread.local();
-            std::optional<ImageStatistics::Accumulator> errors;
-            if (options.statistics) errors.emplace(options.statistics->makeAccumulator());
-            for (int t = r.begin(); t != r.end(); ++t) {
-                if (stopRequested()) {
-                    aborted.store(true, std::memory_order_relaxed);
-                    return;
-                }
-                const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
-                const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
-                for (int y = y0; y < y1; ++y)
-                    for (int x = x0; x < x1; ++x) {
-                        const int fx = offsetX + x, fy = offsetY + y;
-                        // The random sequence depends only on (seed, pixel, sample index),
-                        // never on the thread or the tile order.
-                        const uint64_t pixelId = uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
-                        Pcg32 rng(mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId), sampleIndex);
-                        CameraSampleInput in;
-                        const Vec2 u = rng.next2D();
-                        in.ray = camera.generateRay(Vec2(float(fx) + u.x, float(fy) + u.y));
-                        in.wantAuxiliary = options.auxiliary;
-                        in.recordFactors = options.recordFactors;
-                        const Rgb estimate =
-                            options.pixelEstimate ? options.pixelEstimate->at(x, y) : kDefaultPixelEstimate;
-                        if (options.pixelEstimate || options.statistics) {
-                            const Rgb e = estimate;
-                            in.relativeScale = Rgb(1.0f / (std::max(e.r, 0.0f) + 0.01f),
-                                                   1.0f / (std::max(e.g, 0.0f) + 0.01f),
-                                                   1.0f / (std::max(e.b, 0.0f) + 0.01f));
-                        }
-                        const CameraSampleResult s = integrator.sample(in, rng, local.counters);
-                        film.addSample(x, y, s.radiance);
-                        if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
-                        if (options.recordFactors) film.addFactors(x, y, s.factors);
-                        if (errors) errors->add(s.radiance, estimate, s.cost);
-                        local.costSum += s.cost;
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
+                TileCounters& local = perThread.local();
+                std::optional<ImageStatistics::Accumulator> errors;
+                if (options.statistics) errors.emplace(options.statistics->makeAccumulator());
+                for (int t = r.begin(); t != r.end(); ++t) {
+                    if (stopRequested()) {
+                        aborted.store(true, std::memory_order_relaxed);
+                        return;
                     }
-                if (errors) options.statistics->merge(*errors);
-            }
-        });
+                    const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+                    const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+                    for (int y = y0; y < y1; ++y)
+                        for (int x = x0; x < x1; ++x) {
+                            const int fx = offsetX + x, fy = offsetY + y;
+                            // The random sequence depends only on (seed, pixel, sample index),
+                            // never on the thread or the tile order.
+                            const uint64_t pixelId =
+                                uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
+                            Pcg32 rng(mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId),
+                                      sampleIndex);
+                            CameraSampleInput in;
+                            const Vec2 u = rng.next2D();
+                            in.ray = camera.generateRay(Vec2(float(fx) + u.x, float(fy) + u.y));
+                            in.wantAuxiliary = options.auxiliary;
+                            in.recordFactors = options.recordFactors;
+                            const Rgb estimate = options.pixelEstimate
+                                                     ? options.pixelEstimate->at(x, y)
+                                                     : kDefaultPixelEstimate;
+                            if (options.pixelEstimate || options.statistics) {
+                                const Rgb e = estimate;
+                                in.relativeScale = Rgb(1.0f / (std::max(e.r, 0.0f) + 0.01f),
+                                                       1.0f / (std::max(e.g, 0.0f) + 0.01f),
+                                                       1.0f / (std::max(e.b, 0.0f) + 0.01f));
+                            }
+                            const CameraSampleResult s = integrator.sample(in, rng, local.counters);
+                            film.addSample(x, y, s.radiance);
+                            if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
+                            if (options.recordFactors) film.addFactors(x, y, s.factors);
+                            if (errors) errors->add(s.radiance, estimate, s.cost);
+                            local.costSum += s.cost;
+                        }
+                    if (errors) options.statistics->merge(*errors);
+                }
+            });
         if (options.statistics) options.statistics->endPass();
         if (aborted.load()) passComplete = false;
         if (passComplete) run.passes++;

@@ -17,8 +17,8 @@ namespace ears {
 class Scene;
 
 struct RenderBudget {
-    int spp = 0;               // samples per pixel; 0 = no spp limit
-    double seconds = 0;        // wall-clock limit; 0 = no time limit
+    int spp = 0;         // samples per pixel; 0 = no spp limit
+    double seconds = 0;  // wall-clock limit; 0 = no time limit
     // Check the time limit only between passes and always finish at least one: learning
     // iterations need whole 1-spp passes (every pixel gets the same number of samples).
     bool wholePasses = false;
@@ -41,7 +41,7 @@ struct PassOptions {
 
 struct PassProgress {
     int passesDone = 0;
-    int passesPlanned = 0;     // 0 when time-limited
+    int passesPlanned = 0;  // 0 when time-limited
     double seconds = 0;
     double budgetSeconds = 0;
 };

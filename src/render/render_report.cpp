@@ -51,8 +51,10 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["threads"] = ctx.threads;
     j["seed"] = ctx.seed;
     j["camera_samples"] = c.cameraSamples;
-    j["rays"] = {{"camera", c.cameraRays}, {"shadow", c.shadowRays},
-                 {"continuation", c.continuationRays}, {"total", c.totalRays()}};
+    j["rays"] = {{"camera", c.cameraRays},
+                 {"shadow", c.shadowRays},
+                 {"continuation", c.continuationRays},
+                 {"total", c.totalRays()}};
     j["rays_per_second"] = double(c.totalRays()) / seconds;
     // Segments (camera + continuation rays) per camera sample; with splitting this counts
     // every branch of the tree.
@@ -90,7 +92,8 @@ Image falseColorFactors(const Image& factors) {
     return out;
 }
 
-void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images, const nlohmann::json& stats) {
+void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
+                        const nlohmann::json& stats) {
     const std::filesystem::path dir = std::filesystem::path(paths.exr).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
     std::vector<ImageLayer> layers;
@@ -121,16 +124,18 @@ std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths)
       << res[1].get<int>() << " with " << stats["spp"]["mean"].get<double>() << " spp in "
       << stats["wall_seconds"].get<double>() << " s (" << stats["threads"].get<int>()
       << " threads, integrator " << stats["integrator"].get<std::string>() << ", RRS "
-      << stats["rrs"].get<std::string>() << "): "
-      << stats["rays_per_second"].get<double>() / 1e6 << " M rays/s, "
-      << double(stats["rays"]["total"].get<uint64_t>()) / 1e6 << " M rays ("
+      << stats["rrs"].get<std::string>() << "): " << stats["rays_per_second"].get<double>() / 1e6
+      << " M rays/s, " << double(stats["rays"]["total"].get<uint64_t>()) / 1e6 << " M rays ("
       << double(stats["rays"]["camera"].get<uint64_t>()) / 1e6 << " M camera, "
       << double(stats["rays"]["shadow"].get<uint64_t>()) / 1e6 << " M shadow, "
       << double(stats["rays"]["continuation"].get<uint64_t>()) / 1e6
-      << " M continuation), mean path length " << stats["mean_path_length"].get<double>()
-      << ", " << stats["paths_per_camera_sample"].get<double>() << " paths per camera sample, mean primary RRS factor "
+      << " M continuation), mean path length " << stats["mean_path_length"].get<double>() << ", "
+      << stats["paths_per_camera_sample"].get<double>()
+      << " paths per camera sample, mean primary RRS factor "
       << stats["mean_primary_rrs_factor"].get<double>()
-      << (stats["interrupted"].get<bool>() ? ". Interrupted: the image holds the samples rendered so far" : "")
+      << (stats["interrupted"].get<bool>()
+              ? ". Interrupted: the image holds the samples rendered so far"
+              : "")
       << ". Wrote " << paths.exr << ", " << paths.png << " and " << paths.json << ".";
     return s.str();
 }

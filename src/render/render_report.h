@@ -27,9 +27,9 @@ struct OutputPaths {
 // What a render produced, ready to be written.
 struct RenderImages {
     Image color;
-    Image albedo, normal;          // empty unless requested
-    Image variance;                // per-pixel variance of one sample; empty unless requested
-    std::vector<Image> factorMaps; // mean RRS factor at depths 1, 2, 3; empty unless requested
+    Image albedo, normal;           // empty unless requested
+    Image variance;                 // per-pixel variance of one sample; empty unless requested
+    std::vector<Image> factorMaps;  // mean RRS factor at depths 1, 2, 3; empty unless requested
 };
 
 // False colour of an RRS factor map: roulette (q < 1) towards red, splitting (q > 1)
@@ -46,7 +46,8 @@ nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const Re
 
 // Writes the EXR (with whatever layers are present), the PNG preview, the factor maps and
 // the statistics; creates the output folder if needed.
-void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images, const nlohmann::json& stats);
+void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
+                        const nlohmann::json& stats);
 
 std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths);
 

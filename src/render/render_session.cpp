@@ -43,17 +43,23 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     p.sceneBounds = scene.bounds();
     if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
         throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +
-                         std::to_string(p.splittingMin) + ", " + std::to_string(p.splittingMax) + ")");
+                         std::to_string(p.splittingMin) + ", " + std::to_string(p.splittingMax) +
+                         ")");
     return p;
 }
 
 nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
     nlohmann::json arr = nlohmann::json::array();
     for (const IterationRecord& r : iterations)
-        arr.push_back({{"index", r.index}, {"spp", r.spp}, {"seconds", r.seconds},
-                       {"cost", r.cost}, {"relative_variance", r.variance},
-                       {"efficiency", r.efficiency}, {"image_factor", r.imageFactor},
-                       {"merge_weight", r.mergeWeight}, {"pretraining", r.pretraining},
+        arr.push_back({{"index", r.index},
+                       {"spp", r.spp},
+                       {"seconds", r.seconds},
+                       {"cost", r.cost},
+                       {"relative_variance", r.variance},
+                       {"efficiency", r.efficiency},
+                       {"image_factor", r.imageFactor},
+                       {"merge_weight", r.mergeWeight},
+                       {"pretraining", r.pretraining},
                        {"outliers_rejected", r.rejected}});
     return arr;
 }
@@ -110,8 +116,10 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     if (options.seconds) budget.seconds = *options.seconds;
     if (options.spp) budget.spp = *options.spp;
     if (!options.seconds && !options.spp) {
-        if (is.budgetSeconds > 0) budget.seconds = is.budgetSeconds;
-        else budget.spp = scene.sampler.sampleCount;
+        if (is.budgetSeconds > 0)
+            budget.seconds = is.budgetSeconds;
+        else
+            budget.spp = scene.sampler.sampleCount;
     }
     if (budget.spp < 0) throw InputError("--spp must be positive");
     if (budget.seconds < 0) throw InputError("--time must be positive");
@@ -148,8 +156,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             result.images.normal = std::move(lr.normal);
         }
         if (options.varianceLayer)
-            logWarning("--variance is not written for learning methods: their image is a "
-                       "weighted merge of iterations, not a mean of equal samples");
+            logWarning(
+                "--variance is not written for learning methods: their image is a "
+                "weighted merge of iterations, not a mean of equal samples");
         if (options.factorMaps && lr.factorFilm)
             for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
                 result.images.factorMaps.push_back(lr.factorFilm->factorMap(d));
@@ -158,7 +167,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
         result.stats["iterations"] = iterationsJson(result.iterations);
         if (const StatisticsCache* cache = policy->statisticsCache())
-            result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()}, {"nodes", cache->nodeCount()}};
+            result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
+                                     {"nodes", cache->nodeCount()}};
     } else {
         result.film = std::make_unique<Film>(width, height, options.auxiliary);
         if (options.factorMaps) result.film->enableFactorMaps();

@@ -21,23 +21,23 @@ namespace ears {
 class Scene;
 
 struct SessionOptions {
-    std::optional<int> spp;           // overrides the scene's sample count
-    std::optional<double> seconds;    // time budget (overrides the scene's)
-    std::optional<std::string> rrs;   // overrides the scene's rrsStrategy / "classic"
+    std::optional<int> spp;          // overrides the scene's sample count
+    std::optional<double> seconds;   // time budget (overrides the scene's)
+    std::optional<std::string> rrs;  // overrides the scene's rrsStrategy / "classic"
     std::optional<int> rrDepth;
     std::optional<int> maxDepth;
     std::optional<std::string> integrator;
     std::optional<float> splittingMin, splittingMax;
     std::optional<int> outlierRejection;
     std::optional<double> memoryCapMiB;
-    std::optional<double> cacheHistory;  // weight of earlier iterations' cache statistics
+    std::optional<double> cacheHistory;        // weight of earlier iterations' cache statistics
     std::optional<bool> withinVertexVariance;  // --split-variance within (true) / bin (false)
-    std::optional<uint64_t> seed;     // default: the scene's sampler seed
-    int threads = 0;                  // for the report; the caller sets TBB's limit
-    bool auxiliary = false;           // albedo + normal layers
+    std::optional<uint64_t> seed;              // default: the scene's sampler seed
+    int threads = 0;                           // for the report; the caller sets TBB's limit
+    bool auxiliary = false;                    // albedo + normal layers
     bool varianceLayer = false;
-    bool factorMaps = false;          // false-colour RRS factor maps at depths 1..3
-    bool progress = false;            // progress bar on stderr
+    bool factorMaps = false;  // false-colour RRS factor maps at depths 1..3
+    bool progress = false;    // progress bar on stderr
     // Benchmarks only: run the volumetric integrator even without media (to measure what
     // the automatic choice of the surface integrator saves).
     bool forceVolumetricIntegrator = false;

@@ -58,9 +58,15 @@ inline double rayCost(RayKind) { return 1.0; }
 inline void chargeRay(RayKind kind, double& cost, RenderCounters& counters) {
     cost += rayCost(kind);
     switch (kind) {
-        case RayKind::Camera: counters.cameraRays++; break;
-        case RayKind::Shadow: counters.shadowRays++; break;
-        case RayKind::Continuation: counters.continuationRays++; break;
+        case RayKind::Camera:
+            counters.cameraRays++;
+            break;
+        case RayKind::Shadow:
+            counters.shadowRays++;
+            break;
+        case RayKind::Continuation:
+            counters.continuationRays++;
+            break;
     }
 }
 

@@ -90,8 +90,8 @@ Rgb SurfaceLighting::escapedRadianceMis(const Vec3& from, const Vec3& d, float b
     return L;
 }
 
-Rgb SurfaceLighting::hitRadianceMis(const Vec3& from, const SurfaceInteraction& hit,
-                                    float bsdfPdf, bool useMis) const {
+Rgb SurfaceLighting::hitRadianceMis(const Vec3& from, const SurfaceInteraction& hit, float bsdfPdf,
+                                    bool useMis) const {
     const Emitter* e = hit.shape->emitter.get();
     const Rgb Le = e->radianceSurface(hit, hit.wo);
     if (Le.isBlack() || !useMis) return Le;

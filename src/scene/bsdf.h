@@ -27,12 +27,12 @@ struct BsdfQuery {
 };
 
 struct BsdfSample {
-    Vec3 wi;              // sampled direction, local frame
-    Rgb weight;           // eval(wo, wi) / pdf, i.e. f * |cos(wi)| / pdf; for delta lobes the
-                          // lobe's weight divided by its selection probability
-    float pdf = 0;        // solid-angle density; for delta lobes the discrete probability
-    float eta = 1;        // relative IOR crossed (1 for reflection), for radiance scaling/RR
-    uint32_t lobe = 0;    // which kind of lobe produced the sample (BsdfLobe bits)
+    Vec3 wi;            // sampled direction, local frame
+    Rgb weight;         // eval(wo, wi) / pdf, i.e. f * |cos(wi)| / pdf; for delta lobes the
+                        // lobe's weight divided by its selection probability
+    float pdf = 0;      // solid-angle density; for delta lobes the discrete probability
+    float eta = 1;      // relative IOR crossed (1 for reflection), for radiance scaling/RR
+    uint32_t lobe = 0;  // which kind of lobe produced the sample (BsdfLobe bits)
     bool isDelta() const { return (lobe & kLobeDelta) != 0; }
 };
 

@@ -5,15 +5,19 @@
 namespace ears {
 
 Camera::Camera(const CameraDesc& desc, int width, int height)
-    : toWorld_(desc.toWorld), width_(width), height_(height), nearClip_(desc.nearClip),
+    : toWorld_(desc.toWorld),
+      width_(width),
+      height_(height),
+      nearClip_(desc.nearClip),
       farClip_(desc.farClip) {
     origin_ = toWorld_.applyPoint(Vec3(0, 0, 0));
     axisX_ = toWorld_.applyVector(Vec3(1, 0, 0));
     axisY_ = toWorld_.applyVector(Vec3(0, 1, 0));
     axisZ_ = toWorld_.applyVector(Vec3(0, 0, 1));
-    orthonormal_ = std::fabs(dot(axisX_, axisY_)) < 1e-5f && std::fabs(dot(axisX_, axisZ_)) < 1e-5f &&
-                   std::fabs(dot(axisY_, axisZ_)) < 1e-5f && std::fabs(length(axisX_) - 1) < 1e-5f &&
-                   std::fabs(length(axisY_) - 1) < 1e-5f && std::fabs(length(axisZ_) - 1) < 1e-5f;
+    orthonormal_ =
+        std::fabs(dot(axisX_, axisY_)) < 1e-5f && std::fabs(dot(axisX_, axisZ_)) < 1e-5f &&
+        std::fabs(dot(axisY_, axisZ_)) < 1e-5f && std::fabs(length(axisX_) - 1) < 1e-5f &&
+        std::fabs(length(axisY_) - 1) < 1e-5f && std::fabs(length(axisZ_) - 1) < 1e-5f;
     const float aspect = float(width) / float(height);
     const float halfFov = degToRad(desc.fovDegrees) * 0.5f;
     FovAxis axis = desc.fovAxis;

@@ -14,11 +14,11 @@ class Shape;
 struct SurfaceInteraction;
 
 struct EmitterSample {
-    Vec3 wi;          // unit direction from the reference point towards the light
-    float dist = 0;   // distance to the sampled point (kInfinity for infinite/directional)
-    Vec3 p;           // sampled position (undefined for infinite/directional lights)
-    Rgb radiance;     // Le arriving along -wi at the reference point (not divided by pdf)
-    float pdf = 0;    // solid-angle density at the reference point; 1 for delta lights
+    Vec3 wi;         // unit direction from the reference point towards the light
+    float dist = 0;  // distance to the sampled point (kInfinity for infinite/directional)
+    Vec3 p;          // sampled position (undefined for infinite/directional lights)
+    Rgb radiance;    // Le arriving along -wi at the reference point (not divided by pdf)
+    float pdf = 0;   // solid-angle density at the reference point; 1 for delta lights
     bool delta = false;
 };
 

@@ -9,12 +9,12 @@ namespace ears {
 class Shape;
 
 struct SurfaceInteraction {
-    Vec3 p;            // world position
-    float t = 0;       // ray distance
-    Vec3 ng;           // geometric normal (unit, the shape's outward side, after flip_normals)
-    Frame shading;     // shading frame; shading.n is the (interpolated) shading normal
-    Vec2 uv;           // surface parameterization for textures
-    Vec3 wo;           // world direction back towards the ray origin (unit)
+    Vec3 p;         // world position
+    float t = 0;    // ray distance
+    Vec3 ng;        // geometric normal (unit, the shape's outward side, after flip_normals)
+    Frame shading;  // shading frame; shading.n is the (interpolated) shading normal
+    Vec2 uv;        // surface parameterization for textures
+    Vec3 wo;        // world direction back towards the ray origin (unit)
     const Shape* shape = nullptr;
     unsigned primId = 0;
 

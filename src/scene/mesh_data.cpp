@@ -65,15 +65,15 @@ void computeVertexNormals(MeshData& mesh) {
             accumulated[i[k]] += n * angle;
         }
     }
-    for (uint32_t v = 0; v < mesh.positions.size(); ++v) byPosition[key(mesh.positions[v])].push_back(v);
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v)
+        byPosition[key(mesh.positions[v])].push_back(v);
     mesh.normals.assign(mesh.positions.size(), Vec3(0, 0, 1));
     for (const auto& [k, verts] : byPosition) {
         (void)k;
         Vec3 sum(0.0f);
         for (uint32_t v : verts) sum += accumulated[v];
         const float len = length(sum);
-        for (uint32_t v : verts)
-            mesh.normals[v] = len > 0 ? sum / len : Vec3(0, 0, 1);
+        for (uint32_t v : verts) mesh.normals[v] = len > 0 ? sum / len : Vec3(0, 0, 1);
     }
 }
 

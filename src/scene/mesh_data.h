@@ -10,9 +10,9 @@ namespace ears {
 
 struct MeshData {
     std::vector<Vec3> positions;
-    std::vector<Vec3> normals;     // per vertex, empty when the file has none
-    std::vector<Vec2> uvs;         // per vertex, empty when the file has none
-    std::vector<uint32_t> indices; // 3 per triangle
+    std::vector<Vec3> normals;      // per vertex, empty when the file has none
+    std::vector<Vec2> uvs;          // per vertex, empty when the file has none
+    std::vector<uint32_t> indices;  // 3 per triangle
     size_t triangleCount() const { return indices.size() / 3; }
 };
 

@@ -41,8 +41,8 @@ public:
     Properties(Properties&&) noexcept;
     Properties& operator=(Properties&&) noexcept;
 
-    const std::string& tag() const { return tag_; }            // "bsdf", "shape", ...
-    const std::string& pluginType() const { return type_; }    // "diffuse", "obj", ...
+    const std::string& tag() const { return tag_; }          // "bsdf", "shape", ...
+    const std::string& pluginType() const { return type_; }  // "diffuse", "obj", ...
     const std::string& id() const { return id_; }
     void setId(std::string id) { id_ = std::move(id); }
     const Location& location() const { return where_; }
@@ -67,7 +67,7 @@ public:
     TextureRef getTexture(Names names) const;
 
     // Nested or referenced child objects (unnamed children are also found here).
-    std::shared_ptr<const Bsdf> getBsdf() const;               // first child BSDF, or null
+    std::shared_ptr<const Bsdf> getBsdf() const;                // first child BSDF, or null
     std::vector<std::shared_ptr<const Bsdf>> getBsdfs() const;  // all, in order (twosided, blend)
     std::shared_ptr<Emitter> getEmitter() const;                // first child emitter, or null
     // Named medium references: "interior", "exterior" (shapes) or the sensor's medium ("").

@@ -20,13 +20,13 @@ struct SamplerSettings {
 };
 
 struct IntegratorSettings {
-    std::string type = "path";   // path | volpath | volpathmis | recursive_path
-    int maxDepth = -1;           // Mitsuba semantics: -1 unlimited, 1 = directly visible emitters
-    int rrDepth = 5;             // first depth at which classic RR may terminate paths
+    std::string type = "path";  // path | volpath | volpathmis | recursive_path
+    int maxDepth = -1;          // Mitsuba semantics: -1 unlimited, 1 = directly visible emitters
+    int rrDepth = 5;            // first depth at which classic RR may terminate paths
     std::string rrsStrategy = "classic";
-    float budgetSeconds = 0;     // recursive_path's `budget`; 0 = not given
+    float budgetSeconds = 0;  // recursive_path's `budget`; 0 = not given
     float splittingMin = 0.05f, splittingMax = 20.0f;
-    int outlierRejection = -1;   // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)
+    int outlierRejection = -1;  // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)
     bool hideEmitters = false;
     // Mitsuba 0.5's strictNormals: reject light and BSDF directions on which the geometric
     // and the shading normal disagree (no light leaks through smooth-shaded meshes, at the

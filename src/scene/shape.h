@@ -20,10 +20,10 @@ namespace ears {
 class Medium;
 
 struct ShapeSample {
-    Vec3 p;          // sampled point
-    Vec3 n;          // surface normal there (outward)
+    Vec3 p;  // sampled point
+    Vec3 n;  // surface normal there (outward)
     Vec2 uv;
-    float pdf = 0;   // solid-angle density as seen from the reference point
+    float pdf = 0;  // solid-angle density as seen from the reference point
 };
 
 class Shape {
@@ -45,9 +45,9 @@ public:
     // Solid-angle density of sampleFrom(ref) producing the point `hit`.
     virtual float pdfFrom(const Vec3& ref, const SurfaceInteraction& hit) const = 0;
 
-    std::string name;        // id or file name, for messages
-    BsdfRef bsdf;            // never null after loading (defaults to a white diffuse)
-    EmitterRef emitter;      // area light or null
+    std::string name;    // id or file name, for messages
+    BsdfRef bsdf;        // never null after loading (defaults to a white diffuse)
+    EmitterRef emitter;  // area light or null
     const Medium* interior = nullptr;
     const Medium* exterior = nullptr;
 };

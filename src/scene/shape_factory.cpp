@@ -1,7 +1,7 @@
 // createShape: the shape plugins by scene-file type, with the BSDF, area light and media
 // the loader attached to the element.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.h"

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
         const char* integrator;
         bool forceVolumetric;
     };
-    const Variant variants[] = {{"path", "path", false}, {"volpath requested", "volpath", false},
+    const Variant variants[] = {{"path", "path", false},
+                                {"volpath requested", "volpath", false},
                                 {"volumetric integrator forced", "volpath", true}};
     double best[3] = {0, 0, 0};
     std::string used[3];

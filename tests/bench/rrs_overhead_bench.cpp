@@ -4,9 +4,9 @@
 //   rrs_overhead_bench [scene.xml] [--spp N | --time S] [--res N] [--methods a,b,c] [--repeat K]
 // A time budget runs the learning loop's real schedule (1 s iterations, doubling every 8);
 // an spp budget of a few dozen spp is mostly 1-spp iterations and their per-iteration work.
-#include <algorithm>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <algorithm>
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -24,7 +24,8 @@ using namespace ears;
 int main(int argc, char** argv) {
     CLI::App app{"rays/s of RRS methods relative to classic RR"};
     std::string scenePath = std::string(EARS_BENCH_SHARED_DIR) + "/scenes/ears-cbox/cbox.xml";
-    if (!std::filesystem::exists(scenePath)) scenePath = std::string(EARS_BENCH_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
+    if (!std::filesystem::exists(scenePath))
+        scenePath = std::string(EARS_BENCH_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
     int spp = 64, res = 256, repeat = 2, threads = 0;
     std::string methods = "classic,ears-rrs,adrrs";
     app.add_option("scene", scenePath, "Scene file");
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
     app.add_option("--time", seconds, "Seconds per render instead of an spp budget");
     app.add_option("--res", res, "Square film resolution");
     app.add_option("--methods", methods, "Methods; the first is the baseline");
-    app.add_option("--repeat", repeat, "Renders per method, interleaved (the best of each is kept)");
+    app.add_option("--repeat", repeat,
+                   "Renders per method, interleaved (the best of each is kept)");
     app.add_option("--threads", threads, "Threads (default all)");
     CLI11_PARSE(app, argc, argv);
     const int nThreads = threads > 0 ? threads : int(tbb::info::default_concurrency());
@@ -54,8 +56,10 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeat; ++r)
         for (size_t i = 0; i < list.size(); ++i) {
             SessionOptions options;
-            if (seconds > 0) options.seconds = seconds;
-            else options.spp = spp;
+            if (seconds > 0)
+                options.seconds = seconds;
+            else
+                options.spp = spp;
             options.rrs = list[i];
             options.threads = nThreads;
             const SessionResult result = runRenderSession(*scene, options, nullptr);
@@ -76,11 +80,14 @@ int main(int argc, char** argv) {
     out["threads"] = nThreads;
     out["resolution"] = res;
     out["repeat"] = repeat;
-    if (seconds > 0) out["seconds"] = seconds;
-    else out["spp"] = spp;
+    if (seconds > 0)
+        out["seconds"] = seconds;
+    else
+        out["spp"] = spp;
     for (size_t i = 0; i < list.size(); ++i) {
         std::vector<double> ratios;
-        for (int r = 0; r < repeat; ++r) ratios.push_back(rates[i][size_t(r)] / rates[0][size_t(r)]);
+        for (int r = 0; r < repeat; ++r)
+            ratios.push_back(rates[i][size_t(r)] / rates[0][size_t(r)]);
         out["methods"][list[i]] = {{"rays_per_second_best", best[i]},
                                    {"ratio_to_" + list[0] + "_of_best", best[i] / best[0]},
                                    {"ratio_to_" + list[0] + "_per_round", ratios},

@@ -13,10 +13,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "core/log.h"
 #include "core/rng.h"
 #include "core/warp.h"
 #include "render/render_session.h"
-#include "core/log.h"
 #include "scene/loader.h"
 #include "scene/scene.h"
 
@@ -41,22 +41,27 @@ RawRates rawEmbreeRates(const Scene& scene, size_t rayCount) {
         const Vec3 d = squareToUniformSphere(rng.next2D());
         rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
         rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-        rh.ray.tnear = 0, rh.ray.tfar = kInfinity, rh.ray.mask = ~0u, rh.ray.flags = 0, rh.ray.time = 0;
+        rh.ray.tnear = 0, rh.ray.tfar = kInfinity, rh.ray.mask = ~0u, rh.ray.flags = 0,
+        rh.ray.time = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     }
     RawRates rates;
     for (int kind = 0; kind < 2; ++kind) {
         std::vector<RTCRayHit> work = rays;
         const auto start = std::chrono::steady_clock::now();
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
-            for (size_t i = r.begin(); i != r.end(); ++i) {
-                if (kind == 0) rtcIntersect1(scene.embreeScene(), &ctx, &work[i]);
-                else rtcOccluded1(scene.embreeScene(), &ctx, &work[i].ray);
-            }
-        });
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size(), 4096),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              RTCIntersectContext ctx;
+                              rtcInitIntersectContext(&ctx);
+                              for (size_t i = r.begin(); i != r.end(); ++i) {
+                                  if (kind == 0)
+                                      rtcIntersect1(scene.embreeScene(), &ctx, &work[i]);
+                                  else
+                                      rtcOccluded1(scene.embreeScene(), &ctx, &work[i].ray);
+                              }
+                          });
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         (kind == 0 ? rates.intersectPerSecond : rates.occludedPerSecond) = double(work.size()) / s;
     }
     return rates;
@@ -67,10 +72,12 @@ RawRates rawEmbreeRates(const Scene& scene, size_t rayCount) {
 int main(int argc, char** argv) {
     CLI::App app{"Raw Embree ray rate vs renderer rays/s"};
     std::string scenePath = std::string(EARS_BENCH_SHARED_DIR) + "/scenes/ears-cbox/cbox.xml";
-    if (!std::filesystem::exists(scenePath)) scenePath = std::string(EARS_BENCH_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
+    if (!std::filesystem::exists(scenePath))
+        scenePath = std::string(EARS_BENCH_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
     int spp = 16, threads = 0, res = 256;
     size_t rawRays = 4000000;
-    app.add_option("scene", scenePath, "Scene file (default: the EARS Cornell box, else the default scene)");
+    app.add_option("scene", scenePath,
+                   "Scene file (default: the EARS Cornell box, else the default scene)");
     app.add_option("--spp", spp, "Samples per pixel of the renderer run");
     app.add_option("--res", res, "Film resolution override (square)");
     app.add_option("--raw-rays", rawRays, "Number of random rays for the raw rate");

@@ -15,7 +15,8 @@ TEST(Image, ExrRoundTripKeepsFloatsAndLayers) {
             img.at(x, y) = Rgb(float(x) + 0.25f, float(y) * 1e3f, -1.5f);
             extra.at(x, y) = Rgb(1e-8f, 2, 3);
         }
-    const std::string path = (std::filesystem::temp_directory_path() / "ears_image_test.exr").string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "ears_image_test.exr").string();
     writeExr(path, img, {{"albedo", &extra}});
     const Image back = readImage(path);
     ASSERT_EQ(back.width(), 5);
@@ -28,7 +29,8 @@ TEST(Image, ExrRoundTripKeepsFloatsAndLayers) {
 TEST(Image, PngPreviewIsWrittenAndReadBack) {
     Image img(4, 4);
     for (auto& p : img.pixels()) p = Rgb(0.5f, 0.0f, 2.0f);
-    const std::string path = (std::filesystem::temp_directory_path() / "ears_image_test.png").string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "ears_image_test.png").string();
     writePng(path, img);
     const Image back = readImage(path);
     // 8-bit quantization through sRGB: within one code value of the clamped input.

@@ -24,8 +24,8 @@ TEST(Transform, RotationIsCounterClockwise) {
 }
 
 TEST(Transform, InverseRoundTrips) {
-    const Transform t = Transform::translate(Vec3(-3, 0.5f, 7)) * Transform::rotate(Vec3(1, 1, 0), 33) *
-                        Transform::scale(Vec3(2, 0.5f, 3));
+    const Transform t = Transform::translate(Vec3(-3, 0.5f, 7)) *
+                        Transform::rotate(Vec3(1, 1, 0), 33) * Transform::scale(Vec3(2, 0.5f, 3));
     const Vec3 p(0.3f, -1.2f, 4.0f);
     expectVecNear(t.inverse().applyPoint(t.applyPoint(p)), p, 1e-4f);
     EXPECT_FALSE(t.flipsHandedness());
@@ -51,7 +51,8 @@ TEST(Transform, SingularMatrixThrows) {
 }
 
 TEST(Frame, IsOrthonormalForAllNormals) {
-    for (const Vec3 n : {Vec3(0, 0, 1), Vec3(0, 0, -1), normalize(Vec3(1, 2, 3)), normalize(Vec3(-1e-7f, 0, -1))}) {
+    for (const Vec3 n : {Vec3(0, 0, 1), Vec3(0, 0, -1), normalize(Vec3(1, 2, 3)),
+                         normalize(Vec3(-1e-7f, 0, -1))}) {
         const Frame f = Frame::fromNormal(n);
         EXPECT_NEAR(dot(f.s, f.t), 0, 1e-5f);
         EXPECT_NEAR(dot(f.s, f.n), 0, 1e-5f);

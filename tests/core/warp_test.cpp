@@ -58,28 +58,34 @@ void checkWarp(const std::function<Vec3(Vec2)>& warp, const std::function<double
 }
 
 TEST(Warp, CosineHemisphereFitsItsPdf) {
-    checkWarp(squareToCosineHemisphere, [](const Vec3& w) { return cosineHemispherePdf(w); }, 7);
+    checkWarp(
+        squareToCosineHemisphere, [](const Vec3& w) { return cosineHemispherePdf(w); }, 7);
 }
 
 TEST(Warp, UniformSphereFitsItsPdf) {
-    checkWarp(squareToUniformSphere, [](const Vec3&) { return double(uniformSpherePdf()); }, 8);
+    checkWarp(
+        squareToUniformSphere, [](const Vec3&) { return double(uniformSpherePdf()); }, 8);
 }
 
 TEST(Warp, UniformHemisphereFitsItsPdf) {
-    checkWarp(squareToUniformHemisphere, [](const Vec3& w) { return double(uniformHemispherePdf(w)); }, 9);
+    checkWarp(
+        squareToUniformHemisphere, [](const Vec3& w) { return double(uniformHemispherePdf(w)); },
+        9);
 }
 
 TEST(Warp, UniformConeFitsItsPdf) {
     const float cosMax = 0.3f;
     checkWarp([&](Vec2 u) { return squareToUniformCone(u, cosMax); },
-              [&](const Vec3& w) { return w.z >= cosMax ? double(uniformConePdf(cosMax)) : 0.0; }, 10);
+              [&](const Vec3& w) { return w.z >= cosMax ? double(uniformConePdf(cosMax)) : 0.0; },
+              10);
 }
 
 TEST(Warp, ChiSquareDetectsAWrongPdf) {
     // The test machinery must be able to fail: cosine samples against a uniform pdf.
     Pcg32 rng(11, 1);
     std::vector<double> observed(kThetaCells * kPhiCells, 0.0);
-    for (int i = 0; i < kSamples; ++i) observed[size_t(cellOf(squareToCosineHemisphere(rng.next2D())))] += 1;
+    for (int i = 0; i < kSamples; ++i)
+        observed[size_t(cellOf(squareToCosineHemisphere(rng.next2D())))] += 1;
     const auto result = test::chiSquareTest(
         observed, expectedCounts([](const Vec3& w) { return double(uniformHemispherePdf(w)); }));
     EXPECT_LT(result.pValue, 1e-6);
@@ -96,10 +102,14 @@ TEST(Warp, TriangleSamplesAreUniform) {
         ASSERT_GE(b.y, 0);
         ASSERT_LE(b.x + b.y, 1.0f + 1e-6f);
         int cell;
-        if (b.x > 0.5f) cell = 0;
-        else if (b.y > 0.5f) cell = 1;
-        else if (b.x + b.y < 0.5f) cell = 2;
-        else cell = 3;
+        if (b.x > 0.5f)
+            cell = 0;
+        else if (b.y > 0.5f)
+            cell = 1;
+        else if (b.x + b.y < 0.5f)
+            cell = 2;
+        else
+            cell = 3;
         observed[size_t(cell)] += 1;
     }
     const auto result = test::chiSquareTest(observed, std::vector<double>(4, n / 4.0));

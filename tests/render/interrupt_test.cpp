@@ -8,11 +8,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <chrono>
 #include <string>
 #include <thread>
 #include <vector>
@@ -65,7 +65,8 @@ TEST(CommandLine, InterruptWritesThePartialImage) {
     // SIGINT once the renderer says it is rendering (scene loading on a loaded machine can take
     // seconds, and an interrupt then rightly writes nothing), plus a second of samples.
     const auto start = std::chrono::steady_clock::now();
-    while (!logContains(log, "rendering ") && std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+    while (!logContains(log, "rendering ") &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::seconds(1));
     kill(pid, SIGINT);
@@ -103,26 +104,31 @@ TEST(CommandLine, ReferenceRendersWithItsOwnRandomSequence) {
     fs::create_directories(dir);
     const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
     const std::string ears = EARS_BINARY;
-    ASSERT_EQ(runShell(ears + " reference " + scene + " --spp 2 --res 16x12 -q -o " + (dir / "ref.exr").string() +
-                       " > /dev/null 2>&1"),
+    ASSERT_EQ(runShell(ears + " reference " + scene + " --spp 2 --res 16x12 -q -o " +
+                       (dir / "ref.exr").string() + " > /dev/null 2>&1"),
               0);
     const std::string refStats = readText(dir / "ref.json");
     // The scene's sampler seed is 0; the reference's is offset from it.
     EXPECT_EQ(refStats.find("\"seed\": 0,"), std::string::npos) << refStats;
-    EXPECT_NE(refStats.find("\"seed\": " + std::to_string(kReferenceSeedOffset)), std::string::npos) << refStats;
+    EXPECT_NE(refStats.find("\"seed\": " + std::to_string(kReferenceSeedOffset)), std::string::npos)
+        << refStats;
 
     // Comparing against it with the default seed is quiet; with the reference's seed, warned.
     const fs::path quietLog = dir / "quiet.txt", warnLog = dir / "warn.txt";
-    ASSERT_EQ(runShell(ears + " compare " + scene + " --spp 1 --res 16x12 --methods classic --reference " +
-                       (dir / "ref.exr").string() + " -o " + (dir / "cmp").string() + " > " + quietLog.string() +
-                       " 2>&1"),
+    ASSERT_EQ(runShell(ears + " compare " + scene +
+                       " --spp 1 --res 16x12 --methods classic --reference " +
+                       (dir / "ref.exr").string() + " -o " + (dir / "cmp").string() + " > " +
+                       quietLog.string() + " 2>&1"),
               0);
     EXPECT_EQ(readText(quietLog).find("share"), std::string::npos) << readText(quietLog);
-    ASSERT_EQ(runShell(ears + " compare " + scene + " --spp 1 --res 16x12 --methods classic --seed " +
-                       std::to_string(kReferenceSeedOffset) + " --reference " + (dir / "ref.exr").string() +
-                       " -o " + (dir / "cmp").string() + " > " + warnLog.string() + " 2>&1"),
-              0);
-    EXPECT_NE(readText(warnLog).find("share its first samples"), std::string::npos) << readText(warnLog);
+    ASSERT_EQ(
+        runShell(ears + " compare " + scene + " --spp 1 --res 16x12 --methods classic --seed " +
+                 std::to_string(kReferenceSeedOffset) + " --reference " +
+                 (dir / "ref.exr").string() + " -o " + (dir / "cmp").string() + " > " +
+                 warnLog.string() + " 2>&1"),
+        0);
+    EXPECT_NE(readText(warnLog).find("share its first samples"), std::string::npos)
+        << readText(warnLog);
     fs::remove_all(dir);
 }
 
@@ -134,15 +140,17 @@ TEST(CommandLine, BadSceneExitsWithTwoAndNamesTheFile) {
         bad << "<scene version=\"3.0.0\">\n  <bsdf type=\"nosuchbsdf\"/>\n</scene>\n";
     }
     const fs::path log = dir / "log.txt";
-    const int code = runShell(std::string(EARS_BINARY) + " " + (dir / "bad.xml").string() + " -q -o " +
-                              (dir / "x.exr").string() + " > " + log.string() + " 2>&1");
+    const int code =
+        runShell(std::string(EARS_BINARY) + " " + (dir / "bad.xml").string() + " -q -o " +
+                 (dir / "x.exr").string() + " > " + log.string() + " 2>&1");
     EXPECT_EQ(code, 2);
     std::ifstream in(log);
     std::stringstream text;
     text << in.rdbuf();
     EXPECT_NE(text.str().find("bad.xml:2"), std::string::npos) << text.str();
     EXPECT_NE(text.str().find("nosuchbsdf"), std::string::npos) << text.str();
-    EXPECT_NE(text.str().find("diffuse"), std::string::npos) << "the known types are listed: " << text.str();
+    EXPECT_NE(text.str().find("diffuse"), std::string::npos)
+        << "the known types are listed: " << text.str();
     EXPECT_FALSE(fs::exists(dir / "x.exr"));
     fs::remove_all(dir);
 }

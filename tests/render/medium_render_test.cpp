@@ -69,7 +69,8 @@ TEST(MediumSlab, TransmittanceFollowsBeerLambert) {
 </scene>)";
     auto scene = test::sceneFromXml(xml);
     const SessionResult r = test::renderScene(*scene, 4096, "none", 22);
-    test::expectPixelsMatch(*r.film, Rgb(2 * std::exp(-0.2f), 2 * std::exp(-1.0f), 2 * std::exp(-3.0f)));
+    test::expectPixelsMatch(*r.film,
+                            Rgb(2 * std::exp(-0.2f), 2 * std::exp(-1.0f), 2 * std::exp(-3.0f)));
 }
 
 // An emitting, absorbing slab (no scattering) against a black background:
@@ -166,11 +167,15 @@ TEST(MediumStress, ExtremeParametersGiveFiniteImagesAndBoundedWork) {
                     // sigma is given per world unit; scale it with the scene so optical
                     // thicknesses stay extreme but comparable.
                     const std::string sigmaWorld = std::to_string(std::stod(sigma) / s);
-                    auto scene = test::sceneFromXml(
-                        base, {{"dist", std::to_string(4 * s)}, {"radius", std::to_string(s)}, {"near", std::to_string(1e-2 * s)},
-                               {"far", std::to_string(1e3 * s)},
-                               {"sigma", sigmaWorld}, {"albedo", albedo}, {"g", g}});
-                    SCOPED_TRACE(std::string("scale ") + scale + " sigma " + sigma + " albedo " + albedo + " g " + g);
+                    auto scene = test::sceneFromXml(base, {{"dist", std::to_string(4 * s)},
+                                                           {"radius", std::to_string(s)},
+                                                           {"near", std::to_string(1e-2 * s)},
+                                                           {"far", std::to_string(1e3 * s)},
+                                                           {"sigma", sigmaWorld},
+                                                           {"albedo", albedo},
+                                                           {"g", g}});
+                    SCOPED_TRACE(std::string("scale ") + scale + " sigma " + sigma + " albedo " +
+                                 albedo + " g " + g);
                     const SessionResult r = test::renderScene(*scene, 8, "classic", 25);
                     ASSERT_EQ(r.run.counters.cameraSamples, 16u * 8u);
                     // The camera sees the sphere: rays cross its boundary.
@@ -181,8 +186,9 @@ TEST(MediumStress, ExtremeParametersGiveFiniteImagesAndBoundedWork) {
                         ASSERT_GE(p.minValue(), 0.0f);
                     }
                     // Work is bounded per camera sample by the tracking work limit.
-                    EXPECT_LE(double(r.run.counters.nullCollisions + r.run.counters.realScatterEvents),
-                              1e6 * double(r.run.counters.cameraSamples));
+                    EXPECT_LE(
+                        double(r.run.counters.nullCollisions + r.run.counters.realScatterEvents),
+                        1e6 * double(r.run.counters.cameraSamples));
                     EXPECT_EQ(r.run.counters.nonFiniteSamples, 0u);
                 }
     EXPECT_EQ(cases, 36);

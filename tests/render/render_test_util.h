@@ -50,8 +50,8 @@ inline void expectPixelsMatch(const Film& film, const Rgb& expected, double alph
                 const double se = std::max(std::sqrt(double(var.at(x, y)[c]) / n), floatFloor);
                 const double p = twoSidedNormalP((m - expected[c]) / se);
                 if (p < level && failures++ < 5)
-                    ADD_FAILURE() << "pixel (" << x << "," << y << ") channel " << c << ": mean " << m
-                                  << " expected " << expected[c] << " (standard error " << se
+                    ADD_FAILURE() << "pixel (" << x << "," << y << ") channel " << c << ": mean "
+                                  << m << " expected " << expected[c] << " (standard error " << se
                                   << ", p = " << p << ", level " << level << ")";
             }
     EXPECT_EQ(failures, 0);

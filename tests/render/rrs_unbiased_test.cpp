@@ -60,10 +60,11 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
         const char* method;
         bool withinVertexVariance;  // --split-variance within
     };
-    for (const Variant variant : {Variant{"classic", false}, Variant{"adrrs", false}, Variant{"ears-rrs", false},
-                                  Variant{"ears-rrs", true}}) {
+    for (const Variant variant : {Variant{"classic", false}, Variant{"adrrs", false},
+                                  Variant{"ears-rrs", false}, Variant{"ears-rrs", true}}) {
         const char* method = variant.method;
-        SCOPED_TRACE(std::string(method) + (variant.withinVertexVariance ? " (within-vertex variance)" : ""));
+        SCOPED_TRACE(std::string(method) +
+                     (variant.withinVertexVariance ? " (within-vertex variance)" : ""));
         std::vector<double> sum(size_t(pixels), 0.0), sumSq(size_t(pixels), 0.0);
         double splitVertices = 0, killedVertices = 0;
         for (int k = 0; k < runs; ++k) {
@@ -103,8 +104,9 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
                 const double t = (mean - refMean.pixels()[i][c]) / std::max(se, 1e-9);
                 const double p = test::twoSidedStudentP(t, runs - 1);
                 if (p < level && failures++ < 5)
-                    ADD_FAILURE() << method << ": pixel " << i << " channel " << c << " mean " << mean
-                                  << " reference " << refMean.pixels()[i][c] << " t = " << t;
+                    ADD_FAILURE() << method << ": pixel " << i << " channel " << c << " mean "
+                                  << mean << " reference " << refMean.pixels()[i][c]
+                                  << " t = " << t;
             }
         EXPECT_EQ(failures, 0);
     }

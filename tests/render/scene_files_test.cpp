@@ -57,7 +57,8 @@ TEST(SceneFiles, CloudSceneRendersWithItsGeneratedVdb) {
     params.resolution = 32;
     const DenseGrid grid = makeCloudDensity(params);
     const float voxel = 4.0f / float(grid.nx());
-    writeVdbGrid((tmp / "cloud.vdb").string(), grid, voxel, Vec3(-2 + voxel / 2, voxel / 2, -1.4f + voxel / 2));
+    writeVdbGrid((tmp / "cloud.vdb").string(), grid, voxel,
+                 Vec3(-2 + voxel / 2, voxel / 2, -1.4f + voxel / 2));
     renderBriefly(tmp / "cloud.xml");
     LoadOptions load;
     auto scene = loadScene((tmp / "cloud.xml").string(), load);

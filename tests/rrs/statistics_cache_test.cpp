@@ -253,7 +253,8 @@ TEST(StatisticsCache, WithinVertexVarianceExcludesTheSpreadOfVertexMeans) {
                 sum += Rgb(value);
                 sumSq += Rgb(value * value);
             }
-            cache.splat(VertexKind::Surface, p, d, sum, sumSq, kSplit * kCostPerContinuation, kSplit);
+            cache.splat(VertexKind::Surface, p, d, sum, sumSq, kSplit * kCostPerContinuation,
+                        kSplit);
         }
         cache.rebuild();
         const BinEstimate e = cache.lookup(VertexKind::Surface, p, d);
@@ -266,7 +267,8 @@ TEST(StatisticsCache, WithinVertexVarianceExcludesTheSpreadOfVertexMeans) {
             EXPECT_NEAR(e.factorS[1], expected, 4.0 * expected * std::sqrt(2.0 / degrees));
         } else {
             // The bin variance: 1 + 16 (mixture of two means 8 apart with equal weights).
-            EXPECT_NEAR(e.factorS[1], 17.0 / kCostPerContinuation, 0.1 * 17.0 / kCostPerContinuation);
+            EXPECT_NEAR(e.factorS[1], 17.0 / kCostPerContinuation,
+                        0.1 * 17.0 / kCostPerContinuation);
         }
         // factorR is the second moment either way: E[Lr^2] = 1 + (1 + 81) / 2 = 42.
         EXPECT_NEAR(e.factorR[0], 42.0 / kCostPerContinuation, 0.05 * 42.0 / kCostPerContinuation);

@@ -52,8 +52,8 @@ inline double regularizedBeta(double a, double b, double x) {
     if (x <= 0) return 0.0;
     if (x >= 1) return 1.0;
     if (x > (a + 1) / (a + b + 2)) return 1.0 - regularizedBeta(b, a, 1 - x);
-    const double lnFront = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                           a * std::log(x) + b * std::log1p(-x);
+    const double lnFront =
+        std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
     double c = 1, d = 1 - (a + b) * x / (a + 1);
     if (std::fabs(d) < 1e-300) d = 1e-300;
     d = 1 / d;

@@ -16,7 +16,9 @@ public:
     float pdf(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
     std::optional<BsdfSample> sample(const BsdfQuery& q, const Vec3& wo, float uLobe,
                                      Vec2 u) const override;
-    bool isAnisotropic() const override { return first_->isAnisotropic() || second_->isAnisotropic(); }
+    bool isAnisotropic() const override {
+        return first_->isAnisotropic() || second_->isAnisotropic();
+    }
     uint32_t lobes() const override { return first_->lobes() | second_->lobes(); }
     Rgb albedo(const BsdfQuery& q) const override;
 

@@ -16,7 +16,9 @@ public:
     float pdf(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
     std::optional<BsdfSample> sample(const BsdfQuery& q, const Vec3& wo, float uLobe,
                                      Vec2 u) const override;
-    bool isAnisotropic() const override { return front_->isAnisotropic() || (back_ && back_->isAnisotropic()); }
+    bool isAnisotropic() const override {
+        return front_->isAnisotropic() || (back_ && back_->isAnisotropic());
+    }
     uint32_t lobes() const override { return front_->lobes() | back_->lobes(); }
     Rgb albedo(const BsdfQuery& q) const override { return front_->albedo(q); }
 

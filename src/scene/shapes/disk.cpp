@@ -15,7 +15,8 @@ public:
     Disk(const Transform& toWorld, bool flip) : toWorld_(toWorld), toObject_(toWorld.inverse()) {
         normal_ = normalize(toWorld.applyNormal(Vec3(0, 0, 1)));
         if (flip) normal_ = -normal_;
-        area_ = kPi * length(cross(toWorld.applyVector(Vec3(1, 0, 0)), toWorld.applyVector(Vec3(0, 1, 0))));
+        area_ = kPi * length(cross(toWorld.applyVector(Vec3(1, 0, 0)),
+                                   toWorld.applyVector(Vec3(0, 1, 0))));
         for (int i = 0; i < 32; ++i) {
             const float phi = kTwoPi * float(i) / 32.0f;
             // The polygon circumscribing the unit circle bounds the disk.

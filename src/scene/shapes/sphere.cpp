@@ -13,8 +13,7 @@ namespace {
 
 class Sphere final : public Shape, public AnalyticGeometry {
 public:
-    Sphere(const Vec3& center, float radius, const Transform& toWorld, bool flip)
-        : flip_(flip) {
+    Sphere(const Vec3& center, float radius, const Transform& toWorld, bool flip) : flip_(flip) {
         center_ = toWorld.applyPoint(center);
         // Mitsuba allows a uniform scale in to_world: the radius scales with it.
         radius_ = radius * length(toWorld.applyVector(Vec3(1, 0, 0)));
@@ -22,7 +21,8 @@ public:
         objectFrame_ = Frame(normalize(toWorld.applyVector(Vec3(1, 0, 0))),
                              normalize(toWorld.applyVector(Vec3(0, 1, 0))),
                              normalize(toWorld.applyVector(Vec3(0, 0, 1))));
-        if (!(radius_ > 0) || !std::isfinite(radius_)) throw std::runtime_error("sphere radius must be positive");
+        if (!(radius_ > 0) || !std::isfinite(radius_))
+            throw std::runtime_error("sphere radius must be positive");
     }
 
     unsigned addToEmbree(RTCDevice device, RTCScene scene) const override {
@@ -101,13 +101,15 @@ public:
         // Outside: uniform over the cone of directions subtended by the sphere.
         const float sin2Max = r2 / dist2;
         const float cosMax = safeSqrt(1.0f - sin2Max);
-        const float oneMinusCosMax = sin2Max / (1.0f + cosMax);  // no cancellation for small spheres
+        const float oneMinusCosMax =
+            sin2Max / (1.0f + cosMax);  // no cancellation for small spheres
         const float dist = std::sqrt(dist2);
         const Frame frame = Frame::fromNormal(toCenter / dist);
         const float cosTheta = 1.0f - u.x * oneMinusCosMax;
         const float sinTheta = safeSqrt(1.0f - cosTheta * cosTheta);
         const float phi = kTwoPi * u.y;
-        const Vec3 w = frame.toWorld(Vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta));
+        const Vec3 w =
+            frame.toWorld(Vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta));
         float t = intersectDistance(ref, w, 0.0f, kInfinity);
         if (t < 0) t = dist * cosTheta;  // grazing direction: take the tangent point
         const Vec3 local = normalize(ref + w * t - center_);

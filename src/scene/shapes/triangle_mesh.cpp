@@ -40,17 +40,17 @@ public:
 
     unsigned addToEmbree(RTCDevice device, RTCScene scene) const override {
         RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            mesh_.positions.size()));
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               mesh_.positions.size()));
         for (size_t i = 0; i < mesh_.positions.size(); ++i) {
             vb[3 * i + 0] = mesh_.positions[i].x;
             vb[3 * i + 1] = mesh_.positions[i].y;
             vb[3 * i + 2] = mesh_.positions[i].z;
         }
-        auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
-            mesh_.triangleCount()));
+        auto* ib = static_cast<uint32_t*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(uint32_t), mesh_.triangleCount()));
         std::copy(mesh_.indices.begin(), mesh_.indices.end(), ib);
         rtcCommitGeometry(geom);
         const unsigned id = rtcAttachGeometry(scene, geom);
@@ -75,7 +75,8 @@ public:
                                       mesh_.normals[index(primId, 1)] * u +
                                       mesh_.normals[index(primId, 2)] * v;
             const float len = length(interpolated);
-            if (len > 0 && std::isfinite(len)) ns = flip_ ? -interpolated / len : interpolated / len;
+            if (len > 0 && std::isfinite(len))
+                ns = flip_ ? -interpolated / len : interpolated / len;
         }
         if (!mesh_.uvs.empty()) {
             const Vec2 uv0 = mesh_.uvs[index(primId, 0)];
@@ -83,7 +84,8 @@ public:
             const Vec2 uv2 = mesh_.uvs[index(primId, 2)];
             si.uv = uv0 * b0 + uv1 * u + uv2 * v;
             // Isotropic BSDFs do not care about the tangent: skip the uv solve.
-            si.shading = tangentFrame_ ? frameFromUv(ns, p0, p1, p2, uv0, uv1, uv2) : Frame::fromNormal(ns);
+            si.shading =
+                tangentFrame_ ? frameFromUv(ns, p0, p1, p2, uv0, uv1, uv2) : Frame::fromNormal(ns);
         } else if (!tangentFrame_) {
             si.uv = Vec2(u, v);
             si.shading = Frame::fromNormal(ns);
@@ -173,7 +175,8 @@ private:
 
 ShapeRef makeTriangleMesh(MeshData data, const Transform& toWorld, bool flipNormals,
                           bool faceNormals) {
-    if (data.indices.size() % 3 != 0) throw std::runtime_error("triangle index count not a multiple of 3");
+    if (data.indices.size() % 3 != 0)
+        throw std::runtime_error("triangle index count not a multiple of 3");
     for (uint32_t i : data.indices)
         if (i >= data.positions.size()) throw std::runtime_error("triangle index out of range");
     return std::make_shared<TriangleMesh>(std::move(data), toWorld, flipNormals, faceNormals);

@@ -1,5 +1,6 @@
 // Mitsuba's `bitmap` texture: an image looked up by uv, with uv (0,0) at the image's
-// top-left corner (as in Mitsuba; OBJ loading flips v), bilinear or nearest filtering and a wrap mode.
+// top-left corner (as in Mitsuba; OBJ loading flips v), bilinear or nearest filtering and a wrap
+// mode.
 #pragma once
 
 #include "core/image.h"
