@@ -27,6 +27,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Largest share of a time-budget render that denoising the pixel estimate may take.
+constexpr double kDenoiseTimeShare = 0.01;
+
 // Adds `from` (weight wFrom) into `into` (weight wInto) pixel by pixel.
 void blendInto(Image& into, double wInto, const Image& from, double wFrom) {
     if (into.empty()) {
@@ -55,6 +58,7 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
     for (auto& p : pixelEstimate.pixels()) p = Rgb(0.5f);
     double auxiliarySpp = 0;
     int sppAtLastEstimate = 0;
+    double denoiseSeconds = 0;
 
     const std::vector<int> sppSchedule =
         budget.spp > 0 ? learningSppSchedule(budget.spp) : std::vector<int>{};
@@ -149,8 +153,15 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         // about as much as a 1-spp pass at high resolution, so it runs whenever the merged
         // image has doubled its samples since the last estimate (log2 of the spp in all),
         // not after every iteration: a coarse surrogate is all the fixed point needs.
-        if (result.totalSpp >= 2 * sppAtLastEstimate || sppAtLastEstimate == 0) {
+        // With a time budget it also waits while denoising has taken more than 1 % of the
+        // render so far; spp budgets keep the deterministic doubling rule alone, so their
+        // images depend only on the seed.
+        const double renderSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+        const bool withinBudget = budget.spp > 0 || denoiseSeconds <= kDenoiseTimeShare * renderSeconds;
+        if (sppAtLastEstimate == 0 || (result.totalSpp >= 2 * sppAtLastEstimate && withinBudget)) {
+            const auto denoiseStart = Clock::now();
             pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());
+            denoiseSeconds += std::chrono::duration<double>(Clock::now() - denoiseStart).count();
             sppAtLastEstimate = result.totalSpp;
         }
     }
