@@ -15,7 +15,8 @@ float toFiniteFloat(double v) { return static_cast<float>(std::min(v, double(FLT
 // A continuation traces at least one ray; a recorded cost below this is treated as this.
 constexpr double kMinMeanCost = 1e-6;
 
-BinEstimate deriveEstimate(const BinTotals& t, int depth, const CacheParams& params) {
+BinEstimate deriveEstimate(const BinTotals& t, const SplitTotals* split, int depth,
+                           const CacheParams& params) {
     BinEstimate e;
     e.depth = depth;
     e.count = t.count;
@@ -23,14 +24,15 @@ BinEstimate deriveEstimate(const BinTotals& t, int depth, const CacheParams& par
     e.valid = true;
     const double meanCost = std::max(t.cost / t.count, kMinMeanCost);
     e.meanCost = toFiniteFloat(meanCost);
+    const bool useWithin = split && split->degrees >= params.minSplitDegrees;
     for (int c = 0; c < 3; ++c) {
         const double mean = t.sum[c] / t.count;
         const double second = t.sumSq[c] / t.count;
         e.mean[c] = toFiniteFloat(mean);
         e.factorR[c] = toFiniteFloat(std::max(second, 0.0) / meanCost);
         double variance = std::max(second - mean * mean, 0.0);
-        if (params.withinVertexVariance && t.splitDegrees >= params.minSplitDegrees)
-            variance = std::min(variance, std::max(t.withinSq[c] / t.splitDegrees, 0.0));
+        if (useWithin)
+            variance = std::min(variance, std::max(split->withinSq[c] / split->degrees, 0.0));
         e.factorS[c] = toFiniteFloat(variance / meanCost);
     }
     return e;
@@ -100,21 +102,24 @@ void StatisticsCache::splatAt(size_t index, const Rgb& sum, const Rgb& sumSq, do
 }
 
 void StatisticsCache::drain(ThreadSplats& splats) const {
-    if (splats.bins.size() < nodes_.size() * kBinCount)
-        splats.bins.resize(nodes_.size() * kBinCount);
+    const size_t size = nodes_.size() * kBinCount;
+    if (splats.bins.size() < size) splats.bins.resize(size);
+    const bool within = params_.withinVertexVariance;
+    if (within && splats.splitBins.size() < size) splats.splitBins.resize(size);
     for (const PendingSplat& p : splats.pending) {
-        LocalBin& bin = splats.bins[p.slot];
-        bin.count += uint64_t(p.n);
+        BinTotals& bin = splats.bins[p.slot];
+        bin.count += double(p.n);
         for (int c = 0; c < 3; ++c) {
             bin.sum[c] += double(p.sum[c]);
             bin.sumSq[c] += double(p.sumSq[c]);
         }
         bin.cost += p.cost;
-        if (p.n >= 2) {
-            bin.splitDegrees += double(p.n - 1);
+        if (within && p.n >= 2) {
+            SplitTotals& split = splats.splitBins[p.slot];
+            split.degrees += double(p.n - 1);
             for (int c = 0; c < 3; ++c) {
                 const double sum = double(p.sum[c]);
-                bin.withinSq[c] += std::max(double(p.sumSq[c]) - sum * sum / double(p.n), 0.0);
+                split.withinSq[c] += std::max(double(p.sumSq[c]) - sum * sum / double(p.n), 0.0);
             }
         }
     }
@@ -123,36 +128,21 @@ void StatisticsCache::drain(ThreadSplats& splats) const {
 
 void StatisticsCache::flushThreadBins() {
     if (params_.historyWeight != 1.0) {
-        const double w = params_.historyWeight;
-        for (Node& node : nodes_) {
-            for (TrainingBin& t : node.training) {
-                t.count *= w;
-                for (int c = 0; c < 3; ++c) {
-                    t.sum[c] *= w;
-                    t.sumSq[c] *= w;
-                }
-                t.cost *= w;
-                t.splitDegrees *= w;
-                for (int c = 0; c < 3; ++c) t.withinSq[c] *= w;
-            }
-        }
+        for (Node& node : nodes_)
+            for (BinTotals& t : node.training) t.scale(params_.historyWeight);
+        for (SplitTotals& t : splitTraining_) t.scale(params_.historyWeight);
     }
     for (ThreadSplats& splats : threadBins_) {
         drain(splats);
-        std::vector<LocalBin>& bins = splats.bins;
-        for (size_t i = 0; i < bins.size(); ++i) {
-            LocalBin& b = bins[i];
+        for (size_t i = 0; i < splats.bins.size(); ++i) {
+            BinTotals& b = splats.bins[i];
             if (b.count == 0) continue;
-            TrainingBin& t = nodes_[i / kBinCount].training[i % kBinCount];
-            t.count += double(b.count);
-            for (int c = 0; c < 3; ++c) {
-                t.sum[c] += b.sum[c];
-                t.sumSq[c] += b.sumSq[c];
-            }
-            t.cost += b.cost;
-            t.splitDegrees += b.splitDegrees;
-            for (int c = 0; c < 3; ++c) t.withinSq[c] += b.withinSq[c];
-            b = LocalBin{};
+            nodes_[i / kBinCount].training[i % kBinCount].add(b);
+            b = BinTotals{};
+        }
+        for (size_t i = 0; i < splats.splitBins.size(); ++i) {
+            splitTraining_[i].add(splats.splitBins[i]);
+            splats.splitBins[i] = SplitTotals{};
         }
     }
 }
@@ -186,25 +176,19 @@ void StatisticsCache::resolve(int node, std::array<const BinEstimate*, kBinCount
 
 void StatisticsCache::accumulate(int node) {
     Node& n = nodes_[node];
-    for (int b = 0; b < kBinCount; ++b) {
-        n.totals[b] = n.training[b];
-    }
-    if (tree_[node].firstChild >= 0) {
-        for (int i = 0; i < 8; ++i) {
-            accumulate(tree_[node].firstChild + i);
-            const Node& child = nodes_[tree_[node].firstChild + i];
-            for (int b = 0; b < kBinCount; ++b) {
-                BinTotals& t = n.totals[b];
-                const BinTotals& ct = child.totals[b];
-                t.count += ct.count;
-                for (int c = 0; c < 3; ++c) {
-                    t.sum[c] += ct.sum[c];
-                    t.sumSq[c] += ct.sumSq[c];
-                }
-                t.cost += ct.cost;
-                t.splitDegrees += ct.splitDegrees;
-                for (int c = 0; c < 3; ++c) t.withinSq[c] += ct.withinSq[c];
-            }
+    n.totals = n.training;
+    const bool within = !splitTotals_.empty();
+    const size_t base = size_t(node) * kBinCount;
+    if (within)
+        for (int b = 0; b < kBinCount; ++b) splitTotals_[base + b] = splitTraining_[base + b];
+    const int first = tree_[node].firstChild;
+    if (first < 0) return;
+    for (int i = 0; i < 8; ++i) {
+        accumulate(first + i);
+        const size_t childBase = size_t(first + i) * kBinCount;
+        for (int b = 0; b < kBinCount; ++b) {
+            n.totals[b].add(nodes_[first + i].totals[b]);
+            if (within) splitTotals_[base + b].add(splitTotals_[childBase + b]);
         }
     }
 }
@@ -218,7 +202,7 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 }
 
 bool StatisticsCache::canSplit() const {
-    return (nodes_.size() + 8) * nodeBytes() <= params_.memoryCapBytes;
+    return (nodes_.size() + 8) * nodeBytes(params_.withinVertexVariance) <= params_.memoryCapBytes;
 }
 
 void StatisticsCache::split(int node) {
@@ -236,6 +220,11 @@ void StatisticsCache::split(int node) {
 }
 
 void StatisticsCache::rebuild() {
+    if (params_.withinVertexVariance) {
+        // Nodes added by the last rebuild's splits get their (empty) within-vertex sums.
+        splitTraining_.resize(nodes_.size() * kBinCount);
+        splitTotals_.resize(nodes_.size() * kBinCount);
+    }
     flushThreadBins();
     for (int k = 0; k < kKindCount; ++k) accumulate(k);
 
@@ -260,9 +249,12 @@ void StatisticsCache::rebuild() {
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
     std::vector<BinEstimate> derived(nodes_.size() * kBinCount);
     for (size_t i = 0; i < nodes_.size(); ++i)
-        for (int b = 0; b < kBinCount; ++b)
-            derived[i * kBinCount + b] =
-                deriveEstimate(nodes_[i].totals[b], nodes_[i].depth, params_);
+        for (int b = 0; b < kBinCount; ++b) {
+            // Children split off in this rebuild have no within-vertex sums yet.
+            const size_t slot = i * kBinCount + size_t(b);
+            const SplitTotals* within = slot < splitTotals_.size() ? &splitTotals_[slot] : nullptr;
+            derived[slot] = deriveEstimate(nodes_[i].totals[b], within, nodes_[i].depth, params_);
+        }
     resolved_.assign(nodes_.size() * kBinCount, BinEstimate{});
     for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived);
 }
@@ -285,10 +277,13 @@ size_t StatisticsCache::leafCount(VertexKind kind) const {
     return leaves.size();
 }
 
-size_t StatisticsCache::nodeBytes() {
-    return sizeof(Node) + sizeof(TraversalNode) + kBinCount * sizeof(BinEstimate);
+size_t StatisticsCache::nodeBytes(bool withinVertexVariance) {
+    const size_t within = withinVertexVariance ? 2 * kBinCount * sizeof(SplitTotals) : 0;
+    return sizeof(Node) + sizeof(TraversalNode) + kBinCount * sizeof(BinEstimate) + within;
 }
 
-size_t StatisticsCache::memoryBytes() const { return nodes_.size() * nodeBytes(); }
+size_t StatisticsCache::memoryBytes() const {
+    return nodes_.size() * nodeBytes(params_.withinVertexVariance);
+}
 
 }  // namespace ears

@@ -1,16 +1,17 @@
 // The EARS "5D" statistics cache (Rath et al. 2022, Sec. 5.3): an octree over the scene
 // bounds whose every node holds a 4 x 4 histogram over the arriving direction. Each bin
-// accumulates, over all iterations, the count, the RGB first and second moments of the
-// reflected-radiance estimate Lr of a single continuation, and the continuations' cost.
+// accumulates, over all iterations (optionally decayed, CacheParams::historyWeight), the
+// count, the RGB first and second moments of the reflected-radiance estimate Lr of a
+// single continuation, and the continuations' cost.
 //
 // Concurrency: splat() is called from every render thread during a pass. The tree shape is
 // frozen during a pass (only rebuild() changes it), so a splat is a lock-free descent plus
-// plain adds into the calling thread's own copy of the bin; rebuild() folds the
-// per-thread copies into the shared bins, so hot bins never bounce between cores.
-// rebuild(), between iterations, sums the
-// subtrees, derives the per-bin decision factors and splits leaves; lookups read only
-// those derived values, so decisions of iteration i use the statistics up to i - 1, as
-// the fixed-point scheme requires.
+// an append to the calling thread's log, added in batches into the thread's own copy of
+// the bins; rebuild() folds the per-thread copies into the tree, so hot bins never bounce
+// between cores. rebuild(), between iterations, sums the subtrees, derives the per-bin
+// decision factors and splits leaves; lookups read only those derived values, so
+// decisions of iteration i use the statistics up to i - 1, as the fixed-point scheme
+// requires.
 //
 // Medium vertices: kept in a second octree with its own root (VertexKind), so surface and
 // medium statistics never mix, sharing one memory budget. Their directional bins use the
@@ -60,15 +61,46 @@ struct BinTotals {
     std::array<double, 3> sum{};
     std::array<double, 3> sumSq{};
     double cost = 0;
-    // Over vertices that were split (n >= 2): sum of (n - 1), and per channel the sum of
-    // sumSq - sum^2 / n, so that withinSq / splitDegrees estimates the variance of one
-    // continuation at a fixed vertex (see CacheParams::withinVertexVariance).
-    double splitDegrees = 0;
+
+    void add(const BinTotals& o) {
+        count += o.count;
+        for (int c = 0; c < 3; ++c) {
+            sum[c] += o.sum[c];
+            sumSq[c] += o.sumSq[c];
+        }
+        cost += o.cost;
+    }
+    void scale(double w) {
+        count *= w;
+        for (int c = 0; c < 3; ++c) {
+            sum[c] *= w;
+            sumSq[c] *= w;
+        }
+        cost *= w;
+    }
+};
+
+// Over the split vertices (n >= 2) of a bin: the sum of (n - 1) and, per channel, the sum
+// of sumSq - sum^2 / n, so that withinSq / degrees is the pooled variance of one
+// continuation at a fixed vertex (see CacheParams::withinVertexVariance).
+struct SplitTotals {
+    double degrees = 0;
     std::array<double, 3> withinSq{};
+
+    void add(const SplitTotals& o) {
+        degrees += o.degrees;
+        for (int c = 0; c < 3; ++c) withinSq[c] += o.withinSq[c];
+    }
+    void scale(double w) {
+        degrees *= w;
+        for (int c = 0; c < 3; ++c) withinSq[c] *= w;
+    }
 };
 
 // What a decision needs from a bin, derived at rebuild() time (the authors' per-bin
-// factors): E = M1/n, factorR = (M2/n)/(cost/n), factorS = max(M2/n - E^2, 0)/(cost/n).
+// factors): E = M1/n, factorR = (M2/n)/(cost/n), factorS = max(M2/n - E^2, 0)/(cost/n);
+// with withinVertexVariance, factorS takes the smaller pooled within-vertex variance once
+// the bin has minSplitDegrees of it.
 // One cache line each, so that the one lookup per vertex costs at most one miss.
 struct alignas(64) BinEstimate {
     bool valid = false;  // the bin has samples
@@ -119,19 +151,11 @@ public:
     size_t nodeCount() const { return nodes_.size(); }
     size_t leafCount(VertexKind kind) const;
     size_t memoryBytes() const;
-    static size_t nodeBytes();
+    // Bytes per node counted against the memory cap (the within-vertex sums add to it).
+    static size_t nodeBytes(bool withinVertexVariance = false);
     const CacheParams& params() const { return params_; }
 
 private:
-    // One thread's unsynchronized sums for a bin, folded into TrainingBin at rebuild().
-    struct LocalBin {
-        uint64_t count = 0;
-        double sum[3] = {0, 0, 0};
-        double sumSq[3] = {0, 0, 0};
-        double cost = 0;
-        double splitDegrees = 0;
-        double withinSq[3] = {0, 0, 0};
-    };
     // A splat waiting to be added to its bin. Splats are logged and added in batches: the
     // bin add misses the cache almost always (the vertex's subtree ran in between), and a
     // tight loop of independent adds overlaps those misses where the render code cannot.
@@ -141,21 +165,22 @@ private:
         int n;
         double cost;
     };
+    // One thread's unsynchronized sums, indexed node * kBinCount + bin and grown on demand,
+    // folded into the nodes' training sums at rebuild().
     struct ThreadSplats {
-        std::vector<LocalBin> bins;  // indexed node * kBinCount + bin, grown on demand
+        std::vector<BinTotals> bins;
+        std::vector<SplitTotals> splitBins;  // only with withinVertexVariance
         std::vector<PendingSplat> pending;
     };
     static constexpr size_t kSplatBatch = 2048;
     void drain(ThreadSplats& splats) const;
     void flushThreadBins();
 
-    // Written only by rebuild() (single-threaded), from the per-thread buffers.
-    using TrainingBin = BinTotals;
     struct Node {
         Bounds3 bounds;
         int depth = 0;
         // Samples that arrived while this node was a leaf (decayed by historyWeight).
-        std::array<TrainingBin, kBinCount> training;
+        std::array<BinTotals, kBinCount> training;
         // Training of the whole subtree, as of the last rebuild.
         std::array<BinTotals, kBinCount> totals;
     };
@@ -187,6 +212,10 @@ private:
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
     std::vector<BinEstimate> resolved_;
+    // The within-vertex sums of every node and bin (training, and subtree totals), indexed
+    // node * kBinCount + bin; empty unless params_.withinVertexVariance, so that the default
+    // cache pays neither their memory nor their adds.
+    std::vector<SplitTotals> splitTraining_, splitTotals_;
     // Per-thread splat buffers; native thread-local storage keys (ets_key_per_instance)
     // make local() a TLS read rather than a hash lookup, since it runs once per vertex.
     tbb::enumerable_thread_specific<ThreadSplats, tbb::cache_aligned_allocator<ThreadSplats>,

@@ -154,10 +154,16 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         // image has doubled its samples since the last estimate (log2 of the spp in all),
         // not after every iteration: a coarse surrogate is all the fixed point needs.
         // With a time budget it also waits while denoising has taken more than 1 % of the
-        // render so far; spp budgets keep the deterministic doubling rule alone, so their
-        // images depend only on the seed.
+        // render so far (checked before each denoise, so one may overshoot); spp budgets
+        // keep the deterministic doubling rule alone, so their images depend only on the
+        // seed.
+        // Growth by 8x denoises regardless, so a slow first denoise cannot freeze the
+        // estimate for long. Nothing reads the estimate after the last iteration.
         const double renderSeconds = std::chrono::duration<double>(Clock::now() - start).count();
-        const bool withinBudget = budget.spp > 0 || denoiseSeconds <= kDenoiseTimeShare * renderSeconds;
+        const bool withinBudget = budget.spp > 0 ||
+                                  denoiseSeconds <= kDenoiseTimeShare * renderSeconds ||
+                                  result.totalSpp >= 8 * sppAtLastEstimate;
+        if (lastIteration) break;
         if (sppAtLastEstimate == 0 || (result.totalSpp >= 2 * sppAtLastEstimate && withinBudget)) {
             const auto denoiseStart = Clock::now();
             pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());

@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < list.size(); ++i) {
         std::vector<double> ratios;
         for (int r = 0; r < repeat; ++r)
-            ratios.push_back(rates[i][size_t(r)] / rates[0][size_t(r)]);
+            ratios.push_back(rates[0][size_t(r)] > 0 ? rates[i][size_t(r)] / rates[0][size_t(r)]
+                                                     : 0.0);
         out["methods"][list[i]] = {{"rays_per_second_best", best[i]},
                                    {"ratio_to_" + list[0] + "_of_best", best[i] / best[0]},
                                    {"ratio_to_" + list[0] + "_per_round", ratios},

@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/image.h"
 #include "render/render_session.h"
 
@@ -34,8 +36,12 @@ int runShell(const std::string& command) {
 pid_t spawnRender(const std::vector<std::string>& args, const fs::path& log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                         0644) != 0 ||
+        posix_spawn_file_actions_adddup2(&actions, 1, 2) != 0) {
+        posix_spawn_file_actions_destroy(&actions);
+        return -1;
+    }
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -45,11 +51,11 @@ pid_t spawnRender(const std::vector<std::string>& args, const fs::path& log) {
     return err == 0 ? pid : -1;
 }
 
-bool logContains(const fs::path& log, const std::string& needle) {
-    std::ifstream in(log);
+std::string readText(const fs::path& path) {
+    std::ifstream in(path);
     std::stringstream text;
     text << in.rdbuf();
-    return text.str().find(needle) != std::string::npos;
+    return text.str();
 }
 
 TEST(CommandLine, InterruptWritesThePartialImage) {
@@ -65,12 +71,20 @@ TEST(CommandLine, InterruptWritesThePartialImage) {
     // SIGINT once the renderer says it is rendering (scene loading on a loaded machine can take
     // seconds, and an interrupt then rightly writes nothing), plus a second of samples.
     const auto start = std::chrono::steady_clock::now();
-    while (!logContains(log, "rendering ") &&
-           std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+    const auto rendering = [&] { return readText(log).find("rendering ") != std::string::npos; };
+    int status = 0;
+    while (!rendering() && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+        if (waitpid(pid, &status, WNOHANG) == pid)
+            FAIL() << "ears exited before rendering: " << readText(log);
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!rendering()) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        FAIL() << "no 'rendering' line within 60 s: " << readText(log);
+    }
     std::this_thread::sleep_for(std::chrono::seconds(1));
     kill(pid, SIGINT);
-    int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of writing the image";
     EXPECT_EQ(WEXITSTATUS(status), 130);
@@ -89,13 +103,6 @@ TEST(CommandLine, InterruptWritesThePartialImage) {
     fs::remove_all(out);
 }
 
-std::string readText(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 // A reference must not reuse the random sequence of the renders it judges: they would share
 // its first samples and their measured error would shrink.
 TEST(CommandLine, ReferenceRendersWithItsOwnRandomSequence) {
@@ -107,11 +114,9 @@ TEST(CommandLine, ReferenceRendersWithItsOwnRandomSequence) {
     ASSERT_EQ(runShell(ears + " reference " + scene + " --spp 2 --res 16x12 -q -o " +
                        (dir / "ref.exr").string() + " > /dev/null 2>&1"),
               0);
-    const std::string refStats = readText(dir / "ref.json");
     // The scene's sampler seed is 0; the reference's is offset from it.
-    EXPECT_EQ(refStats.find("\"seed\": 0,"), std::string::npos) << refStats;
-    EXPECT_NE(refStats.find("\"seed\": " + std::to_string(kReferenceSeedOffset)), std::string::npos)
-        << refStats;
+    const nlohmann::json refStats = nlohmann::json::parse(readText(dir / "ref.json"));
+    EXPECT_EQ(refStats.at("seed").get<uint64_t>(), kReferenceSeedOffset);
 
     // Comparing against it with the default seed is quiet; with the reference's seed, warned.
     const fs::path quietLog = dir / "quiet.txt", warnLog = dir / "warn.txt";
