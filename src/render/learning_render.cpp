@@ -159,11 +159,11 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         // seed.
         // Growth by 8x denoises regardless, so a slow first denoise cannot freeze the
         // estimate for long. Nothing reads the estimate after the last iteration.
+        if (lastIteration) break;
         const double renderSeconds = std::chrono::duration<double>(Clock::now() - start).count();
         const bool withinBudget = budget.spp > 0 ||
                                   denoiseSeconds <= kDenoiseTimeShare * renderSeconds ||
                                   result.totalSpp >= 8 * sppAtLastEstimate;
-        if (lastIteration) break;
         if (sppAtLastEstimate == 0 || (result.totalSpp >= 2 * sppAtLastEstimate && withinBudget)) {
             const auto denoiseStart = Clock::now();
             pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());

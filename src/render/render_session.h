@@ -45,8 +45,8 @@ struct SessionOptions {
 
 // `ears reference` renders with the scene's seed plus this offset unless --seed is given: a
 // reference that reuses the random sequence of the renders it judges shares their first
-// samples, so their measured error shrinks (classic RR at 852 of 2048 shared spp looked
-// 2.4x better than it is).
+// samples, so their measured error shrinks (classic RR at 853 of 2048 shared spp measured
+// relMSE 0.0094, against 0.018 for 840 spp and an independent reference).
 constexpr uint64_t kReferenceSeedOffset = 0x9E3779B97F4A7C15ULL;
 
 struct SessionResult {

@@ -60,6 +60,7 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
         const char* method;
         bool withinVertexVariance;  // --split-variance within
     };
+    double binVarianceSplits = -1;
     for (const Variant variant : {Variant{"classic", false}, Variant{"adrrs", false},
                                   Variant{"ears-rrs", false}, Variant{"ears-rrs", true}}) {
         const char* method = variant.method;
@@ -91,6 +92,13 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
         EXPECT_GT(killedVertices, 0);
         if (std::string(method) != "classic") {
             EXPECT_GT(splitVertices, 0);
+        }
+        // Same seeds as the bin-variance run: unless the within-vertex variance changed some
+        // factor, the runs would be identical and this variant would test nothing new.
+        if (variant.withinVertexVariance) {
+            EXPECT_NE(splitVertices, binVarianceSplits);
+        } else if (std::string(method) == "ears-rrs") {
+            binVarianceSplits = splitVertices;
         }
 
         const double level = test::sidakLevel(1e-3, pixels);
