@@ -21,10 +21,11 @@ CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSp
       cache_(cacheParamsFrom(params)),
       pretraining_(params.pretrainIterations > 0) {}
 
-const BinEstimate& CachedLearningPolicy::lookup(const VertexContext& ctx) const {
-    const size_t slot = cache_.slotOf(ctx.kind, ctx.position, ctx.direction);
-    ctx.cacheSlot = int64_t(slot);
-    return cache_.estimateAt(slot);
+int64_t CachedLearningPolicy::prepareVertex(VertexKind kind, const Vec3& position,
+                                            const Vec3& direction) const {
+    const size_t slot = cache_.slotOf(kind, position, direction);
+    if (!pretraining_) cache_.prefetchEstimate(slot);
+    return int64_t(slot);
 }
 
 void CachedLearningPolicy::record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq,

@@ -20,10 +20,14 @@ public:
 
     bool learns() const override { return true; }
     bool needsPixelEstimate() const override { return true; }
-    bool usesAlbedo() const override { return true; }  // classic RR while pre-training
+    bool usesAlbedo() const override { return pretraining_; }  // classic RR while pre-training
     // Splats the vertex into its bin (reusing the slot factor() looked up, if any).
     void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
                 int n) override;
+    // Finds the vertex's cache slot and prefetches its bin estimate (not while
+    // pre-training, when decisions do not read it); record() reuses the slot.
+    int64_t prepareVertex(VertexKind kind, const Vec3& position,
+                          const Vec3& direction) const override;
     void beginIteration(int iteration) override;
     void endIteration(double imageFactor) override;
     bool pretraining() const override { return pretraining_; }
@@ -33,7 +37,11 @@ public:
 
 protected:
     // The bin estimate of the vertex, remembering its cache slot for record().
-    const BinEstimate& lookup(const VertexContext& ctx) const;
+    const BinEstimate& lookup(const VertexContext& ctx) const {
+        if (ctx.cacheSlot < 0)
+            ctx.cacheSlot = int64_t(cache_.slotOf(ctx.kind, ctx.position, ctx.direction));
+        return cache_.estimateAt(size_t(ctx.cacheSlot));
+    }
 
     RrsParams params_;
     bool allowSplitting_;

@@ -5,30 +5,6 @@
 
 namespace ears {
 
-float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
-                 double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
-    const double hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
-    const double lo = std::min<double>(clamp.minFactor, hi);
-    const auto clamped = [&](double q) { return static_cast<float>(std::clamp(q, lo, hi)); };
-
-    double sumS = 0, sumR = 0;
-    for (int c = 0; c < 3; ++c) {
-        const double t2 = double(relativeWeight[c]) * double(relativeWeight[c]);
-        // A channel whose local factor is zero contributes nothing, whatever its weight
-        // (avoids 0 * inf for an infinite weight in an unlit channel).
-        if (factorS[c] != 0) sumS += t2 * double(factorS[c]);
-        if (factorR[c] != 0) sumR += t2 * double(factorR[c]);
-    }
-    // Compared squared, so at most one square root is taken (this runs at every vertex).
-    if (!(imageFactor >= 0)) return clamped(1.0);
-    const double scale = imageFactor * imageFactor / 3.0;
-    const double qS2 = sumS * scale, qR2 = sumR * scale;
-    if (std::isnan(qS2) || std::isnan(qR2)) return clamped(1.0);
-    // combineRrs() on the squares: qS if qS > 1 (splitting allowed), else min(qR, 1).
-    if (allowSplitting && qS2 > 1.0) return clamped(std::sqrt(qS2));
-    return clamped(qR2 < 1.0 ? std::sqrt(qR2) : 1.0);
-}
-
 double toyIntegral(const ToyProblem& problem) {
     double integral = 0;
     for (const ToyStratum& s : problem.strata)

@@ -3,6 +3,8 @@
 // on which the iteration can be checked against a brute-force minimizer.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/rgb.h"
@@ -30,8 +32,30 @@ inline double combineRrs(double gammaSplit, double gammaRoulette, bool allowSpli
 //   q = qS if qS > 1 (and splitting allowed), else min(qR, 1); then clamped.
 // Evaluated in double so that huge prefix weights do not overflow. Inputs that carry no
 // decision (NaN anywhere, or 0 * inf) give the neutral factor 1 clamped to the range.
-float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
-                 double imageFactor, bool allowSplitting, const RrsClamp& clamp);
+// Inline: it runs at every vertex, and the call cost as much as the arithmetic.
+inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
+                        double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
+    const double hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
+    const double lo = std::min<double>(clamp.minFactor, hi);
+    const auto clamped = [&](double q) { return static_cast<float>(std::clamp(q, lo, hi)); };
+
+    double sumS = 0, sumR = 0;
+    for (int c = 0; c < 3; ++c) {
+        const double t2 = double(relativeWeight[c]) * double(relativeWeight[c]);
+        // A channel whose local factor is zero contributes nothing, whatever its weight
+        // (avoids 0 * inf for an infinite weight in an unlit channel).
+        if (factorS[c] != 0) sumS += t2 * double(factorS[c]);
+        if (factorR[c] != 0) sumR += t2 * double(factorR[c]);
+    }
+    // Compared squared, so at most one square root is taken (this runs at every vertex).
+    if (!(imageFactor >= 0)) return clamped(1.0);
+    const double scale = imageFactor * imageFactor / 3.0;
+    const double qS2 = sumS * scale, qR2 = sumR * scale;
+    if (std::isnan(qS2) || std::isnan(qR2)) return clamped(1.0);
+    // combineRrs() on the squares: qS if qS > 1 (splitting allowed), else min(qR, 1).
+    if (allowSplitting && qS2 > 1.0) return clamped(std::sqrt(qS2));
+    return clamped(qR2 < 1.0 ? std::sqrt(qR2) : 1.0);
+}
 
 // --- the 2D toy problem -----------------------------------------------------------------
 // I = int g(x) int h(x, y) dy dx with the prefix domain cut into strata on which the

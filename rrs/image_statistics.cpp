@@ -20,18 +20,20 @@ using Entry = std::pair<double, double>;
 constexpr auto kHeapOrder = std::greater<Entry>();
 }  // namespace
 
-double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate) {
+Rgb relativeErrorScale(const Rgb& pixelEstimate) {
+    const auto scale = [](float e) {
+        return float(1.0 / (std::max(double(e), 0.0) + kRelativeOffset));
+    };
+    return Rgb(scale(pixelEstimate.r), scale(pixelEstimate.g), scale(pixelEstimate.b));
+}
+
+double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale) {
     double e = 0;
     for (int c = 0; c < 3; ++c) {
-        const double d = (double(value[c]) - double(pixelEstimate[c])) /
-                         (double(pixelEstimate[c]) + kRelativeOffset);
+        const double d = (double(value[c]) - double(pixelEstimate[c])) * double(scale[c]);
         e += d * d;
     }
     return e / 3.0;
-}
-
-void ImageStatistics::Accumulator::add(const Rgb& value, const Rgb& pixelEstimate, double cost) {
-    addError(squaredRelativeError(value, pixelEstimate), cost);
 }
 
 void ImageStatistics::Accumulator::addError(double squaredError, double cost) {

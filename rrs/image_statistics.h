@@ -13,8 +13,16 @@
 
 namespace ears {
 
-// Squared relative error of one camera sample: mean_c ((L_c - I~_c) / (I~_c + 0.01))^2.
-double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate);
+// Per channel 1 / (max(I~_c, 0) + 0.01): the relative error's scale of a pixel estimate
+// I~, and also the factor of EARS' relative prefix weight. Constant over an iteration, so
+// the render loop computes it once per pixel rather than once per sample.
+Rgb relativeErrorScale(const Rgb& pixelEstimate);
+// Squared relative error of one camera sample: mean_c ((L_c - I~_c) / (I~_c + 0.01))^2,
+// with `scale` = relativeErrorScale(I~).
+double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale);
+inline double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate) {
+    return squaredRelativeError(value, pixelEstimate, relativeErrorScale(pixelEstimate));
+}
 
 struct IterationEstimate {
     double variance = 0;     // V: mean squared relative error per camera sample
@@ -33,7 +41,13 @@ public:
     class Accumulator {
     public:
         explicit Accumulator(int keep = 10) : keep_(keep < 0 ? 0 : size_t(keep)) {}
-        void add(const Rgb& value, const Rgb& pixelEstimate, double cost);
+        void add(const Rgb& value, const Rgb& pixelEstimate, double cost) {
+            add(value, pixelEstimate, relativeErrorScale(pixelEstimate), cost);
+        }
+        // `scale` = relativeErrorScale(pixelEstimate).
+        void add(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale, double cost) {
+            addError(squaredRelativeError(value, pixelEstimate, scale), cost);
+        }
         void addError(double squaredError, double cost);
         void clear();
         size_t count() const { return count_; }

@@ -56,7 +56,8 @@ public:
     // and costs per vertex when it is false.
     virtual bool learns() const { return false; }
     // True if the policy reads VertexContext::albedo: the integrator evaluates it (a BSDF
-    // texture lookup per vertex) only then.
+    // texture lookup per vertex) only then. A learning policy's answer may change between
+    // iterations (it is asked per vertex); the others' answer is fixed.
     virtual bool usesAlbedo() const { return false; }
     // True if the policy reads VertexContext::relativeWeight (needs a pixel estimate).
     virtual bool needsPixelEstimate() const { return false; }
@@ -67,6 +68,15 @@ public:
     virtual void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
                         int n) {
         (void)ctx, (void)lrSum, (void)lrSumSq, (void)cost, (void)n;
+    }
+
+    // Called by the integrator as soon as it knows where the next scattering vertex is, so
+    // that the decision data can be loading while the vertex is shaded: returns the value
+    // for VertexContext::cacheSlot (-1 for policies without a cache).
+    virtual int64_t prepareVertex(VertexKind kind, const Vec3& position,
+                                  const Vec3& direction) const {
+        (void)kind, (void)position, (void)direction;
+        return -1;
     }
 
     // Called before the first pass of iteration `iteration` (0-based). Learning policies

@@ -59,31 +59,6 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
     rebuild();
 }
 
-int StatisticsCache::directionBin(const Vec3& d) {
-    constexpr int res = kDirectionResolution;
-    const float u = (clampValue(d.z, -1.0f, 1.0f) + 1.0f) * 0.5f;
-    const int iu = clampValue(static_cast<int>(u * res), 0, res - 1);
-    // v = atan2(y, x) / (2 pi) wrapped to [0, 1), cut in four: with four azimuthal bins the
-    // bin is the quadrant of (x, y), found without the atan2 (which dominated the lookup).
-    // Boundaries follow atan2: angle 0 (y = 0, x > 0) starts bin 0, pi/2 bin 1, pi bin 2,
-    // 3 pi / 2 bin 3; the undefined direction x = y = 0 has atan2 = 0, bin 0.
-    static_assert(kDirectionResolution == 4, "quadrant binning assumes 4 azimuthal bins");
-    int iv = 0;
-    if (d.y > 0 && d.x <= 0)
-        iv = 1;
-    else if (d.x < 0 && d.y <= 0)
-        iv = 2;
-    else if (d.y < 0 && d.x >= 0)
-        iv = 3;
-    return iu * res + iv;
-}
-
-int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
-    int node = root(kind);
-    while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
-    return node;
-}
-
 void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& direction,
                             const Rgb& sum, const Rgb& sumSq, double cost, int n) {
     if (n <= 0) return;
@@ -106,7 +81,14 @@ void StatisticsCache::drain(ThreadSplats& splats) const {
     if (splats.bins.size() < size) splats.bins.resize(size);
     const bool within = params_.withinVertexVariance;
     if (within && splats.splitBins.size() < size) splats.splitBins.resize(size);
-    for (const PendingSplat& p : splats.pending) {
+    // The adds are independent; prefetching a few splats ahead keeps several of their
+    // cache misses in flight.
+    constexpr size_t kAhead = 8;
+    const size_t count = splats.pending.size();
+    for (size_t i = 0; i < count; ++i) {
+        if (i + kAhead < count)
+            __builtin_prefetch(&splats.bins[splats.pending[i + kAhead].slot], 1);
+        const PendingSplat& p = splats.pending[i];
         BinTotals& bin = splats.bins[p.slot];
         bin.count += double(p.n);
         for (int c = 0; c < 3; ++c) {

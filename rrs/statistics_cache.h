@@ -29,6 +29,7 @@
 #include <tbb/cache_aligned_allocator.h>
 #include <tbb/enumerable_thread_specific.h>
 
+#include "core/huge_page_allocator.h"
 #include "core/rgb.h"
 #include "core/vec.h"
 #include "rrs/vertex_context.h"
@@ -55,8 +56,8 @@ struct CacheParams {
     double minSplitDegrees = 1000;
 };
 
-// Sums of one bin (double accumulators).
-struct BinTotals {
+// Sums of one bin (double accumulators), one cache line each so that an add touches one.
+struct alignas(64) BinTotals {
     double count = 0;
     std::array<double, 3> sum{};
     std::array<double, 3> sumSq{};
@@ -139,6 +140,9 @@ public:
         return size_t(findLeaf(kind, position)) * kBinCount + size_t(directionBin(direction));
     }
     const BinEstimate& estimateAt(size_t slot) const { return resolved_[slot]; }
+    // Starts loading a slot's estimate: the read at the decision misses the cache almost
+    // always, and the caller has the vertex's shading to do in the meantime.
+    void prefetchEstimate(size_t slot) const { __builtin_prefetch(&resolved_[slot]); }
     void splatAt(size_t slot, const Rgb& sum, const Rgb& sumSq, double cost, int n);
 
     // Single-threaded, between passes: subtree sums, derived estimates, leaf splits.
@@ -168,8 +172,9 @@ private:
     // One thread's unsynchronized sums, indexed node * kBinCount + bin and grown on demand,
     // folded into the nodes' training sums at rebuild().
     struct ThreadSplats {
-        std::vector<BinTotals> bins;
-        std::vector<SplitTotals> splitBins;  // only with withinVertexVariance
+        std::vector<BinTotals, HugePageAllocator<BinTotals>> bins;
+        std::vector<SplitTotals, HugePageAllocator<SplitTotals>>
+            splitBins;  // with withinVertexVariance
         std::vector<PendingSplat> pending;
     };
     static constexpr size_t kSplatBatch = 2048;
@@ -211,7 +216,7 @@ private:
     // For every leaf and bin, the estimate of its deepest usable ancestor, resolved at
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
-    std::vector<BinEstimate> resolved_;
+    std::vector<BinEstimate, HugePageAllocator<BinEstimate>> resolved_;
     // The within-vertex sums of every node and bin (training, and subtree totals), indexed
     // node * kBinCount + bin; empty unless params_.withinVertexVariance, so that the default
     // cache pays neither their memory nor their adds.
@@ -222,5 +227,31 @@ private:
                                     tbb::ets_key_per_instance>
         threadBins_;
 };
+
+// Inline: both run once per vertex on the render threads.
+inline int StatisticsCache::directionBin(const Vec3& d) {
+    constexpr int res = kDirectionResolution;
+    const float u = (clampValue(d.z, -1.0f, 1.0f) + 1.0f) * 0.5f;
+    const int iu = clampValue(static_cast<int>(u * res), 0, res - 1);
+    // v = atan2(y, x) / (2 pi) wrapped to [0, 1), cut in four: with four azimuthal bins the
+    // bin is the quadrant of (x, y), found without the atan2 (which dominated the lookup).
+    // Boundaries follow atan2: angle 0 (y = 0, x > 0) starts bin 0, pi/2 bin 1, pi bin 2,
+    // 3 pi / 2 bin 3; the undefined direction x = y = 0 has atan2 = 0, bin 0.
+    static_assert(kDirectionResolution == 4, "quadrant binning assumes 4 azimuthal bins");
+    int iv = 0;
+    if (d.y > 0 && d.x <= 0)
+        iv = 1;
+    else if (d.x < 0 && d.y <= 0)
+        iv = 2;
+    else if (d.y < 0 && d.x >= 0)
+        iv = 3;
+    return iu * res + iv;
+}
+
+inline int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
+    int node = root(kind);
+    while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
+    return node;
+}
 
 }  // namespace ears

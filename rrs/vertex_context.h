@@ -11,6 +11,28 @@ namespace ears {
 
 enum class VertexKind { Surface, Medium };
 
+// A cache slot belongs to one vertex: a copy of a VertexContext is usually made to describe
+// another vertex (a changed position or kind), so copies start without a slot and look
+// theirs up again.
+class CacheSlot {
+public:
+    CacheSlot() = default;
+    CacheSlot(int64_t slot) : slot_(slot) {}  // NOLINT: converts from a slot index
+    CacheSlot(const CacheSlot&) {}
+    CacheSlot& operator=(const CacheSlot&) {
+        slot_ = -1;
+        return *this;
+    }
+    CacheSlot& operator=(int64_t slot) {
+        slot_ = slot;
+        return *this;
+    }
+    operator int64_t() const { return slot_; }  // NOLINT: reads as the slot index
+
+private:
+    int64_t slot_ = -1;
+};
+
 struct VertexContext {
     Vec3 position;
     Vec3 direction;  // world direction of the ray arriving at the vertex (travel direction)
@@ -22,9 +44,9 @@ struct VertexContext {
     Rgb albedo;          // diffuse + specular reflectance (surface) or single-scattering
                          // albedo (medium), for classic RR
     bool smooth = true;  // the vertex has a non-delta component (RRS applies only then)
-    // Scratch for learning policies: the cache slot factor() looked up, so that record()
-    // for the same vertex splats there without a second octree descent (-1: not looked up).
-    mutable int64_t cacheSlot = -1;
+    // The statistics-cache slot of this vertex, from RrsPolicy::prepareVertex or from the
+    // first lookup, so that factor() and record() descend the octree once (-1: unknown).
+    mutable CacheSlot cacheSlot;
 };
 
 }  // namespace ears

@@ -64,6 +64,10 @@ public:
             result.cost = scope.raysSoFar;
             return result;
         }
+        // The first vertex's decision data load while the emission and auxiliaries are read.
+        const int64_t slot = learns_ && maxDepth_ > 1
+                                 ? policy_.prepareVertex(VertexKind::Surface, si.p, -si.wo)
+                                 : -1;
         if (si.shape->emitter && !settings_.hideEmitters)
             result.radiance += si.shape->emitter->radianceSurface(si, si.wo);
         if (in.wantAuxiliary) {
@@ -73,7 +77,7 @@ public:
         if (maxDepth_ > 1) {
             PathPrefix prefix;
             prefix.relativeScale = in.relativeScale;
-            const VertexResult v = scatter(si, prefix, scope);
+            const VertexResult v = scatter(si, prefix, scope, slot);
             result.radiance += v.reflected;
         }
         result.cost = scope.raysSoFar;
@@ -87,8 +91,9 @@ public:
 private:
     // Estimates radiance reflected at `si` towards si.wo: NEE plus one BSDF sample per
     // continuation, recursing into the next vertex.
-    VertexResult scatter(const SurfaceInteraction& si, const PathPrefix& prefix,
-                         SampleScope& scope) const {
+    // `cacheSlot` is what RrsPolicy::prepareVertex returned for the vertex (-1: not asked).
+    VertexResult scatter(const SurfaceInteraction& si, const PathPrefix& prefix, SampleScope& scope,
+                         int64_t cacheSlot = -1) const {
         const Bsdf& bsdf = *si.shape->bsdf;
         const BsdfQuery query{si.uv};
         const Vec3 woLocal = si.shading.toLocal(si.wo);
@@ -102,10 +107,11 @@ private:
         ctx.throughput = prefix.throughput;
         ctx.relativeWeight = prefix.throughput * prefix.relativeScale;
         ctx.smooth = smooth;
+        ctx.cacheSlot = cacheSlot;
 
         float q = 1.0f;
         if (smooth) {
-            if (usesAlbedo_) ctx.albedo = bsdf.albedo(query);
+            if (learns_ ? policy_.usesAlbedo() : usesAlbedo_) ctx.albedo = bsdf.albedo(query);
             q = policy_.factor(ctx);
             // The splitting budget: once a camera sample's tree is large, stop splitting.
             // Any rule that depends only on the past keeps the estimator unbiased.
@@ -163,21 +169,25 @@ private:
         SurfaceInteraction next;
         chargeRay(RayKind::Continuation, scope.raysSoFar, scope.counters);
         const Ray ray = si.spawnRay(wi);
+        const bool scattersAgain = prefix.depth + 1 < maxDepth_;
         const bool hit = lighting_.traceThroughNull(ray, next, scope.raysSoFar, scope.counters);
         const bool useMis = !bs->isDelta();
         if (!hit) {
             contribution += bs->weight * lighting_.escapedRadianceMis(si.p, wi, bs->pdf, useMis);
             return contribution;
         }
+        // The next vertex's decision data load while its emission is evaluated.
+        const int64_t nextSlot =
+            learns_ && scattersAgain ? policy_.prepareVertex(VertexKind::Surface, next.p, wi) : -1;
         if (next.shape->emitter)
             contribution += bs->weight * lighting_.hitRadianceMis(si.p, next, bs->pdf, useMis);
 
-        if (prefix.depth + 1 < maxDepth_) {
+        if (scattersAgain) {
             PathPrefix nextPrefix;
             nextPrefix.throughput = prefix.throughput * bs->weight / q;
             nextPrefix.relativeScale = prefix.relativeScale;
             nextPrefix.depth = prefix.depth + 1;
-            const VertexResult sub = scatter(next, nextPrefix, scope);
+            const VertexResult sub = scatter(next, nextPrefix, scope, nextSlot);
             contribution += bs->weight * sub.reflected;
         } else if (unlimited_) {
             scope.counters.depthCapHits++;

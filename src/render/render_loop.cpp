@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/rng.h"
+#include "rrs/image_statistics.h"
 #include "scene/scene.h"
 
 namespace ears {
@@ -38,6 +39,17 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     const int tile = std::max(4, options.tileSize);
     const int tilesX = (width + tile - 1) / tile, tilesY = (height + tile - 1) / tile;
     const Camera& camera = scene.camera();
+
+    // The pixel estimate is fixed during the passes, so its relative scale is computed once.
+    std::vector<Rgb> relativeScales;
+    if (options.pixelEstimate) {
+        relativeScales.resize(size_t(width) * size_t(height));
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x)
+                relativeScales[size_t(y) * size_t(width) + size_t(x)] =
+                    relativeErrorScale(options.pixelEstimate->at(x, y));
+    }
+    const Rgb defaultScale = relativeErrorScale(kDefaultPixelEstimate);
 
     tbb::enumerable_thread_specific<TileCounters> perThread;
     const auto start = Clock::now();
@@ -92,17 +104,17 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                             const Rgb estimate = options.pixelEstimate
                                                      ? options.pixelEstimate->at(x, y)
                                                      : kDefaultPixelEstimate;
-                            if (options.pixelEstimate || options.statistics) {
-                                const Rgb e = estimate;
-                                in.relativeScale = Rgb(1.0f / (std::max(e.r, 0.0f) + 0.01f),
-                                                       1.0f / (std::max(e.g, 0.0f) + 0.01f),
-                                                       1.0f / (std::max(e.b, 0.0f) + 0.01f));
-                            }
+                            const Rgb scale =
+                                options.pixelEstimate
+                                    ? relativeScales[size_t(y) * size_t(width) + size_t(x)]
+                                    : defaultScale;
+                            if (options.pixelEstimate || options.statistics)
+                                in.relativeScale = scale;
                             const CameraSampleResult s = integrator.sample(in, rng, local.counters);
                             film.addSample(x, y, s.radiance);
                             if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
                             if (options.recordFactors) film.addFactors(x, y, s.factors);
-                            if (errors) errors->add(s.radiance, estimate, s.cost);
+                            if (errors) errors->add(s.radiance, estimate, scale, s.cost);
                             local.costSum += s.cost;
                         }
                     if (errors) options.statistics->merge(*errors);

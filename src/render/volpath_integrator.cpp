@@ -301,7 +301,7 @@ private:
         ctx.smooth = smooth;
         float q = 1.0f;
         if (smooth) {
-            if (usesAlbedo_) ctx.albedo = bsdf.albedo(query);
+            if (learns_ ? policy_.usesAlbedo() : usesAlbedo_) ctx.albedo = bsdf.albedo(query);
             q = rrsFactor(ctx, scope);
         }
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());

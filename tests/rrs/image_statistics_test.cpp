@@ -20,6 +20,17 @@ TEST(ImageStatistics, SquaredRelativeError) {
     const double d0 = (1.0 - 0.99f) / (0.99f + 0.01), d2 = (2.0 - 0.99f) / (0.99f + 0.01);
     EXPECT_NEAR(e, (d0 * d0 + d2 * d2) / 3.0, 1e-7);
     EXPECT_EQ(squaredRelativeError(Rgb(0.0f), Rgb(0.0f)), 0.0);
+    // The render loop's form, with the per-pixel scale computed once, agrees; a negative
+    // estimate (a denoiser may undershoot) is treated as black rather than dividing by
+    // a vanishing offset.
+    const Rgb estimate(0.99f, 0.0f, 0.3f);
+    const Rgb scale = relativeErrorScale(estimate);
+    EXPECT_NEAR(scale.r, 1.0 / (0.99f + 0.01), 1e-6);
+    EXPECT_NEAR(scale.g, 100.0, 1e-4);
+    EXPECT_NEAR(squaredRelativeError(Rgb(1.0f, 0.5f, 2.0f), estimate, scale),
+                squaredRelativeError(Rgb(1.0f, 0.5f, 2.0f), estimate), 1e-9);
+    EXPECT_NEAR(relativeErrorScale(Rgb(-0.01f)).r, 100.0, 1e-4);
+    EXPECT_TRUE(std::isfinite(squaredRelativeError(Rgb(1.0f), Rgb(-0.01f))));
 }
 
 struct Pass {

@@ -85,6 +85,49 @@ VertexContext vertex(const Vec3& p, int depth, const Rgb& relativeWeight) {
     return ctx;
 }
 
+// The integrator hands the policy the slot prepareVertex() found right after the hit;
+// decisions and splats through that slot must be those of a lookup from the context, and
+// a copied context (describing another vertex) must not inherit the slot.
+TEST(EarsPolicy, PreparedSlotGivesTheSameDecisionsAndSplats) {
+    const RrsParams params = testParams();
+    EarsPolicy prepared(params, true), looked(params, true);
+    const Vec3 p(0.3f), d = normalize(Vec3(0.2f, -0.5f, 0.8f));
+    for (int iteration = 0; iteration <= params.pretrainIterations; ++iteration) {
+        prepared.beginIteration(iteration);
+        looked.beginIteration(iteration);
+        for (int i = 0; i < 60; ++i) {
+            VertexContext a = vertex(p, 6, Rgb(1.0f));
+            a.direction = d;
+            a.cacheSlot = prepared.prepareVertex(VertexKind::Surface, p, d);
+            EXPECT_GE(int64_t(a.cacheSlot), 0);
+            VertexContext b = vertex(p, 6, Rgb(1.0f));
+            b.direction = d;
+            EXPECT_EQ(int64_t(b.cacheSlot), -1);
+            EXPECT_EQ(prepared.factor(a), looked.factor(b));
+            const float lr = i % 2 ? 10.0f : 0.0f;
+            prepared.record(a, Rgb(lr), Rgb(lr * lr), 2.0, 1);
+            looked.record(b, Rgb(lr), Rgb(lr * lr), 2.0, 1);
+        }
+        prepared.endIteration(0.5);
+        looked.endIteration(0.5);
+    }
+    EXPECT_EQ(prepared.cache().totals(VertexKind::Surface, p, d, 1).count,
+              60.0 * (params.pretrainIterations + 1));
+    EXPECT_EQ(prepared.cache().totals(VertexKind::Surface, p, d, 1).sumSq[0],
+              looked.cache().totals(VertexKind::Surface, p, d, 1).sumSq[0]);
+    // The learned factor splits here (E = 5, Var = 25, cost 2, imageFactor 0.5).
+    VertexContext a = vertex(p, 6, Rgb(1.0f));
+    a.direction = d;
+    a.cacheSlot = prepared.prepareVertex(VertexKind::Surface, p, d);
+    EXPECT_GT(prepared.factor(a), 1.0f);
+    VertexContext copy = a;
+    EXPECT_EQ(int64_t(copy.cacheSlot), -1);
+    copy.kind = VertexKind::Medium;  // nothing recorded in the medium tree
+    EXPECT_EQ(prepared.factor(copy), 1.0f);
+    // Policies without a cache have no slot to prepare.
+    EXPECT_EQ(ClassicRrPolicy().prepareVertex(VertexKind::Surface, p, d), -1);
+}
+
 TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
     const RrsParams params = testParams();
     EarsPolicy policy(params, true);
