@@ -59,6 +59,35 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
     rebuild();
 }
 
+void StatisticsCache::buildGrid() {
+    int deepest = 0;
+    std::vector<int> leaves;
+    for (int k = 0; k < kKindCount; ++k) collectLeaves(k, leaves);
+    for (int leaf : leaves) deepest = std::max(deepest, nodes_[leaf].depth);
+    gridDepth_ = std::min(deepest, kMaxGridDepth);
+    gridResolution_ = 1 << gridDepth_;
+    const Vec3 extent = params_.bounds.extent();
+    const auto scale = [&](float e) { return e > 0 ? float(gridResolution_) / e : 0.0f; };
+    gridScale_ = Vec3(scale(extent.x), scale(extent.y), scale(extent.z));
+    const size_t cells = size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
+    grid_.assign(kKindCount * cells, 0);
+    const Vec3 cellSize(extent.x / float(gridResolution_), extent.y / float(gridResolution_),
+                        extent.z / float(gridResolution_));
+    for (int k = 0; k < kKindCount; ++k)
+        for (int z = 0; z < gridResolution_; ++z)
+            for (int y = 0; y < gridResolution_; ++y)
+                for (int x = 0; x < gridResolution_; ++x) {
+                    const Vec3 center = params_.bounds.lo + Vec3((float(x) + 0.5f) * cellSize.x,
+                                                                 (float(y) + 0.5f) * cellSize.y,
+                                                                 (float(z) + 0.5f) * cellSize.z);
+                    int node = k;
+                    while (tree_[node].firstChild >= 0 && nodes_[node].depth < gridDepth_)
+                        node = tree_[node].firstChild + childIndex(node, center);
+                    grid_[size_t(k) * cells + size_t((z * gridResolution_ + y) * gridResolution_ + x)] =
+                        node;
+                }
+}
+
 void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& direction,
                             const Rgb& sum, const Rgb& sumSq, double cost, int n) {
     if (n <= 0) return;
@@ -184,7 +213,8 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 }
 
 bool StatisticsCache::canSplit() const {
-    return (nodes_.size() + 8) * nodeBytes(params_.withinVertexVariance) <= params_.memoryCapBytes;
+    return (nodes_.size() + 8) * nodeBytes(params_.withinVertexVariance) + gridBytes() <=
+           params_.memoryCapBytes;
 }
 
 void StatisticsCache::split(int node) {
@@ -239,6 +269,7 @@ void StatisticsCache::rebuild() {
         }
     resolved_.assign(nodes_.size() * kBinCount, BinEstimate{});
     for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived);
+    buildGrid();
 }
 
 BinTotals StatisticsCache::totals(VertexKind kind, const Vec3& position, const Vec3& direction,
@@ -253,6 +284,10 @@ int StatisticsCache::leafDepth(VertexKind kind, const Vec3& position) const {
     return nodes_[findLeaf(kind, position)].depth;
 }
 
+Bounds3 StatisticsCache::leafBounds(VertexKind kind, const Vec3& position) const {
+    return nodes_[findLeaf(kind, position)].bounds;
+}
+
 size_t StatisticsCache::leafCount(VertexKind kind) const {
     std::vector<int> leaves;
     collectLeaves(root(kind), leaves);
@@ -265,7 +300,8 @@ size_t StatisticsCache::nodeBytes(bool withinVertexVariance) {
 }
 
 size_t StatisticsCache::memoryBytes() const {
-    return nodes_.size() * nodeBytes(params_.withinVertexVariance);
+    return nodes_.size() * nodeBytes(params_.withinVertexVariance) +
+           grid_.size() * sizeof(int32_t);
 }
 
 }  // namespace ears

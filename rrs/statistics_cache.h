@@ -152,11 +152,16 @@ public:
     // depth (or the leaf if the path is shallower); totals are as of the last rebuild().
     BinTotals totals(VertexKind kind, const Vec3& position, const Vec3& direction, int depth) const;
     int leafDepth(VertexKind kind, const Vec3& position) const;
+    Bounds3 leafBounds(VertexKind kind, const Vec3& position) const;
     size_t nodeCount() const { return nodes_.size(); }
     size_t leafCount(VertexKind kind) const;
     size_t memoryBytes() const;
     // Bytes per node counted against the memory cap (the within-vertex sums add to it).
     static size_t nodeBytes(bool withinVertexVariance = false);
+    // The descent grid's largest size, reserved within the memory cap.
+    static size_t gridBytes() {
+        return kKindCount * (size_t(1) << (3 * kMaxGridDepth)) * sizeof(int32_t);
+    }
     const CacheParams& params() const { return params_; }
 
 private:
@@ -202,6 +207,14 @@ private:
         return (p.x >= c.x ? 1 : 0) | (p.y >= c.y ? 2 : 0) | (p.z >= c.z ? 4 : 0);
     }
     int findLeaf(VertexKind kind, const Vec3& p) const;
+    // The first levels of the descent, replaced by one read: a uniform grid at depth
+    // gridDepth_ (the deepest leaf, at most kMaxGridDepth) holding, per cell and kind, the
+    // node of depth <= gridDepth_ that contains the cell. The descent runs right after the
+    // ray tracer has evicted the tree from L1, so each level it skips saves a cache hit
+    // on the critical path of every vertex.
+    static constexpr int kMaxGridDepth = 5;  // 32^3 cells, 128 KiB per kind
+    void buildGrid();
+    int gridCell(const Vec3& p) const;
     void split(int node);
     void accumulate(int node);
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
@@ -213,6 +226,9 @@ private:
     // Node storage never relocates (deque), so concurrent splats may hold references.
     std::deque<Node> nodes_;
     std::vector<TraversalNode> tree_;
+    int gridDepth_ = 0, gridResolution_ = 1;
+    Vec3 gridScale_;  // cells per unit length along each axis
+    std::vector<int32_t> grid_;  // kind * gridResolution_^3 + cell -> node
     // For every leaf and bin, the estimate of its deepest usable ancestor, resolved at
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
@@ -248,8 +264,22 @@ inline int StatisticsCache::directionBin(const Vec3& d) {
     return iu * res + iv;
 }
 
+inline int StatisticsCache::gridCell(const Vec3& p) const {
+    const float top = float(gridResolution_ - 1);
+    // Written so that NaN lands in cell 0 and far-away points in the border cells.
+    const auto axis = [top](float offset, float scale) {
+        const float f = offset * scale;
+        return int(f >= 0.0f ? (f < top ? f : top) : 0.0f);
+    };
+    const Vec3& lo = params_.bounds.lo;
+    const int ix = axis(p.x - lo.x, gridScale_.x), iy = axis(p.y - lo.y, gridScale_.y),
+              iz = axis(p.z - lo.z, gridScale_.z);
+    return (iz * gridResolution_ + iy) * gridResolution_ + ix;
+}
+
 inline int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
-    int node = root(kind);
+    const size_t cells = size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
+    int node = grid_[size_t(kind == VertexKind::Surface ? 0 : 1) * cells + size_t(gridCell(p))];
     while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
     return node;
 }

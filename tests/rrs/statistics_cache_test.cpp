@@ -308,6 +308,54 @@ void fill(StatisticsCache& cache, const Vec3& p, const Vec3& d, int count, float
         cache.splat(VertexKind::Surface, p, d, Rgb(value), Rgb(value * value), 2.0, 1);
 }
 
+// The descent starts from a uniform grid at the deepest leaf level (at most
+// kMaxGridDepth). Below the grid, and for points outside the bounds or NaN, it must still
+// end in a leaf: for points inside, the leaf that contains them.
+TEST(StatisticsCache, DescentGridFindsTheLeafContainingThePoint) {
+    CacheParams params = noSplitParams();
+    params.splitThreshold = 10;
+    StatisticsCache cache(params);
+    const Vec3 corner = kBounds.lo + kBounds.extent() * 0.013f;
+    // Each rebuild splits the corner's leaf once more: depth 3 + 6 = 9, below the grid.
+    for (int round = 0; round < 6; ++round) {
+        fill(cache, corner, Vec3(1, 0, 0), 20);
+        cache.rebuild();
+    }
+    EXPECT_EQ(cache.leafDepth(VertexKind::Surface, corner), 9);
+    const Bounds3 deepest = cache.leafBounds(VertexKind::Surface, corner);
+    EXPECT_NEAR(deepest.extent().x, kBounds.extent().x / 512.0f, 1e-6f);
+
+    const Vec3 tolerance = kBounds.extent() * 1e-6f;
+    const auto contains = [&](const Bounds3& b, const Vec3& p) {
+        return p.x >= b.lo.x - tolerance.x && p.x <= b.hi.x + tolerance.x &&
+               p.y >= b.lo.y - tolerance.y && p.y <= b.hi.y + tolerance.y &&
+               p.z >= b.lo.z - tolerance.z && p.z <= b.hi.z + tolerance.z;
+    };
+    Pcg32 rng(11, 3);
+    int deepHits = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 u(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+        // Half uniform over the bounds, half within 1 % of the extent around the corner.
+        const Vec3 p = i % 2 ? kBounds.lo + kBounds.extent() * u
+                             : corner + kBounds.extent() * (u - Vec3(0.5f)) * 0.02f;
+        for (VertexKind kind : {VertexKind::Surface, VertexKind::Medium}) {
+            const Bounds3 b = cache.leafBounds(kind, p);
+            ASSERT_TRUE(contains(b, p)) << i << " (" << p.x << ", " << p.y << ", " << p.z << ")";
+            if (kind == VertexKind::Surface && cache.leafDepth(kind, p) > 5) ++deepHits;
+        }
+    }
+    EXPECT_GT(deepHits, 100);  // the points below the grid were exercised
+    // Outside the bounds: the border leaf nearest along each axis.
+    const Bounds3 far = cache.leafBounds(VertexKind::Surface, kBounds.hi + Vec3(5.0f));
+    EXPECT_EQ(far.hi.x, kBounds.hi.x);
+    EXPECT_EQ(far.hi.y, kBounds.hi.y);
+    EXPECT_EQ(far.hi.z, kBounds.hi.z);
+    const Bounds3 below = cache.leafBounds(VertexKind::Surface, kBounds.lo - Vec3(5.0f));
+    EXPECT_EQ(below.lo.x, kBounds.lo.x);
+    // NaN: some leaf, no crash.
+    EXPECT_GE(cache.leafDepth(VertexKind::Surface, Vec3(NAN, 0.5f, NAN)), 3);
+}
+
 TEST(StatisticsCache, SplitsAtThresholdAndLooksUpDeepestUsable) {
     CacheParams params = noSplitParams();
     params.splitThreshold = 100;
@@ -355,7 +403,8 @@ TEST(StatisticsCache, MemoryCapStopsSplitting) {
     CacheParams params = noSplitParams();
     params.splitThreshold = 50;
     const size_t presplitNodes = 2 * (1 + 8 + 64 + 512);
-    params.memoryCapBytes = (presplitNodes + 3 * 8) * StatisticsCache::nodeBytes();
+    params.memoryCapBytes =
+        StatisticsCache::gridBytes() + (presplitNodes + 3 * 8) * StatisticsCache::nodeBytes();
     StatisticsCache cache(params);
     const Vec3 cell = kBounds.extent() / 8.0f;
     // Ten leaves above the threshold, leaf i with 60 + 10 i samples.
