@@ -23,7 +23,7 @@ class AdrrsPolicy final : public CachedLearningPolicy {
 public:
     // allowSplitting = true: "adrrs"; false: "adrr".
     AdrrsPolicy(const RrsParams& params, bool allowSplitting)
-        : CachedLearningPolicy(params, allowSplitting) {}
+        : CachedLearningPolicy(params, allowSplitting, false) {}
 
     std::string name() const override { return allowSplitting_ ? "adrrs" : "adrr"; }
     float factor(const VertexContext& ctx) const override;

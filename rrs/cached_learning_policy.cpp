@@ -13,18 +13,26 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     return c;
 }
 
-CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSplitting)
+namespace {
+CacheParams withDecisionTable(CacheParams c, bool earsDecisions) {
+    c.earsDecisions = earsDecisions;
+    return c;
+}
+}  // namespace
+
+CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSplitting,
+                                           bool earsDecisions)
     : params_(params),
       allowSplitting_(allowSplitting),
       clamp_{params.splittingMin, params.splittingMax},
       classic_(params.rrDepth, params.classicMaxSurvival),
-      cache_(cacheParamsFrom(params)),
+      cache_(withDecisionTable(cacheParamsFrom(params), earsDecisions)),
       pretraining_(params.pretrainIterations > 0) {}
 
 int64_t CachedLearningPolicy::prepareVertex(VertexKind kind, const Vec3& position,
                                             const Vec3& direction) const {
     const size_t slot = cache_.slotOf(kind, position, direction);
-    if (!pretraining_) cache_.prefetchEstimate(slot);
+    if (!pretraining_) cache_.prefetchForDecision(slot);
     return int64_t(slot);
 }
 

@@ -16,7 +16,8 @@ CacheParams cacheParamsFrom(const RrsParams& params);
 
 class CachedLearningPolicy : public RrsPolicy {
 public:
-    CachedLearningPolicy(const RrsParams& params, bool allowSplitting);
+    // `earsDecisions`: the cache also keeps the compact EARS decision table (BinDecision).
+    CachedLearningPolicy(const RrsParams& params, bool allowSplitting, bool earsDecisions);
 
     bool learns() const override { return true; }
     bool needsPixelEstimate() const override { return true; }
@@ -38,9 +39,16 @@ public:
 protected:
     // The bin estimate of the vertex, remembering its cache slot for record().
     const BinEstimate& lookup(const VertexContext& ctx) const {
+        return cache_.estimateAt(slotOf(ctx));
+    }
+    // The same for the compact EARS table (earsDecisions).
+    const BinDecision& lookupDecision(const VertexContext& ctx) const {
+        return cache_.decisionAt(slotOf(ctx));
+    }
+    size_t slotOf(const VertexContext& ctx) const {
         if (ctx.cacheSlot < 0)
             ctx.cacheSlot = int64_t(cache_.slotOf(ctx.kind, ctx.position, ctx.direction));
-        return cache_.estimateAt(size_t(ctx.cacheSlot));
+        return size_t(int64_t(ctx.cacheSlot));
     }
 
     RrsParams params_;

@@ -7,11 +7,11 @@ namespace ears {
 float EarsPolicy::factor(const VertexContext& ctx) const {
     if (pretraining_) return classic_.factor(ctx);
     if (ctx.depth < params_.earsStartDepth || !ctx.smooth) return 1.0f;
-    const BinEstimate& e = lookup(ctx);
+    const BinDecision& d = lookupDecision(ctx);
     // No sample has reached this region yet: nothing to decide from.
-    if (!e.valid) return 1.0f;
-    return earsFactor(ctx.relativeWeight, e.factorR, e.factorS, imageFactor_, allowSplitting_,
-                      clamp_);
+    if (!d.valid) return 1.0f;
+    return earsFactor(ctx.relativeWeight, d.rouletteFactor(), d.splittingFactor(), imageFactor_,
+                      allowSplitting_, clamp_);
 }
 
 void EarsPolicy::endIteration(double imageFactor) {

@@ -12,7 +12,7 @@ class EarsPolicy final : public CachedLearningPolicy {
 public:
     // allowSplitting = true: "ears-rrs"; false: "ears-rr" (factors capped at 1).
     EarsPolicy(const RrsParams& params, bool allowSplitting)
-        : CachedLearningPolicy(params, allowSplitting) {}
+        : CachedLearningPolicy(params, allowSplitting, true) {}
 
     std::string name() const override { return allowSplitting_ ? "ears-rrs" : "ears-rr"; }
     // From earsStartDepth, at smooth vertices; 1 where the bin holds no samples yet.

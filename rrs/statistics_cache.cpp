@@ -4,9 +4,21 @@
 #include <cfloat>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace ears {
 
 namespace {
+
+// rebuild() runs between passes, with the render threads idle: its flat loops use them.
+template <class F>
+void parallelFor(size_t count, F&& f) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i) f(i);
+                      });
+}
 
 // Decision factors are stored as floats; a huge ratio (e.g. a zero cost) must not become
 // inf, so that products with a zero prefix weight stay defined.
@@ -69,12 +81,14 @@ void StatisticsCache::buildGrid() {
     const Vec3 extent = params_.bounds.extent();
     const auto scale = [&](float e) { return e > 0 ? float(gridResolution_) / e : 0.0f; };
     gridScale_ = Vec3(scale(extent.x), scale(extent.y), scale(extent.z));
-    const size_t cells = size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
+    const size_t cells =
+        size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
     grid_.assign(kKindCount * cells, 0);
     const Vec3 cellSize(extent.x / float(gridResolution_), extent.y / float(gridResolution_),
                         extent.z / float(gridResolution_));
     for (int k = 0; k < kKindCount; ++k)
-        for (int z = 0; z < gridResolution_; ++z)
+        parallelFor(size_t(gridResolution_), [&](size_t zIndex) {
+            const int z = int(zIndex);
             for (int y = 0; y < gridResolution_; ++y)
                 for (int x = 0; x < gridResolution_; ++x) {
                     const Vec3 center = params_.bounds.lo + Vec3((float(x) + 0.5f) * cellSize.x,
@@ -83,9 +97,10 @@ void StatisticsCache::buildGrid() {
                     int node = k;
                     while (tree_[node].firstChild >= 0 && nodes_[node].depth < gridDepth_)
                         node = tree_[node].firstChild + childIndex(node, center);
-                    grid_[size_t(k) * cells + size_t((z * gridResolution_ + y) * gridResolution_ + x)] =
-                        node;
+                    grid_[size_t(k) * cells +
+                          size_t((z * gridResolution_ + y) * gridResolution_ + x)] = node;
                 }
+        });
 }
 
 void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& direction,
@@ -145,16 +160,16 @@ void StatisticsCache::flushThreadBins() {
     }
     for (ThreadSplats& splats : threadBins_) {
         drain(splats);
-        for (size_t i = 0; i < splats.bins.size(); ++i) {
+        parallelFor(splats.bins.size(), [&](size_t i) {
             BinTotals& b = splats.bins[i];
-            if (b.count == 0) continue;
+            if (b.count == 0) return;
             nodes_[i / kBinCount].training[i % kBinCount].add(b);
             b = BinTotals{};
-        }
-        for (size_t i = 0; i < splats.splitBins.size(); ++i) {
+        });
+        parallelFor(splats.splitBins.size(), [&](size_t i) {
             splitTraining_[i].add(splats.splitBins[i]);
             splats.splitBins[i] = SplitTotals{};
-        }
+        });
     }
 }
 
@@ -163,8 +178,9 @@ BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position,
     return resolved_[size_t(findLeaf(kind, position)) * kBinCount + directionBin(direction)];
 }
 
-void StatisticsCache::resolve(int node, std::array<const BinEstimate*, kBinCount> best,
-                              std::vector<BinEstimate>& derived) {
+void StatisticsCache::resolve(
+    int node, std::array<const BinEstimate*, kBinCount> best,
+    const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived) {
     const Node& n = nodes_[node];
     const double usable = double(params_.usableThreshold);
     // The root itself is never used; its children are the coarsest level used, whatever
@@ -213,7 +229,8 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 }
 
 bool StatisticsCache::canSplit() const {
-    return (nodes_.size() + 8) * nodeBytes(params_.withinVertexVariance) + gridBytes() <=
+    return (nodes_.size() + 8) * nodeBytes(params_.withinVertexVariance, params_.earsDecisions) +
+               gridBytes() <=
            params_.memoryCapBytes;
 }
 
@@ -259,16 +276,23 @@ void StatisticsCache::rebuild() {
     }
 
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
-    std::vector<BinEstimate> derived(nodes_.size() * kBinCount);
-    for (size_t i = 0; i < nodes_.size(); ++i)
+    derived_.resize(nodes_.size() * kBinCount);
+    parallelFor(nodes_.size(), [&](size_t i) {
         for (int b = 0; b < kBinCount; ++b) {
             // Children split off in this rebuild have no within-vertex sums yet.
             const size_t slot = i * kBinCount + size_t(b);
             const SplitTotals* within = slot < splitTotals_.size() ? &splitTotals_[slot] : nullptr;
-            derived[slot] = deriveEstimate(nodes_[i].totals[b], within, nodes_[i].depth, params_);
+            derived_[slot] = deriveEstimate(nodes_[i].totals[b], within, nodes_[i].depth, params_);
         }
-    resolved_.assign(nodes_.size() * kBinCount, BinEstimate{});
-    for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived);
+    });
+    // resolve() writes every leaf's entries; interior entries are never read.
+    resolved_.resize(nodes_.size() * kBinCount);
+    for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived_);
+    if (params_.earsDecisions) {
+        decisions_.resize(resolved_.size());
+        parallelFor(resolved_.size(),
+                    [&](size_t i) { decisions_[i] = BinDecision::from(resolved_[i]); });
+    }
     buildGrid();
 }
 
@@ -294,13 +318,15 @@ size_t StatisticsCache::leafCount(VertexKind kind) const {
     return leaves.size();
 }
 
-size_t StatisticsCache::nodeBytes(bool withinVertexVariance) {
+size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions) {
     const size_t within = withinVertexVariance ? 2 * kBinCount * sizeof(SplitTotals) : 0;
-    return sizeof(Node) + sizeof(TraversalNode) + kBinCount * sizeof(BinEstimate) + within;
+    const size_t decisions = earsDecisions ? kBinCount * sizeof(BinDecision) : 0;
+    return sizeof(Node) + sizeof(TraversalNode) + kBinCount * sizeof(BinEstimate) + within +
+           decisions;
 }
 
 size_t StatisticsCache::memoryBytes() const {
-    return nodes_.size() * nodeBytes(params_.withinVertexVariance) +
+    return nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions) +
            grid_.size() * sizeof(int32_t);
 }
 

@@ -29,6 +29,7 @@
 #include <tbb/cache_aligned_allocator.h>
 #include <tbb/enumerable_thread_specific.h>
 
+#include "core/bfloat16.h"
 #include "core/huge_page_allocator.h"
 #include "core/rgb.h"
 #include "core/vec.h"
@@ -54,6 +55,9 @@ struct CacheParams {
     // once a bin has `minSplitDegrees` of them (the bin variance before that).
     bool withinVertexVariance = false;
     double minSplitDegrees = 1000;
+    // Keep the compact EARS decision table (BinDecision) next to the estimates; the EARS
+    // policies ask for it, the others pay neither its memory nor its rebuild.
+    bool earsDecisions = false;
 };
 
 // Sums of one bin (double accumulators), one cache line each so that an add touches one.
@@ -114,6 +118,35 @@ struct alignas(64) BinEstimate {
 };
 static_assert(sizeof(BinEstimate) == 64, "a bin estimate fills exactly one cache line");
 
+// What an EARS decision reads from a bin, in 16 bytes: factorR and factorS as bfloat16
+// (float's range, 8 significant bits). The table of every bin is then a quarter of the
+// estimates', and far more of it stays in L2 while the ray tracer runs. q is the square
+// root of a weighted sum of these factors, so their relative rounding error of at most
+// 2^-8 moves q by at most 2^-9 (0.2 %); that only changes efficiency, never the
+// estimator's mean (any q is unbiased).
+struct alignas(16) BinDecision {
+    std::array<uint16_t, 3> factorR{}, factorS{};
+    uint16_t valid = 0;  // the bin has samples
+    uint16_t unused = 0;
+
+    static BinDecision from(const BinEstimate& e) {
+        BinDecision d;
+        d.valid = e.valid ? 1 : 0;
+        for (int c = 0; c < 3; ++c) {
+            d.factorR[c] = toBfloat16(e.factorR[c]);
+            d.factorS[c] = toBfloat16(e.factorS[c]);
+        }
+        return d;
+    }
+    Rgb rouletteFactor() const {
+        return Rgb(fromBfloat16(factorR[0]), fromBfloat16(factorR[1]), fromBfloat16(factorR[2]));
+    }
+    Rgb splittingFactor() const {
+        return Rgb(fromBfloat16(factorS[0]), fromBfloat16(factorS[1]), fromBfloat16(factorS[2]));
+    }
+};
+static_assert(sizeof(BinDecision) == 16, "four bin decisions share a cache line");
+
 class StatisticsCache {
 public:
     static constexpr int kDirectionResolution = 4;
@@ -140,9 +173,17 @@ public:
         return size_t(findLeaf(kind, position)) * kBinCount + size_t(directionBin(direction));
     }
     const BinEstimate& estimateAt(size_t slot) const { return resolved_[slot]; }
-    // Starts loading a slot's estimate: the read at the decision misses the cache almost
-    // always, and the caller has the vertex's shading to do in the meantime.
-    void prefetchEstimate(size_t slot) const { __builtin_prefetch(&resolved_[slot]); }
+    // The same bin's EARS decision data (only with CacheParams::earsDecisions).
+    const BinDecision& decisionAt(size_t slot) const { return decisions_[slot]; }
+    // Starts loading what a decision at the slot will read (the decision table if there is
+    // one): that read misses the cache almost always, and the caller has the vertex's
+    // shading to do in the meantime.
+    void prefetchForDecision(size_t slot) const {
+        if (!decisions_.empty())
+            __builtin_prefetch(&decisions_[slot]);
+        else
+            __builtin_prefetch(&resolved_[slot]);
+    }
     void splatAt(size_t slot, const Rgb& sum, const Rgb& sumSq, double cost, int n);
 
     // Single-threaded, between passes: subtree sums, derived estimates, leaf splits.
@@ -157,7 +198,7 @@ public:
     size_t leafCount(VertexKind kind) const;
     size_t memoryBytes() const;
     // Bytes per node counted against the memory cap (the within-vertex sums add to it).
-    static size_t nodeBytes(bool withinVertexVariance = false);
+    static size_t nodeBytes(bool withinVertexVariance = false, bool earsDecisions = false);
     // The descent grid's largest size, reserved within the memory cap.
     static size_t gridBytes() {
         return kKindCount * (size_t(1) << (3 * kMaxGridDepth)) * sizeof(int32_t);
@@ -218,7 +259,7 @@ private:
     void split(int node);
     void accumulate(int node);
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
-                 std::vector<BinEstimate>& derived);
+                 const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived);
     void collectLeaves(int node, std::vector<int>& leaves) const;
     bool canSplit() const;
 
@@ -227,12 +268,16 @@ private:
     std::deque<Node> nodes_;
     std::vector<TraversalNode> tree_;
     int gridDepth_ = 0, gridResolution_ = 1;
-    Vec3 gridScale_;  // cells per unit length along each axis
+    Vec3 gridScale_;             // cells per unit length along each axis
     std::vector<int32_t> grid_;  // kind * gridResolution_^3 + cell -> node
     // For every leaf and bin, the estimate of its deepest usable ancestor, resolved at
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
     std::vector<BinEstimate, HugePageAllocator<BinEstimate>> resolved_;
+    // Every node's own estimate: rebuild()'s scratch, kept so that its pages stay mapped.
+    std::vector<BinEstimate, HugePageAllocator<BinEstimate>> derived_;
+    // BinDecision::from(resolved_[slot]) per slot, with CacheParams::earsDecisions.
+    std::vector<BinDecision, HugePageAllocator<BinDecision>> decisions_;
     // The within-vertex sums of every node and bin (training, and subtree totals), indexed
     // node * kBinCount + bin; empty unless params_.withinVertexVariance, so that the default
     // cache pays neither their memory nor their adds.
@@ -278,7 +323,8 @@ inline int StatisticsCache::gridCell(const Vec3& p) const {
 }
 
 inline int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
-    const size_t cells = size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
+    const size_t cells =
+        size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
     int node = grid_[size_t(kind == VertexKind::Surface ? 0 : 1) * cells + size_t(gridCell(p))];
     while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
     return node;

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     std::stringstream ss(methods);
     for (std::string m; std::getline(ss, m, ',');) list.push_back(m);
     std::vector<double> best(list.size(), 0.0);
-    std::vector<std::vector<double>> rates(list.size());
+    std::vector<std::vector<double>> rates(list.size()), costs(list.size());
     std::vector<nlohmann::json> stats(list.size());
     // Interleave methods so slow drifts of the machine hit all of them alike; the ratio of
     // each round is taken within the round, and the median over rounds is reported.
@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
             const SessionResult result = runRenderSession(*scene, options, nullptr);
             const double rate = result.stats["rays_per_second"].get<double>();
             rates[i].push_back(rate);
+            costs[i].push_back(result.stats["mean_cost_per_sample"].get<double>());
             if (rate > best[i]) {
                 best[i] = rate;
                 stats[i] = result.stats;
@@ -90,6 +91,8 @@ int main(int argc, char** argv) {
             ratios.push_back(rates[0][size_t(r)] > 0 ? rates[i][size_t(r)] / rates[0][size_t(r)]
                                                      : 0.0);
         out["methods"][list[i]] = {{"rays_per_second_best", best[i]},
+                                   {"rays_per_second_per_round", rates[i]},
+                                   {"rays_per_sample_per_round", costs[i]},
                                    {"ratio_to_" + list[0] + "_of_best", best[i] / best[0]},
                                    {"ratio_to_" + list[0] + "_per_round", ratios},
                                    {"ratio_to_" + list[0] + "_median", median(ratios)},

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/rng.h"
 #include "rrs/adrrs_policy.h"
 #include "rrs/ears_policy.h"
 #include "rrs/fixed_point.h"
@@ -126,6 +127,43 @@ TEST(EarsPolicy, PreparedSlotGivesTheSameDecisionsAndSplats) {
     EXPECT_EQ(prepared.factor(copy), 1.0f);
     // Policies without a cache have no slot to prepare.
     EXPECT_EQ(ClassicRrPolicy().prepareVertex(VertexKind::Surface, p, d), -1);
+}
+
+// EARS decides from the compact bfloat16 table: its factor must be the one the full
+// float estimate gives, up to the table's rounding (relative 2^-8 in the bin factors,
+// so at most 2^-9 in q).
+TEST(EarsPolicy, CompactDecisionTableMatchesTheFullEstimate) {
+    const RrsParams params = testParams();
+    EarsPolicy policy(params, true);
+    Pcg32 rng(21, 4);
+    std::vector<Vec3> points;
+    for (int i = 0; i < 40; ++i)
+        points.push_back(Vec3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()));
+    for (int iteration = 0; iteration <= params.pretrainIterations; ++iteration) {
+        policy.beginIteration(iteration);
+        for (const Vec3& p : points)
+            for (int i = 0; i < 30; ++i) {
+                // Values that bfloat16 cannot hold exactly.
+                const float lr = 0.37f * rng.nextFloat() + (i % 3 == 0 ? 1.113f : 0.0f);
+                policy.record(vertex(p, 6, Rgb(1.0f)), Rgb(lr, 0.7f * lr, 0.3f * lr),
+                              Rgb(lr * lr, 0.49f * lr * lr, 0.09f * lr * lr), 1.7, 1);
+            }
+        policy.endIteration(2.3);
+    }
+    int compared = 0;
+    for (const Vec3& p : points)
+        for (float w : {0.05f, 0.3f, 1.0f, 4.0f}) {
+            const VertexContext ctx = vertex(p, 6, Rgb(w, 1.3f * w, 0.6f * w));
+            const BinEstimate e = policy.cache().lookup(VertexKind::Surface, p, ctx.direction);
+            ASSERT_TRUE(e.valid);
+            const float full = earsFactor(ctx.relativeWeight, e.factorR, e.factorS,
+                                          policy.imageFactor(), true, kClamp);
+            EXPECT_NEAR(policy.factor(ctx), full, std::ldexp(full, -9) + 1e-7f) << w;
+            ++compared;
+        }
+    EXPECT_EQ(compared, 160);
+    // Only EARS pays for the table.
+    EXPECT_GT(StatisticsCache::nodeBytes(false, true), StatisticsCache::nodeBytes(false, false));
 }
 
 TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
