@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <algorithm>
+#include <cmath>
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -76,6 +77,27 @@ int main(int argc, char** argv) {
         const size_t n = v.size();
         return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
     };
+    // The per-round ratios scatter by several per cent on this shared machine: report
+    // their mean with a 95 % interval (Student t, normal beyond 30 rounds) as well.
+    const auto meanOf = [](const std::vector<double>& v) {
+        double sum = 0;
+        for (double x : v) sum += x;
+        return v.empty() ? 0.0 : sum / double(v.size());
+    };
+    const auto ci95 = [&](const std::vector<double>& v) {
+        const size_t n = v.size();
+        if (n < 2) return std::vector<double>{};
+        const double m = meanOf(v);
+        double ss = 0;
+        for (double x : v) ss += (x - m) * (x - m);
+        static const double t975[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
+                                      2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
+                                      2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+                                      2.060,  2.056, 2.052, 2.048, 2.045};
+        const double t = n - 1 <= 29 ? t975[n - 2] : 1.96;
+        const double half = t * std::sqrt(ss / double(n - 1) / double(n));
+        return std::vector<double>{m - half, m + half};
+    };
     nlohmann::json out;
     out["scene"] = scenePath;
     out["threads"] = nThreads;
@@ -96,6 +118,8 @@ int main(int argc, char** argv) {
                                    {"ratio_to_" + list[0] + "_of_best", best[i] / best[0]},
                                    {"ratio_to_" + list[0] + "_per_round", ratios},
                                    {"ratio_to_" + list[0] + "_median", median(ratios)},
+                                   {"ratio_to_" + list[0] + "_mean", meanOf(ratios)},
+                                   {"ratio_to_" + list[0] + "_mean_95ci", ci95(ratios)},
                                    {"wall_seconds", stats[i]["wall_seconds"]},
                                    {"rays", stats[i]["rays"]}};
     }
