@@ -118,45 +118,71 @@ double IterationMerger::weightOf(double spp, double variance) const {
     return spp / variance;
 }
 
+void IterationMerger::accumulate(const Image& mean, double weight) {
+    const std::vector<Rgb>& px = mean.pixels();
+    if (sum_.empty()) sum_.assign(px.size() * 3, 0.0);
+    for (size_t i = 0; i < px.size(); ++i)
+        for (int c = 0; c < 3; ++c) sum_[3 * i + c] += weight * double(px[i][c]);
+    weightSum_ += weight;
+}
+
 void IterationMerger::add(const Image& mean, double spp, double variance) {
-    if (!first_.empty() && (mean.width() != first_.width() || mean.height() != first_.height()))
+    const Image& reference = first_.empty() ? mean : first_;
+    if (!weights_.empty() &&
+        (mean.width() != reference.width() || mean.height() != reference.height()))
         throw std::invalid_argument("IterationMerger: iteration images differ in resolution");
-    if (first_.empty()) {
-        first_ = mean;
-        firstSpp_ = spp;
-        sum_.assign(mean.pixels().size() * 3, 0.0);
-        weights_.push_back(weightByVariance_ ? 0.0 : spp);
+    const size_t index = weights_.size();
+    if (!weightByVariance_) {
+        if (index == 0) first_ = mean;  // only for the resolution check
+        accumulate(mean, spp);
+        weights_.push_back(spp);
         return;
     }
-    const double w = weightOf(spp, variance);
-    const std::vector<Rgb>& px = mean.pixels();
-    for (size_t i = 0; i < px.size(); ++i)
-        for (int c = 0; c < 3; ++c) sum_[3 * i + c] += w * double(px[i][c]);
-    weightSum_ += w;
-    weights_.push_back(w);
-    // Iteration 0 takes the variance of iteration 1, the first one measured against a
-    // real pixel estimate.
-    if (weights_.size() == 2 && weightByVariance_) weights_[0] = weightOf(firstSpp_, variance);
+    if (index == 0) {
+        first_ = mean;
+        firstSpp_ = spp;
+        weights_.push_back(spp);
+    } else if (index == 1) {
+        second_ = mean;
+        secondSpp_ = spp;
+        firstVariance_ = variance;  // V_1
+        weights_.push_back(spp);
+    } else if (index == 2) {
+        // V_1 weights iterations 0 and 2, V_2 iteration 1.
+        weights_[0] = weightOf(firstSpp_, firstVariance_);
+        weights_[1] = weightOf(secondSpp_, variance);
+        weights_.push_back(weightOf(spp, firstVariance_));
+        accumulate(first_, weights_[0]);
+        accumulate(second_, weights_[1]);
+        accumulate(mean, weights_[2]);
+        second_ = Image();
+    } else {
+        weights_.push_back(weightOf(spp, previousVariance_));
+        accumulate(mean, weights_.back());
+    }
+    previousVariance_ = variance;
 }
 
 Image IterationMerger::merged() const {
-    if (first_.empty()) return {};
+    if (weights_.empty()) return {};
+    const bool pending = weightByVariance_ && weights_.size() <= 2;
     Image out(first_.width(), first_.height());
-    const double w0 = weights_[0];
-    const double total = weightSum_ + w0;
-    const std::vector<Rgb>& first = first_.pixels();
     std::vector<Rgb>& px = out.pixels();
-    for (size_t i = 0; i < px.size(); ++i) {
-        for (int c = 0; c < 3; ++c) {
-            // Only iteration 0 so far (its weight may still be 0): it is the image.
-            const double v = total > 0 ? (sum_[3 * i + c] + w0 * double(first[i][c])) / total
-                                       : double(first[i][c]);
-            px[i][c] = static_cast<float>(v);
-        }
+    if (pending) {
+        // spp-weighted until the neighbouring variances exist.
+        const double total = firstSpp_ + (second_.empty() ? 0.0 : secondSpp_);
+        for (size_t i = 0; i < px.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                double v = firstSpp_ * double(first_.pixels()[i][c]);
+                if (!second_.empty()) v += secondSpp_ * double(second_.pixels()[i][c]);
+                px[i][c] = static_cast<float>(total > 0 ? v / total : first_.pixels()[i][c]);
+            }
+        return out;
     }
+    for (size_t i = 0; i < px.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+            px[i][c] = static_cast<float>(weightSum_ > 0 ? sum_[3 * i + c] / weightSum_ : 0.0);
     return out;
 }
-
-std::vector<double> IterationMerger::weights() const { return weights_; }
 
 }  // namespace ears

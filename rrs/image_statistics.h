@@ -96,24 +96,37 @@ class IterationMerger {
 public:
     explicit IterationMerger(bool weightByVariance) : weightByVariance_(weightByVariance) {}
 
-    // `mean` is the iteration's per-pixel mean over its `spp` samples; all iterations must
-    // have the same resolution.
+    // `mean` is the iteration's per-pixel mean over its `spp` samples, `variance` its V
+    // (measured against that iteration's pixel estimate); all iterations must have the
+    // same resolution.
+    //
+    // Learning methods weight iteration i by spp_i / V, with V measured in a *neighbouring*
+    // iteration: V_(i-1) for i >= 2, V_1 for iteration 0 (its own V is measured against the
+    // constant first estimate) and V_2 for iteration 1. V_i itself comes from iteration i's
+    // samples, and on a small image one sample can dominate it (a bright path in a dark
+    // pixel has a squared relative error of 1e4 and more), so weights from the own V give
+    // such samples almost no weight and bias the merge (by 60 % at 8 x 8 pixels in
+    // tests/render/rrs_unbiased_test.cpp). Until iteration 2 is added the weights are
+    // spp_i (no neighbouring V exists yet for iteration 1).
     void add(const Image& mean, double spp, double variance);
     // Empty before the first add().
     Image merged() const;
     // The weight currently given to every iteration added so far (iteration 0 first).
-    std::vector<double> weights() const;
+    std::vector<double> weights() const { return weights_; }
     int iterations() const { return int(weights_.size()); }
 
 private:
     double weightOf(double spp, double variance) const;
+    void accumulate(const Image& mean, double weight);
 
     bool weightByVariance_;
-    std::vector<double> sum_;  // sum over iterations >= 1 of w_i img_i (per channel)
-    double weightSum_ = 0;     // sum over iterations >= 1 of w_i
-    Image first_;              // iteration 0, kept apart until V_1 is known
-    double firstSpp_ = 0;
-    std::vector<double> weights_;  // weights as assigned (w_0 updated when V_1 arrives)
+    std::vector<double> sum_;  // sum of w_i img_i over iterations with final weights
+    double weightSum_ = 0;
+    // Iterations 0 and 1 wait for V_1 and V_2 (learning methods only).
+    Image first_, second_;
+    double firstSpp_ = 0, secondSpp_ = 0, firstVariance_ = 0;
+    double previousVariance_ = 0;  // V of the last iteration added
+    std::vector<double> weights_;
 };
 
 }  // namespace ears

@@ -110,6 +110,10 @@ private:
             SurfaceInteraction si;
             const bool hit = scene_.intersect(ray, si);
             const float tEnd = hit ? si.t : ray.tMax;
+            // The surface vertex's decision data load during the medium walk (wasted, and
+            // cheap, when the path scatters in the medium or crosses a null boundary).
+            const int64_t surfaceSlot =
+                learns_ && hit ? policy_.prepareVertex(VertexKind::Surface, si.p, ray.d) : -1;
             if (st.medium) {
                 const Medium& medium = *st.medium;
                 // Emission found on this segment belongs to a path of length depth + 1,
@@ -173,7 +177,7 @@ private:
             // path continue at the depth limit: crossing it is not a bounce (Mitsuba 3).
             const bool passable = (bsdf.lobes() & kLobeNull) != 0;
             if (st.depth + 1 < maxDepth_ || passable)
-                L += scatterAtSurface(si, st, scope);
+                L += scatterAtSurface(si, st, scope, surfaceSlot);
             else if (unlimited_)
                 scope.counters.depthCapHits++;
             return L;
@@ -284,8 +288,9 @@ private:
         return sum;
     }
 
-    Rgb scatterAtSurface(const SurfaceInteraction& si, const VolPathState& st,
-                         SampleScope& scope) const {
+    // `cacheSlot`: what RrsPolicy::prepareVertex returned for the vertex (-1: not asked).
+    Rgb scatterAtSurface(const SurfaceInteraction& si, const VolPathState& st, SampleScope& scope,
+                         int64_t cacheSlot) const {
         const int vertexDepth = st.depth + 1;
         const Bsdf& bsdf = *si.shape->bsdf;
         const BsdfQuery query{si.uv};
@@ -299,6 +304,7 @@ private:
         ctx.throughput = st.weights.beta / st.weights.rU.average();
         ctx.relativeWeight = ctx.throughput * st.relativeScale;
         ctx.smooth = smooth;
+        ctx.cacheSlot = cacheSlot;
         float q = 1.0f;
         if (smooth) {
             if (learns_ ? policy_.usesAlbedo() : usesAlbedo_) ctx.albedo = bsdf.albedo(query);

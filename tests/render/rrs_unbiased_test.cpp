@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "render_test_util.h"
 
@@ -43,26 +45,54 @@ const char* kBox = R"(
   </shape>
 </scene>)";
 
-TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
-    auto scene = test::sceneFromXml(kBox);
-    const SessionResult reference = test::renderScene(*scene, 20000, "none", 1000);
+// The same box filled in part by a scattering medium (a sphere with a null boundary),
+// rendered by volpath: EARS and ADRRS then decide at medium vertices too, from the
+// cache's second octree, and at surface vertices inside and outside the medium.
+const char* kFoggyBox = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="45"/>
+    <transform name="to_world"><lookat origin="0, 0, 3.4" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+  </sensor>
+  <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.7"/></bsdf>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><translate y="-1"/></transform><ref id="white"/></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1"/></transform><ref id="white"/></shape>
+  <shape type="rectangle"><transform name="to_world"><translate z="-1"/></transform><ref id="white"/></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="90"/><translate x="-1"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.1, 0.1"/></bsdf></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="-90"/><translate x="1"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.5, 0.1"/></bsdf></shape>
+  <medium type="homogeneous" id="fog">
+    <rgb name="sigma_t" value="1.5, 2, 3"/>
+    <rgb name="albedo" value="0.8"/>
+    <phase type="hg"><float name="g" value="0.3"/></phase>
+  </medium>
+  <shape type="sphere"><point name="center" x="0.1" y="-0.3" z="0"/><float name="radius" value="0.6"/>
+    <bsdf type="null"/><ref name="interior" id="fog"/></shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="90"/><translate y="0.99"/></transform>
+    <emitter type="area"><rgb name="radiance" value="20"/></emitter>
+  </shape>
+</scene>)";
+
+struct Variant {
+    const char* method;
+    bool withinVertexVariance;  // --split-variance within
+};
+
+// Renders `runs` independent images per variant and t-tests every pixel and channel
+// against the reference; returns the split-vertex count of each variant.
+std::vector<double> expectAgreesWithReference(const Scene& scene, double referenceSpp,
+                                              const std::vector<Variant>& variants, int runs,
+                                              int spp) {
+    const SessionResult reference = test::renderScene(scene, int(referenceSpp), "none", 1000);
     const Image refMean = reference.film->mean();
     const Image refVar = reference.film->sampleVariance();
-    const double refSpp = 20000;
-
-    // 256 spp per run: the learning methods roulette hard in dark pixels (q down to 0.05,
-    // weights up to 20x per vertex), so a run's pixel mean is heavy-tailed at low spp and a
-    // t-test on 24 runs would be invalid (at 48 spp the corner pixel's rare bright paths
-    // are simply not seen yet). At 256 spp the run means are close enough to normal.
-    const int runs = 24, spp = 256;
     const double pixels = 3.0 * refMean.width() * refMean.height();
-    struct Variant {
-        const char* method;
-        bool withinVertexVariance;  // --split-variance within
-    };
-    double binVarianceSplits = -1;
-    for (const Variant variant : {Variant{"classic", false}, Variant{"adrrs", false},
-                                  Variant{"ears-rrs", false}, Variant{"ears-rrs", true}}) {
+    std::vector<double> splits;
+    for (const Variant& variant : variants) {
         const char* method = variant.method;
         SCOPED_TRACE(std::string(method) +
                      (variant.withinVertexVariance ? " (within-vertex variance)" : ""));
@@ -75,14 +105,14 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
             options.withinVertexVariance = variant.withinVertexVariance;
             options.rrDepth = 2;
             options.seed = uint64_t(k) + 1;
-            const SessionResult r = runRenderSession(*scene, options, nullptr);
+            const SessionResult r = runRenderSession(scene, options, nullptr);
             splitVertices += double(r.run.counters.splitVertices);
             killedVertices += double(r.run.counters.killedVertices);
             const auto& px = r.images.color.pixels();
             for (size_t i = 0; i < px.size(); ++i)
                 for (int c = 0; c < 3; ++c) {
                     const double v = px[i][c];
-                    ASSERT_TRUE(std::isfinite(v));
+                    EXPECT_TRUE(std::isfinite(v));
                     sum[3 * i + size_t(c)] += v;
                     sumSq[3 * i + size_t(c)] += v * v;
                 }
@@ -93,13 +123,7 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
         if (std::string(method) != "classic") {
             EXPECT_GT(splitVertices, 0);
         }
-        // Same seeds as the bin-variance run: unless the within-vertex variance changed some
-        // factor, the runs would be identical and this variant would test nothing new.
-        if (variant.withinVertexVariance) {
-            EXPECT_NE(splitVertices, binVarianceSplits);
-        } else if (std::string(method) == "ears-rrs") {
-            binVarianceSplits = splitVertices;
-        }
+        splits.push_back(splitVertices);
 
         const double level = test::sidakLevel(1e-3, pixels);
         int failures = 0;
@@ -108,7 +132,7 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
                 const size_t j = 3 * i + size_t(c);
                 const double mean = sum[j] / runs;
                 const double var = std::max(0.0, (sumSq[j] - runs * mean * mean) / (runs - 1));
-                const double se = std::sqrt(var / runs + refVar.pixels()[i][c] / refSpp);
+                const double se = std::sqrt(var / runs + refVar.pixels()[i][c] / referenceSpp);
                 const double t = (mean - refMean.pixels()[i][c]) / std::max(se, 1e-9);
                 const double p = test::twoSidedStudentP(t, runs - 1);
                 if (p < level && failures++ < 5)
@@ -118,6 +142,28 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
             }
         EXPECT_EQ(failures, 0);
     }
+    return splits;
+}
+
+TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
+    auto scene = test::sceneFromXml(kBox);
+    // 256 spp per run: the learning methods roulette hard in dark pixels (q down to 0.05,
+    // weights up to 20x per vertex), so a run's pixel mean is heavy-tailed at low spp and a
+    // t-test on 24 runs would be invalid (at 48 spp the corner pixel's rare bright paths
+    // are simply not seen yet). At 256 spp the run means are close enough to normal.
+    const std::vector<double> splits = expectAgreesWithReference(
+        *scene, 20000,
+        {{"classic", false}, {"adrrs", false}, {"ears-rrs", false}, {"ears-rrs", true}}, 24, 256);
+    // Same seeds as the bin-variance run: unless the within-vertex variance changed some
+    // factor, the runs would be identical and that variant would test nothing new.
+    EXPECT_NE(splits[3], splits[2]);
+}
+
+TEST(RrsUnbiased, VolumetricPathsAgreeWithTheReference) {
+    auto scene = test::sceneFromXml(kFoggyBox);
+    ASSERT_TRUE(scene->hasMedia());
+    expectAgreesWithReference(*scene, 20000,
+                              {{"classic", false}, {"adrrs", false}, {"ears-rrs", false}}, 24, 256);
 }
 
 }  // namespace

@@ -148,22 +148,67 @@ Image constantImage(float v) {
     return img;
 }
 
-TEST(IterationMerger, InverseVarianceWeightsWithIterationZeroReweighted) {
+// Iteration i is weighted by spp_i / V of a neighbouring iteration (V_1 for 0 and 2, V_2
+// for 1, V_(i-1) beyond), never by its own V; spp weights until iteration 2 arrives.
+TEST(IterationMerger, InverseVarianceWeightsFromNeighbouringIterations) {
     IterationMerger merger(true);
-    merger.add(constantImage(1.0f), 4, 123.0);  // V_0 is ignored
+    merger.add(constantImage(1.0f), 4, 123.0);  // V_0 is never used
     EXPECT_FLOAT_EQ(merger.merged().at(0, 0).r, 1.0f);
-    EXPECT_EQ(merger.weights()[0], 0.0);
+    EXPECT_EQ(merger.weights(), (std::vector<double>{4}));
     merger.add(constantImage(2.0f), 8, 0.5);
-    std::vector<double> w = merger.weights();
-    ASSERT_EQ(w.size(), 2u);
-    EXPECT_DOUBLE_EQ(w[0], 4 / 0.5);  // spp_0 / V_1
-    EXPECT_DOUBLE_EQ(w[1], 8 / 0.5);
+    EXPECT_EQ(merger.weights(), (std::vector<double>{4, 8}));
+    EXPECT_NEAR(merger.merged().at(0, 0).r, (4 * 1.0 + 8 * 2.0) / 12, 1e-6);
     merger.add(constantImage(4.0f), 16, 0.25);
+    std::vector<double> w = merger.weights();
+    ASSERT_EQ(w.size(), 3u);
+    EXPECT_DOUBLE_EQ(w[0], 4 / 0.5);   // spp_0 / V_1
+    EXPECT_DOUBLE_EQ(w[1], 8 / 0.25);  // spp_1 / V_2
+    EXPECT_DOUBLE_EQ(w[2], 16 / 0.5);  // spp_2 / V_1
+    merger.add(constantImage(8.0f), 16, 100.0);
     w = merger.weights();
-    EXPECT_DOUBLE_EQ(w[2], 16 / 0.25);
-    const double expected = (w[0] * 1 + w[1] * 2 + w[2] * 4) / (w[0] + w[1] + w[2]);
-    EXPECT_NEAR(merger.merged().at(0, 0).g, expected, 1e-6);
-    EXPECT_NEAR(merger.merged().at(1, 0).b, 2 * expected, 1e-6);
+    EXPECT_DOUBLE_EQ(w[3], 16 / 0.25);  // spp_3 / V_2: its own V of 100 plays no part
+    const double expected =
+        (w[0] * 1 + w[1] * 2 + w[2] * 4 + w[3] * 8) / (w[0] + w[1] + w[2] + w[3]);
+    EXPECT_NEAR(merger.merged().at(0, 0).g, expected, 1e-5);
+    EXPECT_NEAR(merger.merged().at(1, 0).b, 2 * expected, 1e-5);
+    EXPECT_THROW(merger.add(Image(3, 3), 1, 1), std::invalid_argument);
+}
+
+// Why the own V must not weight its iteration: a pixel whose rare bright sample also
+// drives V. Each iteration's pixel value is 10 with probability 0.1 (else 0; mean 1), and
+// V is 100x larger exactly when the pixel is bright. Weighting by the own V pulls the
+// merge to about 0.1. The neighbouring-V rule is not exactly unbiased either (the weight
+// of iteration i, from V_(i-1), sits in the normaliser of image i - 1), but its bias,
+// bounded above by the measured bias plus four standard errors, must be under a quarter
+// of the own-V rule's in this worst case.
+TEST(IterationMerger, NeighbouringVarianceWeightsCutTheBiasWhenVFollowsThePixel) {
+    Pcg32 rng(9, 2);
+    const int merges = 4000, iterationsPerMerge = 12;
+    double sum = 0, sumSq = 0, ownSum = 0;
+    for (int m = 0; m < merges; ++m) {
+        IterationMerger merger(true);
+        double ownWeighted = 0, ownWeights = 0;
+        for (int i = 0; i < iterationsPerMerge; ++i) {
+            const bool bright = rng.nextFloat() < 0.1f;
+            const float value = bright ? 10.0f : 0.0f;
+            const double variance = bright ? 50.0 : 0.5;
+            merger.add(constantImage(value), 1, variance);
+            if (i >= 1) {  // the own-V rule, for comparison
+                ownWeighted += value / variance;
+                ownWeights += 1 / variance;
+            }
+        }
+        const double v = merger.merged().at(0, 0).r;
+        sum += v;
+        sumSq += v * v;
+        ownSum += ownWeighted / ownWeights;
+    }
+    const double mean = sum / merges;
+    const double se = std::sqrt((sumSq / merges - mean * mean) / (merges - 1));
+    const double ownBias = std::fabs(ownSum / merges - 1.0);
+    EXPECT_GT(ownBias, 0.5);  // the failure the rule avoids is real here
+    EXPECT_LT(std::fabs(mean - 1.0) + 4 * se, 0.25 * ownBias)
+        << "neighbouring rule " << mean << " +- " << se << ", own-V rule bias " << ownBias;
 }
 
 TEST(IterationMerger, SppWeightsForNonLearningMethods) {
