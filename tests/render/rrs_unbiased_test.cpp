@@ -17,15 +17,19 @@
 namespace ears {
 namespace {
 
-// A small closed box with diffuse walls, a rough metal sphere and a diffuse sphere, lit by
-// a small area light: multiple bounces, glossy and diffuse vertices, no caustics.
-const char* kBox = R"(
+// A small closed box with diffuse walls lit by a small area light under the ceiling,
+// with `contents` inside, at `resolution` x `resolution` pixels.
+std::string boxScene(const std::string& integrator, int resolution, const std::string& contents) {
+    const std::string size = std::to_string(resolution);
+    return R"(
 <scene version="3.0.0">
-  <integrator type="path"><integer name="max_depth" value="8"/></integrator>
+  <integrator type=")" +
+           integrator + R"("><integer name="max_depth" value="8"/></integrator>
   <sensor type="perspective">
     <float name="fov" value="45"/>
     <transform name="to_world"><lookat origin="0, 0, 3.4" target="0, 0, 0" up="0, 1, 0"/></transform>
-    <film type="hdrfilm"><integer name="width" value="10"/><integer name="height" value="10"/></film>
+    <film type="hdrfilm"><integer name="width" value=")" +
+           size + R"("/><integer name="height" value=")" + size + R"("/></film>
   </sensor>
   <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.7"/></bsdf>
   <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><translate y="-1"/></transform><ref id="white"/></shape>
@@ -34,48 +38,34 @@ const char* kBox = R"(
   <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="90"/><translate x="-1"/></transform>
     <bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.1, 0.1"/></bsdf></shape>
   <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="-90"/><translate x="1"/></transform>
-    <bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.5, 0.1"/></bsdf></shape>
-  <shape type="sphere"><point name="center" x="-0.4" y="-0.6" z="-0.2"/><float name="radius" value="0.4"/>
-    <bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf></shape>
-  <shape type="sphere"><point name="center" x="0.45" y="-0.65" z="0.3"/><float name="radius" value="0.35"/>
-    <ref id="white"/></shape>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.5, 0.1"/></bsdf></shape>)" +
+           contents + R"(
   <shape type="rectangle">
     <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="90"/><translate y="0.99"/></transform>
     <emitter type="area"><rgb name="radiance" value="20"/></emitter>
   </shape>
 </scene>)";
+}
 
-// The same box filled in part by a scattering medium (a sphere with a null boundary),
-// rendered by volpath: EARS and ADRRS then decide at medium vertices too, from the
-// cache's second octree, and at surface vertices inside and outside the medium.
-const char* kFoggyBox = R"(
-<scene version="3.0.0">
-  <integrator type="volpath"><integer name="max_depth" value="8"/></integrator>
-  <sensor type="perspective">
-    <float name="fov" value="45"/>
-    <transform name="to_world"><lookat origin="0, 0, 3.4" target="0, 0, 0" up="0, 1, 0"/></transform>
-    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
-  </sensor>
-  <bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.7"/></bsdf>
-  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><translate y="-1"/></transform><ref id="white"/></shape>
-  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1"/></transform><ref id="white"/></shape>
-  <shape type="rectangle"><transform name="to_world"><translate z="-1"/></transform><ref id="white"/></shape>
-  <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="90"/><translate x="-1"/></transform>
-    <bsdf type="diffuse"><rgb name="reflectance" value="0.6, 0.1, 0.1"/></bsdf></shape>
-  <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="-90"/><translate x="1"/></transform>
-    <bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.5, 0.1"/></bsdf></shape>
+// A rough metal sphere and a diffuse sphere in the box: multiple bounces, glossy and
+// diffuse vertices, no caustics.
+const std::string kBox = boxScene("path", 10, R"(
+  <shape type="sphere"><point name="center" x="-0.4" y="-0.6" z="-0.2"/><float name="radius" value="0.4"/>
+    <bsdf type="roughconductor"><float name="alpha" value="0.3"/></bsdf></shape>
+  <shape type="sphere"><point name="center" x="0.45" y="-0.65" z="0.3"/><float name="radius" value="0.35"/>
+    <ref id="white"/></shape>)");
+
+// The box filled in part by a scattering medium (a sphere with a null boundary), rendered
+// by volpath: EARS and ADRRS then decide at medium vertices too, from the cache's second
+// octree, and at surface vertices inside and outside the medium.
+const std::string kFoggyBox = boxScene("volpath", 8, R"(
   <medium type="homogeneous" id="fog">
     <rgb name="sigma_t" value="1.5, 2, 3"/>
     <rgb name="albedo" value="0.8"/>
     <phase type="hg"><float name="g" value="0.3"/></phase>
   </medium>
   <shape type="sphere"><point name="center" x="0.1" y="-0.3" z="0"/><float name="radius" value="0.6"/>
-    <bsdf type="null"/><ref name="interior" id="fog"/></shape>
-  <shape type="rectangle">
-    <transform name="to_world"><scale value="0.2"/><rotate x="1" angle="90"/><translate y="0.99"/></transform>
-    <emitter type="area"><rgb name="radiance" value="20"/></emitter>
-  </shape>
-</scene>)";
+    <bsdf type="null"/><ref name="interior" id="fog"/></shape>)");
 
 struct Variant {
     const char* method;
