@@ -25,8 +25,9 @@ public:
     // Splats the vertex into its bin (reusing the slot factor() looked up, if any).
     void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
                 int n) override;
-    // Finds the vertex's cache slot and prefetches its bin estimate (not while
-    // pre-training, when decisions do not read it); record() reuses the slot.
+    // Finds the vertex's cache slot and prefetches what the decision there reads (not
+    // while pre-training, when decisions do not read it); factor() and record() reuse the
+    // slot.
     int64_t prepareVertex(VertexKind kind, const Vec3& position,
                           const Vec3& direction) const override;
     void beginIteration(int iteration) override;
