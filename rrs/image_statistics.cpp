@@ -127,13 +127,14 @@ void IterationMerger::accumulate(const Image& mean, double weight) {
 }
 
 void IterationMerger::add(const Image& mean, double spp, double variance) {
-    const Image& reference = first_.empty() ? mean : first_;
-    if (!weights_.empty() &&
-        (mean.width() != reference.width() || mean.height() != reference.height()))
+    if (weights_.empty()) {
+        width_ = mean.width();
+        height_ = mean.height();
+    } else if (mean.width() != width_ || mean.height() != height_) {
         throw std::invalid_argument("IterationMerger: iteration images differ in resolution");
+    }
     const size_t index = weights_.size();
     if (!weightByVariance_) {
-        if (index == 0) first_ = mean;  // only for the resolution check
         accumulate(mean, spp);
         weights_.push_back(spp);
         return;
@@ -145,13 +146,13 @@ void IterationMerger::add(const Image& mean, double spp, double variance) {
     } else if (index == 1) {
         second_ = mean;
         secondSpp_ = spp;
-        firstVariance_ = variance;  // V_1
+        varianceOfIterationOne_ = variance;
         weights_.push_back(spp);
     } else if (index == 2) {
         // V_1 weights iterations 0 and 2, V_2 iteration 1.
-        weights_[0] = weightOf(firstSpp_, firstVariance_);
+        weights_[0] = weightOf(firstSpp_, varianceOfIterationOne_);
         weights_[1] = weightOf(secondSpp_, variance);
-        weights_.push_back(weightOf(spp, firstVariance_));
+        weights_.push_back(weightOf(spp, varianceOfIterationOne_));
         accumulate(first_, weights_[0]);
         accumulate(second_, weights_[1]);
         accumulate(mean, weights_[2]);
@@ -166,7 +167,7 @@ void IterationMerger::add(const Image& mean, double spp, double variance) {
 Image IterationMerger::merged() const {
     if (weights_.empty()) return {};
     const bool pending = weightByVariance_ && weights_.size() <= 2;
-    Image out(first_.width(), first_.height());
+    Image out(width_, height_);
     std::vector<Rgb>& px = out.pixels();
     if (pending) {
         // spp-weighted until the neighbouring variances exist.

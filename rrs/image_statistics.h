@@ -122,10 +122,12 @@ private:
     bool weightByVariance_;
     std::vector<double> sum_;  // sum of w_i img_i over iterations with final weights
     double weightSum_ = 0;
+    int width_ = 0, height_ = 0;  // of the first iteration; all must match
     // Iterations 0 and 1 wait for V_1 and V_2 (learning methods only).
     Image first_, second_;
-    double firstSpp_ = 0, secondSpp_ = 0, firstVariance_ = 0;
-    double previousVariance_ = 0;  // V of the last iteration added
+    double firstSpp_ = 0, secondSpp_ = 0;
+    double varianceOfIterationOne_ = 0;  // V_1, for iterations 0 and 2
+    double previousVariance_ = 0;        // V of the last iteration added
     std::vector<double> weights_;
 };
 

@@ -81,8 +81,8 @@ void StatisticsCache::buildGrid() {
     const Vec3 extent = params_.bounds.extent();
     const auto scale = [&](float e) { return e > 0 ? float(gridResolution_) / e : 0.0f; };
     gridScale_ = Vec3(scale(extent.x), scale(extent.y), scale(extent.z));
-    const size_t cells =
-        size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
+    gridCells_ = size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
+    const size_t cells = gridCells_;
     grid_.assign(kKindCount * cells, 0);
     const Vec3 cellSize(extent.x / float(gridResolution_), extent.y / float(gridResolution_),
                         extent.z / float(gridResolution_));
@@ -94,7 +94,7 @@ void StatisticsCache::buildGrid() {
                     const Vec3 center = params_.bounds.lo + Vec3((float(x) + 0.5f) * cellSize.x,
                                                                  (float(y) + 0.5f) * cellSize.y,
                                                                  (float(z) + 0.5f) * cellSize.z);
-                    int node = k;
+                    int node = root(VertexKind(k));
                     while (tree_[node].firstChild >= 0 && nodes_[node].depth < gridDepth_)
                         node = tree_[node].firstChild + childIndex(node, center);
                     grid_[size_t(k) * cells +

@@ -268,6 +268,7 @@ private:
     std::deque<Node> nodes_;
     std::vector<TraversalNode> tree_;
     int gridDepth_ = 0, gridResolution_ = 1;
+    size_t gridCells_ = 1;       // gridResolution_^3, per kind
     Vec3 gridScale_;             // cells per unit length along each axis
     std::vector<int32_t> grid_;  // kind * gridResolution_^3 + cell -> node
     // For every leaf and bin, the estimate of its deepest usable ancestor, resolved at
@@ -323,9 +324,7 @@ inline int StatisticsCache::gridCell(const Vec3& p) const {
 }
 
 inline int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
-    const size_t cells =
-        size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
-    int node = grid_[size_t(kind == VertexKind::Surface ? 0 : 1) * cells + size_t(gridCell(p))];
+    int node = grid_[size_t(root(kind)) * gridCells_ + size_t(gridCell(p))];
     while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
     return node;
 }
