@@ -27,7 +27,9 @@ CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSp
       clamp_{params.splittingMin, params.splittingMax},
       classic_(params.rrDepth, params.classicMaxSurvival),
       cache_(withDecisionTable(cacheParamsFrom(params), earsDecisions)),
-      pretraining_(params.pretrainIterations > 0) {}
+      pretraining_(params.pretrainIterations > 0) {
+    usesAlbedo_ = pretraining_;
+}
 
 int64_t CachedLearningPolicy::prepareVertex(VertexKind kind, const Vec3& position,
                                             const Vec3& direction) const {
@@ -48,6 +50,7 @@ void CachedLearningPolicy::record(const VertexContext& ctx, const Rgb& lrSum, co
 
 void CachedLearningPolicy::beginIteration(int iteration) {
     pretraining_ = iteration < params_.pretrainIterations;
+    usesAlbedo_ = pretraining_;  // classic RR reads the albedo
 }
 
 void CachedLearningPolicy::endIteration(double) { cache_.rebuild(); }

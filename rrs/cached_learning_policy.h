@@ -21,7 +21,6 @@ public:
 
     bool learns() const override { return true; }
     bool needsPixelEstimate() const override { return true; }
-    bool usesAlbedo() const override { return pretraining_; }  // classic RR while pre-training
     // Splats the vertex into its bin (reusing the slot factor() looked up, if any).
     void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
                 int n) override;

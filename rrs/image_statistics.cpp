@@ -27,22 +27,6 @@ Rgb relativeErrorScale(const Rgb& pixelEstimate) {
     return Rgb(scale(pixelEstimate.r), scale(pixelEstimate.g), scale(pixelEstimate.b));
 }
 
-double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale) {
-    double e = 0;
-    for (int c = 0; c < 3; ++c) {
-        const double d = (double(value[c]) - double(pixelEstimate[c])) * double(scale[c]);
-        e += d * d;
-    }
-    return e / 3.0;
-}
-
-void ImageStatistics::Accumulator::addError(double squaredError, double cost) {
-    // A NaN sample is the largest outlier of all: rejected first, never summed.
-    if (std::isnan(squaredError)) squaredError = INFINITY;
-    ++count_;
-    push(squaredError, cost);
-}
-
 void ImageStatistics::Accumulator::push(double squaredError, double cost) {
     if (largest_.size() < keep_) {
         largest_.emplace_back(squaredError, cost);

@@ -3,6 +3,7 @@
 // with outlier rejection, giving the image factor sqrt(C / V) of the fixed point.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <mutex>
 #include <utility>
@@ -19,7 +20,15 @@ namespace ears {
 Rgb relativeErrorScale(const Rgb& pixelEstimate);
 // Squared relative error of one camera sample: mean_c ((L_c - I~_c) / (I~_c + 0.01))^2,
 // with `scale` = relativeErrorScale(I~).
-double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale);
+// Inline, as the accumulator below: both run once per camera sample.
+inline double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale) {
+    double e = 0;
+    for (int c = 0; c < 3; ++c) {
+        const double d = (double(value[c]) - double(pixelEstimate[c])) * double(scale[c]);
+        e += d * d;
+    }
+    return e / 3.0;
+}
 inline double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate) {
     return squaredRelativeError(value, pixelEstimate, relativeErrorScale(pixelEstimate));
 }
@@ -48,7 +57,19 @@ public:
         void add(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale, double cost) {
             addError(squaredRelativeError(value, pixelEstimate, scale), cost);
         }
-        void addError(double squaredError, double cost);
+        void addError(double squaredError, double cost) {
+            // A NaN sample is the largest outlier of all: rejected first, never summed.
+            if (std::isnan(squaredError)) squaredError = INFINITY;
+            ++count_;
+            // The common case inline: the sample is not among the largest kept so far.
+            if (largest_.size() == keep_ &&
+                (keep_ == 0 || squaredError <= largest_.front().first)) {
+                errorSum_ += squaredError;
+                costSum_ += cost;
+                return;
+            }
+            push(squaredError, cost);
+        }
         void clear();
         size_t count() const { return count_; }
 

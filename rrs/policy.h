@@ -56,9 +56,10 @@ public:
     // and costs per vertex when it is false.
     virtual bool learns() const { return false; }
     // True if the policy reads VertexContext::albedo: the integrator evaluates it (a BSDF
-    // texture lookup per vertex) only then. A learning policy's answer may change between
-    // iterations (it is asked per vertex); the others' answer is fixed.
-    virtual bool usesAlbedo() const { return false; }
+    // texture lookup per vertex) only then. A learning policy's answer changes between
+    // iterations, so integrators ask per vertex; hence a plain flag rather than a virtual
+    // call, which a policy sets in its constructor and in beginIteration().
+    bool usesAlbedo() const { return usesAlbedo_; }
     // True if the policy reads VertexContext::relativeWeight (needs a pixel estimate).
     virtual bool needsPixelEstimate() const { return false; }
 
@@ -90,6 +91,9 @@ public:
     // The learning policies' cache, for per-render statistics (nodes, memory); nullptr for
     // policies without one.
     virtual const StatisticsCache* statisticsCache() const { return nullptr; }
+
+protected:
+    bool usesAlbedo_ = false;
 };
 
 // No roulette, no splitting: q = 1 everywhere.
@@ -103,9 +107,10 @@ public:
 class ClassicRrPolicy final : public RrsPolicy {
 public:
     explicit ClassicRrPolicy(int startDepth = 5, float maxSurvival = 0.95f)
-        : startDepth_(startDepth), maxSurvival_(maxSurvival) {}
+        : startDepth_(startDepth), maxSurvival_(maxSurvival) {
+        usesAlbedo_ = true;
+    }
     std::string name() const override { return "classic"; }
-    bool usesAlbedo() const override { return true; }
     float factor(const VertexContext& ctx) const override;
 
 private:

@@ -29,6 +29,11 @@ using Clock = std::chrono::steady_clock;
 
 // Largest share of a time-budget render that denoising the pixel estimate may take.
 constexpr double kDenoiseTimeShare = 0.01;
+// Samples per pixel of albedo and normal the denoiser needs: features are nearly noise
+// free (one bounce, no lighting), so further pre-training iterations skip them unless the
+// user asked for the layers (PassOptions::auxiliary). A time budget's first iteration
+// usually has more than this already.
+constexpr double kDenoiserAuxiliarySpp = 16;
 
 // Adds `from` (weight wFrom) into `into` (weight wInto) pixel by pixel.
 void blendInto(Image& into, double wInto, const Image& from, double wFrom) {
@@ -86,7 +91,9 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
 
         policy.beginIteration(iteration);
         statistics.beginIteration();
-        Film film(width, height, policy.pretraining());
+        const bool auxiliary =
+            policy.pretraining() && (baseOptions.auxiliary || auxiliarySpp < kDenoiserAuxiliarySpp);
+        Film film(width, height, auxiliary);
         const bool lastIteration = budget.spp > 0
                                        ? iteration + 1 == int(sppSchedule.size())
                                        : iterationBudget.seconds >= budget.seconds - elapsed - 1e-9;
@@ -95,7 +102,7 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         options.statistics = &statistics;
         options.pixelEstimate = &pixelEstimate;
         options.firstSampleIndex = sampleIndex;
-        options.auxiliary = policy.pretraining();
+        options.auxiliary = auxiliary;
         options.recordFactors = baseOptions.recordFactors && lastIteration;
         const auto iterationStart = Clock::now();
         // Progress over the whole render, not the iteration.

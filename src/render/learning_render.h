@@ -37,8 +37,10 @@ struct LearningBudget {
 };
 
 struct LearningResult {
-    Image merged;                      // the final image
-    Image albedo, normal;              // auxiliary features (rendered during pre-training)
+    Image merged;  // the final image
+    // Auxiliary features, rendered during pre-training: until they have 16 spp, or in every
+    // pre-training iteration when PassOptions::auxiliary asks for the layers.
+    Image albedo, normal;
     std::unique_ptr<Film> factorFilm;  // RRS factor maps of the last iteration
     std::vector<IterationRecord> iterations;
     RenderRun run;  // summed over iterations

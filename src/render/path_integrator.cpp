@@ -44,7 +44,6 @@ public:
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;
         learns_ = policy.learns();
-        usesAlbedo_ = policy.usesAlbedo();
     }
 
     const char* name() const override { return "path"; }
@@ -111,7 +110,7 @@ private:
 
         float q = 1.0f;
         if (smooth) {
-            if (learns_ ? policy_.usesAlbedo() : usesAlbedo_) ctx.albedo = bsdf.albedo(query);
+            if (policy_.usesAlbedo()) ctx.albedo = bsdf.albedo(query);
             q = policy_.factor(ctx);
             // The splitting budget: once a camera sample's tree is large, stop splitting.
             // Any rule that depends only on the past keeps the estimator unbiased.
@@ -202,7 +201,6 @@ private:
     int maxDepth_ = 0;
     bool unlimited_ = true;
     bool learns_ = false;
-    bool usesAlbedo_ = true;
 };
 
 }  // namespace

@@ -27,6 +27,9 @@ struct RenderBudget {
 struct PassOptions {
     uint64_t seed = 0;
     int tileSize = 32;
+    // Albedo and normal per sample. renderLearning reads it as "the user wants the layers":
+    // it then gathers them in every pre-training iteration, not only until the denoiser has
+    // enough.
     bool auxiliary = false;
     // Pixel estimate for the relative prefix weight (null: 1 everywhere).
     const Image* pixelEstimate = nullptr;

@@ -130,6 +130,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     const uint64_t seed = options.seed.value_or(scene.sampler.seed);
     pass.seed = seed;
     pass.recordFactors = options.factorMaps;
+    pass.auxiliary = options.auxiliary;
     ProgressBar bar;
     ProgressCallback progress;
     if (options.progress) progress = [&bar](const PassProgress& p) { bar.update(p); };
@@ -172,7 +173,6 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     } else {
         result.film = std::make_unique<Film>(width, height, options.auxiliary);
         if (options.factorMaps) result.film->enableFactorMaps();
-        pass.auxiliary = options.auxiliary;
         result.run = renderPasses(scene, *integrator, *result.film, budget, pass, cancel, progress);
         bar.finish();
         result.images.color = result.film->mean();

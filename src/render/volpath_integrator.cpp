@@ -62,7 +62,6 @@ public:
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;
         learns_ = policy.learns();
-        usesAlbedo_ = policy.usesAlbedo();
     }
 
     const char* name() const override { return "volpath"; }
@@ -307,7 +306,7 @@ private:
         ctx.cacheSlot = cacheSlot;
         float q = 1.0f;
         if (smooth) {
-            if (learns_ ? policy_.usesAlbedo() : usesAlbedo_) ctx.albedo = bsdf.albedo(query);
+            if (policy_.usesAlbedo()) ctx.albedo = bsdf.albedo(query);
             q = rrsFactor(ctx, scope);
         }
         const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
@@ -440,7 +439,6 @@ private:
     int maxDepth_ = 0;
     bool unlimited_ = true;
     bool learns_ = false;
-    bool usesAlbedo_ = true;
 };
 
 }  // namespace
