@@ -30,11 +30,12 @@ inline double combineRrs(double gammaSplit, double gammaRoulette, bool allowSpli
 // throughput_c / (pixel estimate_c + 0.01), imageFactor = sqrt(C / V) of the image.
 //   qS = sqrt(mean_c T_c^2 factorS_c) * imageFactor, qR the same with factorR,
 //   q = qS if qS > 1 (and splitting allowed), else min(qR, 1); then clamped.
-// Evaluated in double so that huge prefix weights do not overflow. Inputs that carry no
-// decision (NaN anywhere, or 0 * inf) give the neutral factor 1 clamped to the range.
-// Inline: it runs at every vertex, and the call cost as much as the arithmetic.
-inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
-                        double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
+// Inputs that carry no decision (NaN anywhere, or 0 * inf) give the neutral factor 1
+// clamped to the range.
+//
+// The reference evaluation, in double so that huge prefix weights do not overflow.
+inline float earsFactorInDouble(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
+                                double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
     const double hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
     const double lo = std::min<double>(clamp.minFactor, hi);
     const auto clamped = [&](double q) { return static_cast<float>(std::clamp(q, lo, hi)); };
@@ -47,7 +48,7 @@ inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb
         if (factorS[c] != 0) sumS += t2 * double(factorS[c]);
         if (factorR[c] != 0) sumR += t2 * double(factorR[c]);
     }
-    // Compared squared, so at most one square root is taken (this runs at every vertex).
+    // Compared squared, so at most one square root is taken.
     if (!(imageFactor >= 0)) return clamped(1.0);
     const double scale = imageFactor * imageFactor / 3.0;
     const double qS2 = sumS * scale, qR2 = sumR * scale;
@@ -55,6 +56,31 @@ inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb
     // combineRrs() on the squares: qS if qS > 1 (splitting allowed), else min(qR, 1).
     if (allowSplitting && qS2 > 1.0) return clamped(std::sqrt(qS2));
     return clamped(qR2 < 1.0 ? std::sqrt(qR2) : 1.0);
+}
+
+// The same in float where float cannot go wrong, which is almost every vertex (it runs at
+// every one, and the double version's conversions and zero tests cost a third of the
+// policy's time): every weight is 0 or within [1e-15, 1e15], so T^2 neither overflows nor
+// underflows, and the sums are finite and at most 1e30 (overflow, NaN and 0 * inf fail
+// that test). Otherwise it defers to earsFactorInDouble(). The two agree to float rounding
+// (tests/rrs/fixed_point_test.cpp).
+inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
+                        double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
+    const auto representable = [](float t) { return t == 0.0f || (t >= 1e-15f && t <= 1e15f); };
+    const float t0 = relativeWeight[0] * relativeWeight[0],
+                t1 = relativeWeight[1] * relativeWeight[1],
+                t2 = relativeWeight[2] * relativeWeight[2];
+    const float scale = float(imageFactor * imageFactor * (1.0 / 3.0));
+    const float qS2 = (t0 * factorS[0] + t1 * factorS[1] + t2 * factorS[2]) * scale;
+    const float qR2 = (t0 * factorR[0] + t1 * factorR[1] + t2 * factorR[2]) * scale;
+    if (!(representable(relativeWeight[0]) && representable(relativeWeight[1]) &&
+          representable(relativeWeight[2]) && imageFactor >= 0 && qS2 <= 1e30f && qR2 <= 1e30f))
+        return earsFactorInDouble(relativeWeight, factorR, factorS, imageFactor, allowSplitting,
+                                  clamp);
+    const float hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
+    const float lo = std::min(clamp.minFactor, hi);
+    const float q2 = allowSplitting && qS2 > 1.0f ? qS2 : std::min(qR2, 1.0f);  // Eq. 27
+    return std::clamp(std::sqrt(std::max(q2, 0.0f)), lo, hi);
 }
 
 // --- the 2D toy problem -----------------------------------------------------------------

@@ -97,8 +97,11 @@ void StatisticsCache::buildGrid() {
                     int node = root(VertexKind(k));
                     while (tree_[node].firstChild >= 0 && nodes_[node].depth < gridDepth_)
                         node = tree_[node].firstChild + childIndex(node, center);
+                    // A cell inside one leaf names the leaf itself, so most lookups read
+                    // no tree node at all.
                     grid_[size_t(k) * cells +
-                          size_t((z * gridResolution_ + y) * gridResolution_ + x)] = node;
+                          size_t((z * gridResolution_ + y) * gridResolution_ + x)] =
+                        tree_[node].firstChild < 0 ? node : ~node;
                 }
         });
 }

@@ -268,9 +268,11 @@ private:
     std::deque<Node> nodes_;
     std::vector<TraversalNode> tree_;
     int gridDepth_ = 0, gridResolution_ = 1;
-    size_t gridCells_ = 1;       // gridResolution_^3, per kind
-    Vec3 gridScale_;             // cells per unit length along each axis
-    std::vector<int32_t> grid_;  // kind * gridResolution_^3 + cell -> node
+    size_t gridCells_ = 1;  // gridResolution_^3, per kind
+    Vec3 gridScale_;        // cells per unit length along each axis
+    // kind * gridResolution_^3 + cell -> the leaf containing the cell, or ~node for the
+    // interior node at the grid's depth whose subtree the lookup descends.
+    std::vector<int32_t> grid_;
     // For every leaf and bin, the estimate of its deepest usable ancestor, resolved at
     // rebuild() time so that a lookup is one descent and one read (entries of interior
     // nodes are unused).
@@ -324,8 +326,12 @@ inline int StatisticsCache::gridCell(const Vec3& p) const {
 }
 
 inline int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
-    int node = grid_[size_t(root(kind)) * gridCells_ + size_t(gridCell(p))];
-    while (tree_[node].firstChild >= 0) node = tree_[node].firstChild + childIndex(node, p);
+    const int entry = grid_[size_t(root(kind)) * gridCells_ + size_t(gridCell(p))];
+    if (entry >= 0) return entry;  // the cell lies inside this leaf
+    int node = ~entry;             // an interior node at the grid's depth
+    do {
+        node = tree_[node].firstChild + childIndex(node, p);
+    } while (tree_[node].firstChild >= 0);
     return node;
 }
 

@@ -2,11 +2,11 @@
 
 namespace ears {
 
-Film::Film(int width, int height, bool auxiliary)
+Film::Film(int width, int height, bool auxiliary, bool variance)
     : width_(width), height_(height), auxiliary_(auxiliary) {
     const size_t n = size_t(width) * size_t(height);
     sum_.assign(3 * n, 0.0);
-    sumSq_.assign(3 * n, 0.0);
+    if (variance) sumSq_.assign(3 * n, 0.0);
     count_.assign(n, 0);
     if (auxiliary) {
         albedo_.assign(3 * n, 0.0f);
@@ -16,10 +16,9 @@ Film::Film(int width, int height, bool auxiliary)
 
 void Film::addSample(int x, int y, const Rgb& L) {
     const size_t i = index(x, y);
-    for (int c = 0; c < 3; ++c) {
-        sum_[3 * i + c] += L[c];
-        sumSq_[3 * i + c] += double(L[c]) * L[c];
-    }
+    for (int c = 0; c < 3; ++c) sum_[3 * i + c] += L[c];
+    if (!sumSq_.empty())
+        for (int c = 0; c < 3; ++c) sumSq_[3 * i + c] += double(L[c]) * L[c];
     count_[i]++;
 }
 
@@ -69,6 +68,7 @@ Image Film::mean() const {
 
 Image Film::sampleVariance() const {
     Image img(width_, height_);
+    if (sumSq_.empty()) return img;
     for (size_t i = 0; i < count_.size(); ++i) {
         const double n = double(count_[i]);
         if (n < 2) continue;

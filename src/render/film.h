@@ -14,7 +14,10 @@ namespace ears {
 
 class Film {
 public:
-    Film(int width, int height, bool auxiliary);
+    // `variance`: keep the sums of squares behind sampleVariance(). The learning render
+    // loop's per-iteration films do not (their variance is never written), which halves
+    // what every camera sample writes.
+    Film(int width, int height, bool auxiliary, bool variance = true);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -31,7 +34,8 @@ public:
 
     uint64_t sampleCount(int x, int y) const { return count_[index(x, y)]; }
     Image mean() const;
-    // Unbiased per-pixel sample variance of one sample (divide by spp for the mean's).
+    // Unbiased per-pixel sample variance of one sample (divide by spp for the mean's);
+    // zero everywhere for a film made without `variance`.
     Image sampleVariance() const;
     Image albedo() const;
     Image normal() const;
@@ -40,7 +44,7 @@ private:
     size_t index(int x, int y) const { return size_t(y) * size_t(width_) + size_t(x); }
     int width_, height_;
     bool auxiliary_;
-    std::vector<double> sum_, sumSq_;  // 3 per pixel
+    std::vector<double> sum_, sumSq_;  // 3 per pixel (sumSq_ empty without variance)
     std::vector<uint64_t> count_;
     std::vector<float> albedo_, normal_;          // 3 per pixel, summed
     std::vector<float> factorSum_, factorCount_;  // DepthFactorSums::kDepths per pixel

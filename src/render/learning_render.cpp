@@ -93,7 +93,7 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         statistics.beginIteration();
         const bool auxiliary =
             policy.pretraining() && (baseOptions.auxiliary || auxiliarySpp < kDenoiserAuxiliarySpp);
-        Film film(width, height, auxiliary);
+        Film film(width, height, auxiliary, /*variance=*/false);
         const bool lastIteration = budget.spp > 0
                                        ? iteration + 1 == int(sppSchedule.size())
                                        : iterationBudget.seconds >= budget.seconds - elapsed - 1e-9;

@@ -55,6 +55,32 @@ TEST(EarsFactor, FiniteAndClampedForExtremeInputs) {
                     }
 }
 
+TEST(EarsFactor, FloatEvaluationAgreesWithTheDoubleReference) {
+    // Log-uniform weights, local factors and image factors over many decades, a quarter of
+    // the channels zero; the float path (most of these) and the double fallback (weights
+    // beyond 1e15 or below 1e-15, huge sums) must give the double reference's factor up to
+    // rounding. The bound: the float path rounds each of T^2, T^2 f, two sums, the scale
+    // and the product once (6 roundings of 6e-8 in q^2, half of that in q after the square
+    // root) plus the final rounding; 1e-6 leaves a margin of about 4.
+    Pcg32 rng(17, 5);
+    const auto logUniform = [&](float lo, float hi) {
+        if (rng.nextFloat() < 0.25f) return 0.0f;
+        return std::pow(10.0f, lo + (hi - lo) * rng.nextFloat());
+    };
+    for (int i = 0; i < 200000; ++i) {
+        const Rgb t(logUniform(-20, 20), logUniform(-20, 20), logUniform(-20, 20));
+        const Rgb fr(logUniform(-30, 30), logUniform(-30, 30), logUniform(-30, 30));
+        const Rgb fs = fr * rng.nextFloat();
+        const double g = std::pow(10.0, -3.0 + 6.0 * rng.nextFloat());
+        for (bool split : {true, false}) {
+            const float fast = earsFactor(t, fr, fs, g, split, kClamp);
+            const float reference = earsFactorInDouble(t, fr, fs, g, split, kClamp);
+            ASSERT_NEAR(fast, reference, 1e-6f * reference)
+                << i << " T " << t.r << " " << t.g << " " << t.b << " fr " << fr.r << " g " << g;
+        }
+    }
+}
+
 TEST(AdrrsFactor, WeightWindow) {
     const WeightWindow w;
     EXPECT_FLOAT_EQ(adrrsFactor(0.1, w, true, kClamp), 0.3f);  // 3 r
@@ -179,6 +205,7 @@ TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
     for (int iteration = 0; iteration < params.pretrainIterations; ++iteration) {
         policy.beginIteration(iteration);
         EXPECT_TRUE(policy.pretraining());
+        EXPECT_TRUE(policy.usesAlbedo());  // classic RR reads it
         EXPECT_EQ(policy.factor(ctx), classic.factor(ctx));
         for (int i = 0; i < 50; ++i) {
             policy.record(ctx, Rgb(10.0f), Rgb(100.0f), 2.0, 1);
@@ -188,6 +215,7 @@ TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
     }
     policy.beginIteration(params.pretrainIterations);
     EXPECT_FALSE(policy.pretraining());
+    EXPECT_FALSE(policy.usesAlbedo());  // so the integrators skip the BSDF's albedo
     // qS = sqrt(12.5) * 0.5 = 1.768.
     EXPECT_NEAR(policy.factor(ctx), std::sqrt(12.5) * 0.5, 1e-5);
     // Tiny relative weight: roulette with qR = sqrt(25 * 1e-4) * 0.5 = 0.025 -> clamp 0.05.
