@@ -31,23 +31,6 @@ CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSp
     usesAlbedo_ = pretraining_;
 }
 
-int64_t CachedLearningPolicy::prepareVertex(VertexKind kind, const Vec3& position,
-                                            const Vec3& direction) const {
-    const size_t slot = cache_.slotOf(kind, position, direction);
-    if (!pretraining_) cache_.prefetchForDecision(slot);
-    return int64_t(slot);
-}
-
-void CachedLearningPolicy::record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq,
-                                  double cost, int n) {
-    // Delta vertices never get a factor, so their statistics would never be read.
-    if (!ctx.smooth) return;
-    if (ctx.cacheSlot >= 0)
-        cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
-    else
-        cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
-}
-
 void CachedLearningPolicy::beginIteration(int iteration) {
     pretraining_ = iteration < params_.pretrainIterations;
     usesAlbedo_ = pretraining_;  // classic RR reads the albedo

@@ -22,13 +22,25 @@ public:
     bool learns() const override { return true; }
     bool needsPixelEstimate() const override { return true; }
     // Splats the vertex into its bin (reusing the slot factor() looked up, if any).
+    // This and prepareVertex() are inline, for integrators specialised on a final subclass.
     void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
-                int n) override;
+                int n) override {
+        // Delta vertices never get a factor, so their statistics would never be read.
+        if (!ctx.smooth) return;
+        if (ctx.cacheSlot >= 0)
+            cache_.splatAt(size_t(ctx.cacheSlot), lrSum, lrSumSq, cost, n);
+        else
+            cache_.splat(ctx.kind, ctx.position, ctx.direction, lrSum, lrSumSq, cost, n);
+    }
     // Finds the vertex's cache slot and prefetches what the decision there reads (not
     // while pre-training, when decisions do not read it); factor() and record() reuse the
     // slot.
     int64_t prepareVertex(VertexKind kind, const Vec3& position,
-                          const Vec3& direction) const override;
+                          const Vec3& direction) const override {
+        const size_t slot = cache_.slotOf(kind, position, direction);
+        if (!pretraining_) cache_.prefetchForDecision(slot);
+        return int64_t(slot);
+    }
     void beginIteration(int iteration) override;
     void endIteration(double imageFactor) override;
     bool pretraining() const override { return pretraining_; }

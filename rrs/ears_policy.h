@@ -16,6 +16,7 @@ public:
 
     std::string name() const override { return allowSplitting_ ? "ears-rrs" : "ears-rr"; }
     // From earsStartDepth, at smooth vertices; 1 where the bin holds no samples yet.
+    // Inline (below) so that integrators specialised on this class inline it.
     float factor(const VertexContext& ctx) const override;
     // Rebuilds the cache and takes the image factor sqrt(C / V) of the finished iteration.
     void endIteration(double imageFactor) override;
@@ -24,5 +25,15 @@ public:
 private:
     double imageFactor_ = 1.0;
 };
+
+inline float EarsPolicy::factor(const VertexContext& ctx) const {
+    if (pretraining_) return classic_.factor(ctx);
+    if (ctx.depth < params_.earsStartDepth || !ctx.smooth) return 1.0f;
+    const BinDecision& d = lookupDecision(ctx);
+    // No sample has reached this region yet: nothing to decide from.
+    if (!d.valid) return 1.0f;
+    return earsFactor(ctx.relativeWeight, d.rouletteFactor(), d.splittingFactor(), imageFactor_,
+                      allowSplitting_, clamp_);
+}
 
 }  // namespace ears

@@ -114,15 +114,6 @@ void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& d
     splatAt(slotOf(kind, position, direction), sum, sumSq, cost, n);
 }
 
-void StatisticsCache::splatAt(size_t index, const Rgb& sum, const Rgb& sumSq, double cost, int n) {
-    if (n <= 0) return;
-    if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
-    ThreadSplats& mine = threadBins_.local();
-    if (mine.pending.capacity() == 0) mine.pending.reserve(kSplatBatch);
-    mine.pending.push_back({index, sum, sumSq, n, cost});
-    if (mine.pending.size() >= kSplatBatch) drain(mine);
-}
-
 void StatisticsCache::drain(ThreadSplats& splats) const {
     const size_t size = nodes_.size() * kBinCount;
     if (splats.bins.size() < size) splats.bins.resize(size);

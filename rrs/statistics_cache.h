@@ -21,6 +21,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -184,7 +185,16 @@ public:
         else
             __builtin_prefetch(&resolved_[slot]);
     }
-    void splatAt(size_t slot, const Rgb& sum, const Rgb& sumSq, double cost, int n);
+    // Inline: once per vertex. The splat goes into this thread's log, drained in batches.
+    void splatAt(size_t slot, const Rgb& sum, const Rgb& sumSq, double cost, int n) {
+        if (n <= 0) return;
+        // A non-finite sample would poison the bin for the rest of the render.
+        if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
+        ThreadSplats& mine = threadBins_.local();
+        if (mine.pending.capacity() == 0) mine.pending.reserve(kSplatBatch);
+        mine.pending.push_back({slot, sum, sumSq, n, cost});
+        if (mine.pending.size() >= kSplatBatch) drain(mine);
+    }
 
     // Single-threaded, between passes: subtree sums, derived estimates, leaf splits.
     void rebuild();

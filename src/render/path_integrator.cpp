@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "render/integrator.h"
+#include "render/policy_specialisation.h"
 #include "render/surface_lighting.h"
 #include "rrs/policy.h"
 #include "rrs/stochastic_rounding.h"
@@ -33,9 +34,11 @@ struct SampleScope {
     DepthFactorSums* factors = nullptr;  // non-null when false-colour maps are recorded
 };
 
+// `Policy`: the policy's concrete class (render/policy_specialisation.h), or RrsPolicy.
+template <class Policy>
 class PathIntegrator final : public Integrator {
 public:
-    PathIntegrator(const Scene& scene, RrsPolicy& policy, const PathSettings& settings)
+    PathIntegrator(const Scene& scene, Policy& policy, const PathSettings& settings)
         : scene_(scene),
           lighting_(scene, settings.strictNormals),
           policy_(policy),
@@ -196,7 +199,7 @@ private:
 
     const Scene& scene_;
     SurfaceLighting lighting_;
-    RrsPolicy& policy_;
+    Policy& policy_;
     PathSettings settings_;
     int maxDepth_ = 0;
     bool unlimited_ = true;
@@ -207,7 +210,7 @@ private:
 
 std::unique_ptr<Integrator> makePathIntegrator(const Scene& scene, RrsPolicy& policy,
                                                const PathSettings& settings) {
-    return std::make_unique<PathIntegrator>(scene, policy, settings);
+    return makeSpecialisedIntegrator<PathIntegrator>(scene, policy, settings);
 }
 
 }  // namespace ears

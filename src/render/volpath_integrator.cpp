@@ -13,6 +13,7 @@
 #include "media/medium.h"
 #include "media/tracking.h"
 #include "render/integrator.h"
+#include "render/policy_specialisation.h"
 #include "rrs/policy.h"
 #include "rrs/stochastic_rounding.h"
 #include "scene/scene.h"
@@ -54,9 +55,11 @@ const Medium* mediumAfterCrossing(const SurfaceInteraction& si, const Vec3& d,
 
 Rgb safeRatio(const Rgb& a, const Rgb& b) { return safeDivide(a, b); }
 
+// `Policy`: the policy's concrete class (render/policy_specialisation.h), or RrsPolicy.
+template <class Policy>
 class VolPathIntegrator final : public Integrator {
 public:
-    VolPathIntegrator(const Scene& scene, RrsPolicy& policy, const PathSettings& settings)
+    VolPathIntegrator(const Scene& scene, Policy& policy, const PathSettings& settings)
         : scene_(scene), policy_(policy), settings_(settings) {
         maxDepth_ = settings.maxDepth < 0 ? settings.workDepthCap
                                           : std::min(settings.maxDepth, settings.workDepthCap);
@@ -434,7 +437,7 @@ private:
     }
 
     const Scene& scene_;
-    RrsPolicy& policy_;
+    Policy& policy_;
     PathSettings settings_;
     int maxDepth_ = 0;
     bool unlimited_ = true;
@@ -445,7 +448,7 @@ private:
 
 std::unique_ptr<Integrator> makeVolPathIntegrator(const Scene& scene, RrsPolicy& policy,
                                                   const PathSettings& settings) {
-    return std::make_unique<VolPathIntegrator>(scene, policy, settings);
+    return makeSpecialisedIntegrator<VolPathIntegrator>(scene, policy, settings);
 }
 
 }  // namespace ears
