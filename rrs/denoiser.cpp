@@ -9,8 +9,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/fast_exp.h"
-
 namespace ears {
 
 namespace {
@@ -160,9 +158,10 @@ Image denoise(const Image& color, const Image& albedo, const Image& normal, cons
                             const float d2 = squaredDistance(cp, cq) /
                                              (vpSum + vq.r + vq.g + vq.b + kVarianceEpsilon);
                             e += std::max(d2 - 1.0f, 0.0f) * invColor;
+                            // Also spares expf its slow underflow path.
                             if (e > kCutoff) continue;
                         }
-                        const float wq = kernel[i + 2] * kernel[j + 2] * fastExp(-e);
+                        const float wq = kernel[i + 2] * kernel[j + 2] * std::exp(-e);
                         sum += cq * wq;
                         sumVar += var.at(xx, yy) * (wq * wq);
                         wsum += wq;
