@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <vector>
 
@@ -55,15 +56,18 @@ inline float earsFactorInDouble(const Rgb& relativeWeight, const Rgb& factorR, c
     if (std::isnan(qS2) || std::isnan(qR2)) return clamped(1.0);
     // combineRrs() on the squares: qS if qS > 1 (splitting allowed), else min(qR, 1).
     if (allowSplitting && qS2 > 1.0) return clamped(std::sqrt(qS2));
-    return clamped(qR2 < 1.0 ? std::sqrt(qR2) : 1.0);
+    return clamped(qR2 < 1.0 ? std::sqrt(std::max(qR2, 0.0)) : 1.0);
 }
 
 // The same in float where float cannot go wrong, which is almost every vertex (it runs at
 // every one, and the double version's conversions and zero tests cost a third of the
 // policy's time): every weight is 0 or within [1e-15, 1e15], so T^2 neither overflows nor
-// underflows, and the sums are finite and at most 1e30 (overflow, NaN and 0 * inf fail
-// that test). Otherwise it defers to earsFactorInDouble(). The two agree to float rounding
-// (tests/rrs/fixed_point_test.cpp).
+// underflows; the scale imageFactor^2 / 3 is a normal float (full precision) of at most
+// 1e20; and the scaled sums are at most 1e30 (overflow, NaN and 0 * inf fail that test).
+// A product T^2 f that still underflows (below 1.2e-38) then adds less than 1.2e-18 to
+// q^2, far below the smallest allowed lower clamp squared (1e-12, --splitting-min).
+// Otherwise it defers to earsFactorInDouble(). The two agree to float rounding
+// (tests/rrs/policy_test.cpp, FloatEvaluationAgreesWithTheDoubleReference).
 inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
                         double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
     const auto representable = [](float t) { return t == 0.0f || (t >= 1e-15f && t <= 1e15f); };
@@ -74,7 +78,8 @@ inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb
     const float qS2 = (t0 * factorS[0] + t1 * factorS[1] + t2 * factorS[2]) * scale;
     const float qR2 = (t0 * factorR[0] + t1 * factorR[1] + t2 * factorR[2]) * scale;
     if (!(representable(relativeWeight[0]) && representable(relativeWeight[1]) &&
-          representable(relativeWeight[2]) && imageFactor >= 0 && qS2 <= 1e30f && qR2 <= 1e30f))
+          representable(relativeWeight[2]) && imageFactor >= 0 && scale >= FLT_MIN &&
+          scale <= 1e20f && qS2 <= 1e30f && qR2 <= 1e30f))
         return earsFactorInDouble(relativeWeight, factorR, factorS, imageFactor, allowSplitting,
                                   clamp);
     const float hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);

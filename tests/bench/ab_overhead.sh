@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A/B comparison of the learning overhead of two builds, in one run: alternates the two
-# builds' rrs_overhead_bench (one round of classic and one method each), so that the
-# machine's drift hits both alike, and prints every round's ratio and the means with the
-# paired difference. See docs/performance.md.
+# builds' rrs_overhead_bench (one round of classic and one method each) in ABBA order
+# (base first in odd rounds, new first in even ones), so that the machine's drift hits
+# both alike, and prints every round's ratio and the means with the paired difference.
+# See docs/performance.md.
 # Usage: tests/bench/ab_overhead.sh BASE_BUILD_DIR NEW_BUILD_DIR [seconds, 8] [rounds, 10]
 #        [method, ears-rrs] [scene, the EARS Cornell box]
 # e.g.   git worktree add /tmp/base <commit> && cmake -S /tmp/base -B /tmp/base/build
@@ -17,21 +18,35 @@ rounds="${4:-10}"
 method="${5:-ears-rrs}"
 scene="${6:-$root/../shared/scenes/ears-cbox/cbox.xml}"
 [ -f "$scene" ] || { echo "scene not found: $scene" >&2; exit 1; }
+[[ "$rounds" =~ ^[1-9][0-9]*$ ]] || { echo "rounds must be a positive integer: $rounds" >&2; exit 1; }
 for dir in "$base" "$new"; do
   [ -x "$dir/tests/bench/rrs_overhead_bench" ] ||
     { echo "no $dir/tests/bench/rrs_overhead_bench (build the target first)" >&2; exit 1; }
 done
 
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
 ratio() {  # build dir -> ratio of the method to classic in one round
-  "$1/tests/bench/rrs_overhead_bench" "$scene" --res 256 --time "$seconds" --repeat 1 \
-    --methods "classic,$method" 2>/dev/null |
-    python3 -c "import json, sys; print(json.load(sys.stdin)['methods']['$method']['ratio_to_classic_median'])"
+  local json
+  if ! json="$("$1/tests/bench/rrs_overhead_bench" "$scene" --res 256 --time "$seconds" \
+      --repeat 1 --methods "classic,$method" 2>"$log")"; then
+    echo "rrs_overhead_bench of $1 failed:" >&2
+    cat "$log" >&2
+    exit 1
+  fi
+  python3 -c 'import json, sys; print(json.loads(sys.argv[1])["methods"][sys.argv[2]]["ratio_to_classic_median"])' \
+    "$json" "$method"
 }
 
 results=()
 for ((r = 1; r <= rounds; ++r)); do
-  a="$(ratio "$base")"
-  b="$(ratio "$new")"
+  if ((r % 2)); then
+    a="$(ratio "$base")"
+    b="$(ratio "$new")"
+  else
+    b="$(ratio "$new")"
+    a="$(ratio "$base")"
+  fi
   printf 'round %2d  base %.4f  new %.4f\n' "$r" "$a" "$b"
   results+=("$a $b")
 done

@@ -1,12 +1,20 @@
 // Integrators specialised on a built-in policy class and the generic instantiation (any
-// other RrsPolicy) trace the same paths: a policy that forwards every call to classic RR
-// renders the image classic RR renders, bit for bit, in both integrators.
+// other RrsPolicy) trace the same paths: a policy that forwards every call to classic RR,
+// or to EARS-RRS through the learning loop, renders the image the policy itself renders,
+// bit for bit, in both integrators.
 #include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <string>
+#include <typeinfo>
 
 #include "render/film.h"
 #include "render/integrator.h"
+#include "render/learning_render.h"
 #include "render/render_loop.h"
 #include "render_test_util.h"
+#include "rrs/ears_policy.h"
 #include "rrs/policy.h"
 
 namespace ears {
@@ -31,17 +39,35 @@ const char* kScene = R"(
   </shape>
 </scene>)";
 
-// Not a built-in class, so the factories fall back to the RrsPolicy instantiation.
+// Not a built-in class, so the factories fall back to the RrsPolicy instantiation; every
+// call goes to `inner` (the albedo flag is refreshed when the inner policy's may change).
 class ForwardingPolicy final : public RrsPolicy {
 public:
-    explicit ForwardingPolicy(const RrsPolicy& inner) : inner_(inner) {
+    explicit ForwardingPolicy(RrsPolicy& inner) : inner_(inner) {
         usesAlbedo_ = inner.usesAlbedo();
     }
     std::string name() const override { return "forwarding"; }
     float factor(const VertexContext& ctx) const override { return inner_.factor(ctx); }
+    bool learns() const override { return inner_.learns(); }
+    bool needsPixelEstimate() const override { return inner_.needsPixelEstimate(); }
+    void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
+                int n) override {
+        inner_.record(ctx, lrSum, lrSumSq, cost, n);
+    }
+    int64_t prepareVertex(VertexKind kind, const Vec3& position,
+                          const Vec3& direction) const override {
+        return inner_.prepareVertex(kind, position, direction);
+    }
+    void beginIteration(int iteration) override {
+        inner_.beginIteration(iteration);
+        usesAlbedo_ = inner_.usesAlbedo();
+    }
+    void endIteration(double imageFactor) override { inner_.endIteration(imageFactor); }
+    bool pretraining() const override { return inner_.pretraining(); }
+    const StatisticsCache* statisticsCache() const override { return inner_.statisticsCache(); }
 
 private:
-    const RrsPolicy& inner_;
+    RrsPolicy& inner_;
 };
 
 Image render(const Scene& scene, RrsPolicy& policy, bool volpath) {
@@ -74,6 +100,67 @@ TEST(PolicySpecialisation, GenericAndSpecialisedIntegratorsRenderTheSameImage) {
             total += a.average();
         }
         EXPECT_GT(total, 0.0);  // the scene is lit: the comparison is not of black images
+    }
+}
+
+// The dispatch itself: each built-in policy gets the instantiation on its own class (the
+// type's name carries the template argument), anything else the generic one.
+TEST(PolicySpecialisation, BuiltInPoliciesGetTheirOwnInstantiation) {
+    const auto scene = test::sceneFromXml(kScene);
+    RrsParams params;
+    params.sceneBounds = scene->bounds();
+    ClassicRrPolicy classic(2);
+    EarsPolicy ears(params, true);
+    ForwardingPolicy forwarding(classic);
+    const auto typeName = [&](RrsPolicy& policy, bool volpath) {
+        const auto integrator = volpath ? makeVolPathIntegrator(*scene, policy, PathSettings{})
+                                        : makePathIntegrator(*scene, policy, PathSettings{});
+        const Integrator& ref = *integrator;
+        return std::string(typeid(ref).name());
+    };
+    for (bool volpath : {false, true}) {
+        EXPECT_NE(typeName(classic, volpath).find("ClassicRrPolicy"), std::string::npos);
+        EXPECT_NE(typeName(ears, volpath).find("EarsPolicy"), std::string::npos);
+        const std::string generic = typeName(forwarding, volpath);
+        EXPECT_NE(generic.find("RrsPolicy"), std::string::npos) << generic;
+        EXPECT_EQ(generic.find("ClassicRrPolicy"), std::string::npos) << generic;
+    }
+}
+
+// A learning policy: the whole learning loop (pre-training, cache rebuilds, the inlined
+// lookup, factor and splat) through the specialised and the generic integrator. One
+// thread, so that the cache's sums and so the decisions do not depend on the order in
+// which threads add their splats.
+TEST(PolicySpecialisation, LearningRendersMatchThroughEitherIntegrator) {
+    tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    const auto scene = test::sceneFromXml(kScene);
+    RrsParams params;
+    params.sceneBounds = scene->bounds();
+    params.rrDepth = 2;
+    const auto renderWith = [&](RrsPolicy& policy, bool volpath) {
+        PathSettings settings;
+        settings.maxDepth = 12;
+        const auto integrator = volpath ? makeVolPathIntegrator(*scene, policy, settings)
+                                        : makePathIntegrator(*scene, policy, settings);
+        LearningBudget budget;
+        budget.spp = 12;  // 3 pre-training iterations, then 9 learning ones
+        PassOptions options;
+        options.seed = 3;
+        return renderLearning(*scene, *integrator, policy, budget, options, 0, nullptr, {});
+    };
+    for (bool volpath : {false, true}) {
+        EarsPolicy direct(params, true), inner(params, true);
+        ForwardingPolicy forwarding(inner);
+        const LearningResult a = renderWith(direct, volpath);
+        const LearningResult b = renderWith(forwarding, volpath);
+        ASSERT_EQ(a.iterations.size(), b.iterations.size());
+        EXPECT_GT(a.run.counters.splitVertices, 0u);  // EARS decided something
+        for (size_t i = 0; i < a.merged.pixels().size(); ++i) {
+            const Rgb x = a.merged.pixels()[i], y = b.merged.pixels()[i];
+            ASSERT_EQ(x.r, y.r) << "pixel " << i << (volpath ? " (volpath)" : " (path)");
+            ASSERT_EQ(x.g, y.g) << "pixel " << i;
+            ASSERT_EQ(x.b, y.b) << "pixel " << i;
+        }
     }
 }
 

@@ -56,12 +56,14 @@ TEST(EarsFactor, FiniteAndClampedForExtremeInputs) {
 }
 
 TEST(EarsFactor, FloatEvaluationAgreesWithTheDoubleReference) {
-    // Log-uniform weights, local factors and image factors over many decades, a quarter of
-    // the channels zero; the float path (most of these) and the double fallback (weights
-    // beyond 1e15 or below 1e-15, huge sums) must give the double reference's factor up to
-    // rounding. The bound: the float path rounds each of T^2, T^2 f, two sums, the scale
-    // and the product once (6 roundings of 6e-8 in q^2, half of that in q after the square
-    // root) plus the final rounding; 1e-6 leaves a margin of about 4.
+    // Log-uniform weights, local factors and image factors over many decades (image factors
+    // down to 1e-25, where imageFactor^2 / 3 is no normal float, and a few negative ones), a
+    // quarter of the channels zero and one factor in 20 negative; the float path (about
+    // half of these) and the double fallback (weights beyond 1e15 or below 1e-15, huge sums,
+    // tiny scales) must give the double reference's factor up to rounding. The bound: the float
+    // path rounds each of T^2, T^2 f, two sums, the scale and the product once (6 roundings of 6e-8
+    // in q^2, half of that in q after the square root) plus the final rounding; 1e-6 leaves a
+    // margin of about 4.
     Pcg32 rng(17, 5);
     const auto logUniform = [&](float lo, float hi) {
         if (rng.nextFloat() < 0.25f) return 0.0f;
@@ -69,15 +71,22 @@ TEST(EarsFactor, FloatEvaluationAgreesWithTheDoubleReference) {
     };
     for (int i = 0; i < 200000; ++i) {
         const Rgb t(logUniform(-20, 20), logUniform(-20, 20), logUniform(-20, 20));
-        const Rgb fr(logUniform(-30, 30), logUniform(-30, 30), logUniform(-30, 30));
+        Rgb fr(logUniform(-30, 30), logUniform(-30, 30), logUniform(-30, 30));
+        if (rng.nextFloat() < 0.05f) fr[int(rng.nextUint() % 3)] *= -1.0f;
         const Rgb fs = fr * rng.nextFloat();
-        const double g = std::pow(10.0, -3.0 + 6.0 * rng.nextFloat());
-        for (bool split : {true, false}) {
-            const float fast = earsFactor(t, fr, fs, g, split, kClamp);
-            const float reference = earsFactorInDouble(t, fr, fs, g, split, kClamp);
-            ASSERT_NEAR(fast, reference, 1e-6f * reference)
-                << i << " T " << t.r << " " << t.g << " " << t.b << " fr " << fr.r << " g " << g;
-        }
+        const float kind = rng.nextFloat();
+        const double g = kind < 0.1f    ? std::pow(10.0, -25.0 + 45.0 * rng.nextFloat())
+                         : kind < 0.12f ? -1.0
+                                        : std::pow(10.0, -3.0 + 6.0 * rng.nextFloat());
+        // The default clamp, and the smallest lower end --splitting-min allows.
+        for (const RrsClamp& clamp : {kClamp, RrsClamp{1e-6f, 20.0f}})
+            for (bool split : {true, false}) {
+                const float fast = earsFactor(t, fr, fs, g, split, clamp);
+                const float reference = earsFactorInDouble(t, fr, fs, g, split, clamp);
+                ASSERT_NEAR(fast, reference, 1e-6f * reference)
+                    << i << " T " << t.r << " " << t.g << " " << t.b << " fr " << fr.r << " g " << g
+                    << " min " << clamp.minFactor;
+            }
     }
 }
 
