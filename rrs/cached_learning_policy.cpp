@@ -14,8 +14,12 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
 }
 
 namespace {
-CacheParams withDecisionTable(CacheParams c, bool earsDecisions) {
+// The cache of one policy: the EARS decision table only for EARS, and the within-vertex
+// sums only where a splitting factor reads them (EARS-RRS: ADRRS reads the mean, EARS-RR
+// only the roulette factor), since they cost memory and work at every split vertex.
+CacheParams forPolicy(CacheParams c, bool allowSplitting, bool earsDecisions) {
     c.earsDecisions = earsDecisions;
+    c.withinVertexVariance = c.withinVertexVariance && allowSplitting && earsDecisions;
     return c;
 }
 }  // namespace
@@ -26,7 +30,7 @@ CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSp
       allowSplitting_(allowSplitting),
       clamp_{params.splittingMin, params.splittingMax},
       classic_(params.rrDepth, params.classicMaxSurvival),
-      cache_(withDecisionTable(cacheParamsFrom(params), earsDecisions)),
+      cache_(forPolicy(cacheParamsFrom(params), allowSplitting, earsDecisions)),
       pretraining_(params.pretrainIterations > 0) {
     usesAlbedo_ = pretraining_;
 }

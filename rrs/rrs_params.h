@@ -31,9 +31,11 @@ struct RrsParams {
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;
     double cacheHistoryWeight = 1.0;  // see CacheParams::historyWeight
-    // EARS' splitting variance: the pooled variance among the continuations of split vertices
-    // (true) or the authors' bin variance (false); see CacheParams::withinVertexVariance.
-    bool withinVertexVariance = false;
+    // EARS-RRS' splitting variance: the pooled variance among the continuations of split
+    // vertices (true, the default: docs/performance.md measures it 1.28x more efficient on
+    // indirect-room and 1.5 % less on the EARS Cornell box) or the authors' bin variance
+    // (false, --split-variance bin); see CacheParams::withinVertexVariance.
+    bool withinVertexVariance = true;
 };
 
 }  // namespace ears

@@ -114,8 +114,8 @@ struct CommonOptions {
             ->check(CLI::Range(0.0, 1.0));
         app->add_option(
                "--split-variance", splitVariance,
-               "Variance behind EARS' splitting factor: 'within' (among the continuations of "
-               "split vertices) or 'bin' (the whole cache bin, as the authors; the default)")
+               "Variance behind EARS-RRS' splitting factor: 'within' (among the continuations "
+               "of split vertices; the default) or 'bin' (the whole cache bin, as the authors)")
             ->check(CLI::IsMember({"within", "bin"}));
         app->add_option(
             "--integrator", integrator,

@@ -167,9 +167,15 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         result.stats = renderStatistics(width, height, spp, spp + 1, spp, result.run, ctx);
         result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
         result.stats["iterations"] = iterationsJson(result.iterations);
-        if (const StatisticsCache* cache = policy->statisticsCache())
+        if (const StatisticsCache* cache = policy->statisticsCache()) {
             result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
                                      {"nodes", cache->nodeCount()}};
+            // What EARS-RRS' splitting factor read (--split-variance); no other method has
+            // a splitting factor that reads a variance.
+            if (policy->name() == "ears-rrs")
+                result.stats["split_variance"] =
+                    cache->params().withinVertexVariance ? "within" : "bin";
+        }
     } else {
         result.film = std::make_unique<Film>(width, height, options.auxiliary);
         if (options.factorMaps) result.film->enableFactorMaps();

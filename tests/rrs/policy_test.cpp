@@ -245,6 +245,19 @@ TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
     EXPECT_LE(rr.factor(ctx), 1.0f);
 }
 
+TEST(LearningPolicies, OnlyEarsRrsKeepsWithinVertexSums) {
+    // The default: EARS-RRS' splitting factor uses the within-vertex variance; the other
+    // learning methods never read it, so their caches do not pay for its sums.
+    RrsParams params = testParams();
+    EXPECT_TRUE(params.withinVertexVariance);
+    EXPECT_TRUE(EarsPolicy(params, true).cache().params().withinVertexVariance);
+    EXPECT_FALSE(EarsPolicy(params, false).cache().params().withinVertexVariance);
+    EXPECT_FALSE(AdrrsPolicy(params, true).cache().params().withinVertexVariance);
+    EXPECT_FALSE(AdrrsPolicy(params, false).cache().params().withinVertexVariance);
+    params.withinVertexVariance = false;  // --split-variance bin
+    EXPECT_FALSE(EarsPolicy(params, true).cache().params().withinVertexVariance);
+}
+
 // Zero, tiny and huge radiance, zero cost, empty bins and extreme prefix weights (a zero
 // or huge pixel estimate makes T = throughput / (I + 0.01) huge or tiny) for every
 // learning policy.
