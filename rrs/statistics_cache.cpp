@@ -124,8 +124,11 @@ void StatisticsCache::drain(ThreadSplats& splats) const {
     constexpr size_t kAhead = 8;
     const size_t count = splats.pending.size();
     for (size_t i = 0; i < count; ++i) {
-        if (i + kAhead < count)
-            __builtin_prefetch(&splats.bins[splats.pending[i + kAhead].slot], 1);
+        if (i + kAhead < count) {
+            const PendingSplat& ahead = splats.pending[i + kAhead];
+            __builtin_prefetch(&splats.bins[ahead.slot], 1);
+            if (within && ahead.n >= 2) __builtin_prefetch(&splats.splitBins[ahead.slot], 1);
+        }
         const PendingSplat& p = splats.pending[i];
         BinTotals& bin = splats.bins[p.slot];
         bin.count += double(p.n);
