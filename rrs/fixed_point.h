@@ -60,14 +60,14 @@ inline float earsFactorInDouble(const Rgb& relativeWeight, const Rgb& factorR, c
 }
 
 // The same in float where float cannot go wrong, which is almost every vertex (it runs at
-// every one, and the double version's conversions and zero tests cost a third of the
-// policy's time): every weight is 0 or within [1e-15, 1e15], so T^2 neither overflows nor
-// underflows; the scale imageFactor^2 / 3 is a normal float (full precision) of at most
-// 1e20; and the scaled sums are at most 1e30 (overflow, NaN and 0 * inf fail that test).
-// A product T^2 f that still underflows (below 1.2e-38) then adds less than 1.2e-18 to
-// q^2, far below the smallest allowed lower clamp squared (1e-12, --splitting-min).
-// Otherwise it defers to earsFactorInDouble(). The two agree to float rounding
-// (tests/rrs/policy_test.cpp, FloatEvaluationAgreesWithTheDoubleReference).
+// every one; 6.6 against 8.5 ns a call over random inputs, without the double version's
+// conversions and zero tests): every weight is 0 or within [1e-15, 1e15], so T^2 neither overflows
+// nor underflows; the scale imageFactor^2 / 3 is a normal float (full precision) of at most 1e20;
+// and the scaled sums are at most 1e30 (overflow, NaN and 0 * inf fail that test). A product T^2 f
+// that still underflows (below 1.2e-38) then adds less than 1.2e-18 to q^2, far below the smallest
+// allowed lower clamp squared (1e-12, --splitting-min). Otherwise it defers to
+// earsFactorInDouble(). The two agree to float rounding (tests/rrs/policy_test.cpp,
+// FloatEvaluationAgreesWithTheDoubleReference).
 inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
                         double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
     const auto representable = [](float t) { return t == 0.0f || (t >= 1e-15f && t <= 1e15f); };
