@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the renderer needs, only those that are missing.
 # Idempotent: a second run does nothing and prints nothing but a summary line.
+#   --with-blender   also Blender (Cycles), for the cross-check scripts/cycles-check.sh
 set -euo pipefail
 
 packages=(
@@ -9,6 +10,12 @@ packages=(
   libtbb-dev libgtest-dev libpugixml-dev libcli11-dev nlohmann-json3-dev libstb-dev
   libtinyobjloader-dev libfmt-dev zlib1g-dev
 )
+for arg in "$@"; do
+  case "$arg" in
+    --with-blender) packages+=(blender) ;;
+    *) echo "install-deps: unknown option '$arg' (known: --with-blender)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

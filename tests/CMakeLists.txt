@@ -31,6 +31,24 @@ foreach(room core scene media rrs render)
                        PROPERTIES LABELS ${room} TIMEOUT 600)
 endforeach()
 
+# The cross-check against Blender Cycles (tests/cycles, issue 14). The tests of its own
+# Python code run with any Python 3; the quick twin renders run when Blender is installed
+# (scripts/install-deps.sh --with-blender) and report "skipped" otherwise.
+find_program(EARS_PYTHON3 python3)
+if(EARS_PYTHON3)
+  foreach(module block_compare twin_scene)
+    add_test(NAME cycles.${module}
+             COMMAND ${EARS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cycles/test_${module}.py)
+    set_tests_properties(cycles.${module} PROPERTIES LABELS cycles TIMEOUT 120)
+  endforeach()
+endif()
+add_test(NAME cycles.quick_twin_renders
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/cycles-check.sh --quick
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cycles-check)
+set_tests_properties(cycles.quick_twin_renders PROPERTIES
+                     SKIP_RETURN_CODE 77 LABELS cycles TIMEOUT 900
+                     ENVIRONMENT EARS_BINARY=${PROJECT_BINARY_DIR}/ears)
+
 if(EARS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

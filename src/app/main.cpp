@@ -59,6 +59,7 @@ struct CommonOptions {
     double memoryCapMiB = 0;
     double cacheHistory = -1;
     std::string splitVariance;
+    std::string lightSampling;
     std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
@@ -121,6 +122,11 @@ struct CommonOptions {
             "--integrator", integrator,
             "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
             "the scene: with media the volumetric one, without media the surface one)");
+        app->add_option("--light-sampling", lightSampling,
+                        "Direct-light estimators: 'mis' (the default), or one strategy alone "
+                        "as a self-check: 'nee' (light sampling) or 'bsdf' (BSDF and phase "
+                        "sampling); each alone is unbiased, so the image must not change")
+            ->check(CLI::IsMember({"mis", "nee", "bsdf"}));
         app->add_option(
             "--seed", seed,
             "Random seed (default: the sampler's seed in the scene; the image depends only on it)");
@@ -145,6 +151,7 @@ struct CommonOptions {
         if (memoryCapMiB > 0) o.memoryCapMiB = memoryCapMiB;
         if (cacheHistory >= 0) o.cacheHistory = cacheHistory;
         if (!splitVariance.empty()) o.withinVertexVariance = splitVariance == "within";
+        if (!lightSampling.empty()) o.lightSampling = lightSampling;
         o.seed = seed;
         o.progress = !quiet;
         return o;

@@ -8,6 +8,7 @@
 #include "core/rgb.h"
 #include "core/rng.h"
 #include "core/vec.h"
+#include "render/light_sampling.h"
 #include "render/render_stats.h"
 
 namespace ears {
@@ -58,7 +59,8 @@ public:
 struct PathSettings {
     int maxDepth = -1;  // Mitsuba semantics; -1 unlimited
     bool hideEmitters = false;
-    bool strictNormals = false;     // see IntegratorSettings::strictNormals
+    bool strictNormals = false;                        // see IntegratorSettings::strictNormals
+    LightSampling lightSampling = LightSampling::Mis;  // --light-sampling (self-checks)
     int workDepthCap = 1000;        // hard bound on path depth when maxDepth is unlimited
     double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
     uint64_t maxMediumCollisions = 1000000;  // work bound per camera sample in media

@@ -40,7 +40,7 @@ class PathIntegrator final : public Integrator {
 public:
     PathIntegrator(const Scene& scene, Policy& policy, const PathSettings& settings)
         : scene_(scene),
-          lighting_(scene, settings.strictNormals),
+          lighting_(scene, settings.strictNormals, settings.lightSampling),
           policy_(policy),
           settings_(settings) {
         maxDepth_ = settings.maxDepth < 0 ? settings.workDepthCap

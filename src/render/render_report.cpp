@@ -43,6 +43,7 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["scene"] = ctx.sceneFile;
     j["integrator"] = ctx.integrator;
     j["rrs"] = ctx.rrs;
+    j["light_sampling"] = ctx.lightSampling;
     j["resolution"] = {width, height};
     j["spp"] = {{"min", minSpp}, {"max", maxSpp}, {"mean", meanSpp}};
     j["passes"] = run.passes;

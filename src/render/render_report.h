@@ -14,6 +14,7 @@ struct ReportContext {
     std::string sceneFile;
     std::string integrator;
     std::string rrs;
+    std::string lightSampling = "mis";
     int threads = 0;
     uint64_t seed = 0;
     bool writeVarianceLayer = false;

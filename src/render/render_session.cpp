@@ -98,6 +98,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ps.maxDepth = options.maxDepth.value_or(is.maxDepth);
     ps.hideEmitters = is.hideEmitters;
     ps.strictNormals = is.strictNormals;
+    if (options.lightSampling) ps.lightSampling = parseLightSampling(*options.lightSampling);
     // A scene without media never runs medium code: the surface integrator serves it even
     // when the file asks for volpath. Media force the volumetric integrator, whatever the
     // file says (a surface integrator would silently ignore them).
@@ -139,6 +140,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ctx.sceneFile = scene.sourceFile;
     ctx.integrator = integrator->name();
     ctx.rrs = policy->name();
+    ctx.lightSampling = lightSamplingName(ps.lightSampling);
     ctx.threads = options.threads;
     ctx.seed = seed;
 

@@ -33,6 +33,7 @@ struct SessionOptions {
     std::optional<double> cacheHistory;        // weight of earlier iterations' cache statistics
     std::optional<bool> withinVertexVariance;  // --split-variance within (true) / bin (false)
     std::optional<uint64_t> seed;              // default: the scene's sampler seed
+    std::optional<std::string> lightSampling;  // --light-sampling mis | nee | bsdf
     int threads = 0;                           // for the report; the caller sets TBB's limit
     bool auxiliary = false;                    // albedo + normal layers
     bool varianceLayer = false;

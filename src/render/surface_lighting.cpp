@@ -13,8 +13,12 @@ namespace {
 constexpr int kMaxNullCrossings = 256;
 }  // namespace
 
-SurfaceLighting::SurfaceLighting(const Scene& scene, bool strictNormals)
-    : scene_(scene), hasNull_(scene.hasNullSurfaces()), strictNormals_(strictNormals) {}
+SurfaceLighting::SurfaceLighting(const Scene& scene, bool strictNormals,
+                                 LightSampling lightSampling)
+    : scene_(scene),
+      hasNull_(scene.hasNullSurfaces()),
+      strictNormals_(strictNormals),
+      lightSampling_(lightSampling) {}
 
 bool SurfaceLighting::traceThroughNull(Ray ray, SurfaceInteraction& si, double& rays,
                                        RenderCounters& counters) const {
@@ -30,15 +34,15 @@ bool SurfaceLighting::traceThroughNull(Ray ray, SurfaceInteraction& si, double& 
     return false;
 }
 
-bool SurfaceLighting::visible(Ray ray, double& rays, RenderCounters& counters) const {
+bool SurfaceLighting::visible(const SurfaceInteraction& from, const ShadowTarget& target,
+                              double& rays, RenderCounters& counters) const {
+    Ray ray = target.from(from);
     if (!hasNull_) return !scene_.occluded(ray);
     SurfaceInteraction si;
     for (int crossing = 0; crossing < kMaxNullCrossings; ++crossing) {
         if (!scene_.intersect(ray, si)) return true;
         if (!si.shape->bsdf->isNull()) return false;
-        const float remaining = ray.tMax - si.t;
-        ray.o = si.spawnOrigin(ray.d);
-        ray.tMax = remaining;
+        ray = target.from(si);
         chargeRay(RayKind::Shadow, rays, counters);
     }
     return false;
@@ -59,15 +63,17 @@ Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
     chargeRay(RayKind::Shadow, rays, counters);
     const std::optional<EmitterSample> es = emitter->sample(si.p, uPoint);
     if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
+    if (!es->delta && lightSampling_ == LightSampling::ScatterOnly) return {};
     const Vec3 wiLocal = si.shading.toLocal(es->wi);
     if (strictNormals_ && dot(es->wi, si.ng) * wiLocal.z <= 0) return {};
     const Rgb f = bsdf.eval(query, woLocal, wiLocal);
     if (f.isBlack()) return {};
-    Ray shadow = es->dist < kInfinity ? si.spawnRayTo(es->p) : si.spawnRay(es->wi);
-    if (!visible(shadow, rays, counters)) return {};
+    if (!visible(si, ShadowTarget(*es), rays, counters)) return {};
     const float lightPdf = es->pdf * pmf;
     float weight = 1.0f;
-    if (!es->delta) weight = powerHeuristic(lightPdf, bsdf.pdf(query, woLocal, wiLocal));
+    if (!es->delta)
+        weight = lightSampleWeight(lightSampling_,
+                                   powerHeuristic(lightPdf, bsdf.pdf(query, woLocal, wiLocal)));
     return f * es->radiance * (weight / lightPdf);
 }
 
@@ -84,7 +90,10 @@ Rgb SurfaceLighting::escapedRadianceMis(const Vec3& from, const Vec3& d, float b
         const Rgb Le = e->radianceEscaped(d);
         if (Le.isBlack()) continue;
         const float w =
-            useMis ? powerHeuristic(bsdfPdf, scene_.emitterPmf(e) * e->pdfEscaped(from, d)) : 1.0f;
+            useMis ? scatterSampleWeight(
+                         lightSampling_,
+                         powerHeuristic(bsdfPdf, scene_.emitterPmf(e) * e->pdfEscaped(from, d)))
+                   : 1.0f;
         L += Le * w;
     }
     return L;
@@ -96,7 +105,7 @@ Rgb SurfaceLighting::hitRadianceMis(const Vec3& from, const SurfaceInteraction& 
     const Rgb Le = e->radianceSurface(hit, hit.wo);
     if (Le.isBlack() || !useMis) return Le;
     const float lightPdf = scene_.emitterPmf(e) * e->pdfSurface(from, hit);
-    return Le * powerHeuristic(bsdfPdf, lightPdf);
+    return Le * scatterSampleWeight(lightSampling_, powerHeuristic(bsdfPdf, lightPdf));
 }
 
 }  // namespace ears

@@ -5,9 +5,11 @@
 
 #include "core/rgb.h"
 #include "core/rng.h"
+#include "render/light_sampling.h"
 #include "render/render_stats.h"
 #include "scene/bsdf.h"
 #include "scene/interaction.h"
+#include "scene/shadow_ray.h"
 
 namespace ears {
 
@@ -15,14 +17,16 @@ class Scene;
 
 class SurfaceLighting {
 public:
-    SurfaceLighting(const Scene& scene, bool strictNormals);
+    SurfaceLighting(const Scene& scene, bool strictNormals,
+                    LightSampling lightSampling = LightSampling::Mis);
 
     // Closest hit that is not a pure null (index-matched, non-emitting) surface. Each
     // extra segment through a null surface is counted as a continuation ray.
     bool traceThroughNull(Ray ray, SurfaceInteraction& si, double& rays,
                           RenderCounters& counters) const;
-    // True when nothing but null surfaces lies on the segment.
-    bool visible(Ray ray, double& rays, RenderCounters& counters) const;
+    // True when nothing but null surfaces lies between `from` and the light sample.
+    bool visible(const SurfaceInteraction& from, const ShadowTarget& target, double& rays,
+                 RenderCounters& counters) const;
 
     // One light sample at si with MIS against BSDF sampling; returns f * Le * w / pdf.
     Rgb nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf, const BsdfQuery& query,
@@ -30,7 +34,7 @@ public:
 
     // Radiance of infinite lights along an escaping direction, without MIS (camera rays).
     Rgb escapedRadiance(const Vec3& d) const;
-    // Same, weighted against light sampling from `from` when `useMis`.
+    // Same, weighted against light sampling from `from` when `useMis` (a non-delta sample).
     Rgb escapedRadianceMis(const Vec3& from, const Vec3& d, float bsdfPdf, bool useMis) const;
     // Emission of the area light hit at `hit`, weighted against light sampling when `useMis`.
     Rgb hitRadianceMis(const Vec3& from, const SurfaceInteraction& hit, float bsdfPdf,
@@ -40,6 +44,7 @@ private:
     const Scene& scene_;
     bool hasNull_ = false;
     bool strictNormals_ = false;
+    LightSampling lightSampling_ = LightSampling::Mis;
 };
 
 }  // namespace ears

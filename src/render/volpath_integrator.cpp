@@ -17,6 +17,7 @@
 #include "rrs/policy.h"
 #include "rrs/stochastic_rounding.h"
 #include "scene/scene.h"
+#include "scene/shadow_ray.h"
 
 namespace ears {
 
@@ -192,9 +193,9 @@ private:
         for (const Emitter* e : scene_.infiniteEmitters()) {
             const Rgb Le = e->radianceEscaped(d);
             if (Le.isBlack()) continue;
-            if (st.specular) {
+            if (st.specular || lightSampling() == LightSampling::ScatterOnly) {
                 L += st.weights.beta * Le / st.weights.rU.average();
-            } else {
+            } else if (lightSampling() == LightSampling::Mis) {
                 const Rgb rL =
                     st.weights.rL * (scene_.emitterPmf(e) * e->pdfEscaped(st.previous, d));
                 L += st.weights.beta * Le / (st.weights.rU + rL).average();
@@ -207,7 +208,9 @@ private:
         const Emitter* e = si.shape->emitter.get();
         const Rgb Le = e->radianceSurface(si, si.wo);
         if (Le.isBlack()) return {};
-        if (st.specular) return st.weights.beta * Le / st.weights.rU.average();
+        if (st.specular || lightSampling() == LightSampling::ScatterOnly)
+            return st.weights.beta * Le / st.weights.rU.average();
+        if (lightSampling() == LightSampling::EmitterOnly) return {};
         const Rgb rL = st.weights.rL * (scene_.emitterPmf(e) * e->pdfSurface(st.previous, si));
         return st.weights.beta * Le / (st.weights.rU + rL).average();
     }
@@ -374,18 +377,19 @@ private:
         chargeRay(RayKind::Shadow, scope.rays, scope.counters);
         const std::optional<EmitterSample> es = emitter->sample(p, uPoint);
         if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
+        if (!es->delta && lightSampling() == LightSampling::ScatterOnly) return {};
 
         Rgb f;
         float scatterPdf = 0;
         const Medium* medium = st.medium;
-        Vec3 origin = p;
+        const ShadowTarget target(*es);
+        Ray ray = si ? target.from(*si) : target.from(p);
         if (si) {
             const Vec3 wiLocal = si->shading.toLocal(es->wi);
             if (settings_.strictNormals && dot(es->wi, si->ng) * wiLocal.z <= 0) return {};
             f = bsdf->eval(query, woLocal, wiLocal);
             scatterPdf = bsdf->pdf(query, woLocal, wiLocal);
             medium = mediumAfterCrossing(*si, es->wi, st.medium);
-            origin = si->spawnOrigin(es->wi);
         } else {
             const float value = phase->eval(wo, es->wi);
             f = Rgb(value);
@@ -393,16 +397,11 @@ private:
         }
         if (f.isBlack()) return {};
 
-        // March the shadow ray through boundaries: any non-null surface blocks it.
-        const bool finite = es->dist < kInfinity;
-        float remaining = finite ? length(es->p - origin) * (1.0f - 1e-4f) : kInfinity;
+        // March the shadow ray through boundaries: any non-null surface blocks it. Each
+        // segment after a crossing is re-aimed at the same end point (scene/shadow_ray.h).
         SpectralTransmittance T;
         const TransmittanceRoulette roulette{0.05f};
         for (int crossing = 0; crossing < kMaxBoundaryCrossings; ++crossing) {
-            Ray ray;
-            ray.o = origin;
-            ray.d = es->wi;
-            ray.tMax = remaining;
             SurfaceInteraction hit;
             const bool blockedOrCrossed = scene_.intersect(ray, hit);
             if (blockedOrCrossed && !hit.shape->bsdf->isNull()) {
@@ -413,7 +412,7 @@ private:
                 if (through.isBlack()) return {};
                 T.Tray *= through;
             }
-            const float tEnd = blockedOrCrossed ? hit.t : remaining;
+            const float tEnd = blockedOrCrossed ? hit.t : ray.tMax;
             if (medium) {
                 const SpectralTransmittance seg = spectralMisTransmittance(
                     *medium, ray, 0.0f, tEnd, scope.hero, scope.rng, scope.work, roulette);
@@ -423,18 +422,20 @@ private:
                 if (T.Tray.isBlack()) return {};
             }
             if (!blockedOrCrossed) break;
-            medium = mediumAfterCrossing(hit, es->wi, medium);
-            origin = hit.spawnOrigin(es->wi);
-            if (finite) remaining -= hit.t;
+            medium = mediumAfterCrossing(hit, ray.d, medium);
+            ray = target.from(hit);
             chargeRay(RayKind::Shadow, scope.rays, scope.counters);
         }
         const float lightPdf = es->pdf * pmf;
         const Rgb rL = st.weights.rU * T.rL * lightPdf;
         const Rgb rU = st.weights.rU * T.rU * scatterPdf;
         const Rgb num = st.weights.beta * f * T.Tray * es->radiance;
-        const float denom = es->delta ? rL.average() : (rL + rU).average();
+        const bool lightOnly = es->delta || lightSampling() == LightSampling::EmitterOnly;
+        const float denom = lightOnly ? rL.average() : (rL + rU).average();
         return denom > 0 ? num / denom : Rgb();
     }
+
+    LightSampling lightSampling() const { return settings_.lightSampling; }
 
     const Scene& scene_;
     Policy& policy_;

@@ -17,6 +17,7 @@ struct EmitterSample {
     Vec3 wi;         // unit direction from the reference point towards the light
     float dist = 0;  // distance to the sampled point (kInfinity for infinite/directional)
     Vec3 p;          // sampled position (undefined for infinite/directional lights)
+    Vec3 n;          // the light surface's normal at p; zero for lights without a surface
     Rgb radiance;    // Le arriving along -wi at the reference point (not divided by pdf)
     float pdf = 0;   // solid-angle density at the reference point; 1 for delta lights
     bool delta = false;

@@ -8,6 +8,10 @@ namespace ears {
 
 class Shape;
 
+// Distance by which rays leave a surface at `p`. It grows with |p| because float spacing
+// does: a fixed epsilon would self-intersect far from the origin or leak near it.
+float rayOffsetScale(const Vec3& p);
+
 struct SurfaceInteraction {
     Vec3 p;         // world position
     float t = 0;    // ray distance
@@ -21,8 +25,6 @@ struct SurfaceInteraction {
     // Offsets a ray origin off the surface along the geometric normal, on the side of `w`.
     Vec3 spawnOrigin(const Vec3& w) const;
     Ray spawnRay(const Vec3& w) const;
-    // A ray towards a point, stopping short of it (for shadow rays).
-    Ray spawnRayTo(const Vec3& target) const;
 };
 
 }  // namespace ears

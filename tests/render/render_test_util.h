@@ -57,4 +57,46 @@ inline void expectPixelsMatch(const Film& film, const Rgb& expected, double alph
     EXPECT_EQ(failures, 0);
 }
 
+// Two renders of the same image by independent estimators (or seeds) must agree: a
+// two-sample z-test on the means of `block` x `block` pixel blocks (1: every pixel) per
+// channel, with both films' sample variances, Sidak-corrected over all block-channels.
+// Blocks pool samples where one estimator finds the light only rarely: a pixel mean over a
+// few rare, bright hits is far from normal, a block mean over many more is close to it.
+// Returns the number of disagreements.
+inline int expectFilmsAgree(const Film& a, const Film& b, const std::string& what, int block = 1,
+                            double alpha = 1e-3) {
+    const Image ma = a.mean(), mb = b.mean();
+    const Image va = a.sampleVariance(), vb = b.sampleVariance();
+    const int bw = (a.width() + block - 1) / block, bh = (a.height() + block - 1) / block;
+    const double level = sidakLevel(alpha, 3.0 * bw * bh);
+    int failures = 0;
+    for (int by = 0; by < bh; ++by)
+        for (int bx = 0; bx < bw; ++bx)
+            for (int c = 0; c < 3; ++c) {
+                double m1 = 0, m2 = 0, var = 0;
+                int pixels = 0;
+                for (int y = by * block; y < std::min(a.height(), (by + 1) * block); ++y)
+                    for (int x = bx * block; x < std::min(a.width(), (bx + 1) * block); ++x) {
+                        m1 += ma.at(x, y)[c];
+                        m2 += mb.at(x, y)[c];
+                        var += double(va.at(x, y)[c]) / double(a.sampleCount(x, y)) +
+                               double(vb.at(x, y)[c]) / double(b.sampleCount(x, y));
+                        ++pixels;
+                    }
+                m1 /= pixels;
+                m2 /= pixels;
+                const double se = std::sqrt(var) / pixels;
+                // Identical zero blocks (nothing lit) agree; one zero against a lit block
+                // with no variance at all does not.
+                const double p = se > 0 ? twoSidedNormalP((m1 - m2) / se) : (m1 == m2 ? 1 : 0);
+                if (p < level && failures++ < 5)
+                    ADD_FAILURE() << what << ": block (" << bx << "," << by << ") of " << block
+                                  << "x" << block << " px, channel " << c << ": " << m1
+                                  << " against " << m2 << " (standard error " << se << ", p = " << p
+                                  << ")";
+            }
+    EXPECT_EQ(failures, 0) << what;
+    return failures;
+}
+
 }  // namespace ears::test

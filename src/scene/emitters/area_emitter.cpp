@@ -14,6 +14,7 @@ std::optional<EmitterSample> AreaEmitter::sample(const Vec3& ref, Vec2 u) const 
     // One-sided: the light must face the reference point.
     if (dot(ss->n, s.wi) >= 0) return std::nullopt;
     s.p = ss->p;
+    s.n = ss->n;
     s.radiance = radiance_->eval(ss->uv);
     s.pdf = ss->pdf;
     return s;
