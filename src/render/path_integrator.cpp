@@ -5,9 +5,9 @@
 
 #include "render/integrator.h"
 #include "render/policy_specialisation.h"
+#include "render/rrs_vertex.h"
 #include "render/surface_lighting.h"
 #include "rrs/policy.h"
-#include "rrs/stochastic_rounding.h"
 #include "scene/scene.h"
 
 namespace ears {
@@ -26,13 +26,9 @@ struct VertexResult {
     double cost = 0;
 };
 
-// Per-camera-sample bookkeeping shared by the whole splitting tree.
-struct SampleScope {
-    Pcg32& rng;
-    RenderCounters& counters;
-    double raysSoFar = 0;
-    DepthFactorSums* factors = nullptr;  // non-null when false-colour maps are recorded
-};
+// Per-camera-sample bookkeeping shared by the whole splitting tree; its cost is the rays
+// traced so far.
+using SampleScope = RrsSampleScope;
 
 // `Policy`: the policy's concrete class (render/policy_specialisation.h), or RrsPolicy.
 template <class Policy>
@@ -59,11 +55,11 @@ public:
         counters.cameraSamples++;
         if (maxDepth_ == 0) return result;
         SurfaceInteraction si;
-        chargeRay(RayKind::Camera, scope.raysSoFar, counters);
-        const bool hit = lighting_.traceThroughNull(in.ray, si, scope.raysSoFar, counters);
+        chargeRay(RayKind::Camera, scope.cost, counters);
+        const bool hit = lighting_.traceThroughNull(in.ray, si, scope.cost, counters);
         if (!hit) {
             if (!settings_.hideEmitters) result.radiance = lighting_.escapedRadiance(in.ray.d);
-            result.cost = scope.raysSoFar;
+            result.cost = scope.cost;
             return result;
         }
         // The first vertex's decision data load while the emission and auxiliaries are read.
@@ -82,7 +78,7 @@ public:
             const VertexResult v = scatter(si, prefix, scope, slot);
             result.radiance += v.reflected;
         }
-        result.cost = scope.raysSoFar;
+        result.cost = scope.cost;
         if (!result.radiance.isFinite()) {
             counters.nonFiniteSamples++;
             result.radiance = Rgb();
@@ -111,39 +107,17 @@ private:
         ctx.smooth = smooth;
         ctx.cacheSlot = cacheSlot;
 
-        float q = 1.0f;
-        if (smooth) {
-            if (policy_.usesAlbedo()) ctx.albedo = bsdf.albedo(query);
-            q = policy_.factor(ctx);
-            // The splitting budget: once a camera sample's tree is large, stop splitting.
-            // Any rule that depends only on the past keeps the estimator unbiased.
-            if (q > 1.0f && scope.raysSoFar > settings_.maxRaysPerSample) q = 1.0f;
-            scope.counters.scatteringVertices++;
-            if (prefix.depth == 1) {
-                scope.counters.primarySplitSum += q;
-                scope.counters.primaryVertices++;
-            }
-            if (scope.factors) scope.factors->add(prefix.depth, q);
-        }
-        const int n = q == 1.0f ? 1 : stochasticRound(q, scope.rng.nextFloat());
-        if (n == 0) scope.counters.killedVertices++;
-        if (n > 1) {
-            scope.counters.splitVertices++;
-            scope.counters.extraBranches += uint64_t(n - 1);
-        }
-
-        const double raysBefore = scope.raysSoFar;
-        Rgb sum, sumSq;
-        for (int i = 0; i < n; ++i) {
-            const Rgb c = continuation(si, bsdf, query, woLocal, smooth, prefix, q, scope);
-            sum += c;
-            sumSq += c * c;
-        }
-        const double cost = scope.raysSoFar - raysBefore;
-        if (learns_ && smooth) policy_.record(ctx, sum, sumSq, cost, n);
+        if (smooth && policy_.usesAlbedo()) ctx.albedo = bsdf.albedo(query);
+        const double costBefore = scope.cost;
+        const RrsVertexOutcome v = rrsVertex(
+            policy_, ctx, smooth, learns_, settings_.maxRaysPerSample, scope,
+            [&](float q) {
+                return continuation(si, bsdf, query, woLocal, smooth, prefix, q, scope);
+            },
+            [](float) { return Rgb(1.0f); });
         VertexResult r;
-        r.reflected = q > 0 ? sum / q : Rgb();
-        r.cost = cost;
+        r.reflected = v.q > 0 ? v.sum / v.q : Rgb();
+        r.cost = scope.cost - costBefore;
         return r;
     }
 
@@ -156,8 +130,8 @@ private:
         // A path through this vertex and one more segment has depth + 1 segments.
         const bool mayReachLight = prefix.depth + 1 <= maxDepth_;
         if (smooth && mayReachLight)
-            contribution += lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng,
-                                                scope.raysSoFar, scope.counters);
+            contribution += lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng, scope.cost,
+                                                scope.counters);
 
         const float uLobe = scope.rng.nextFloat();
         const Vec2 uDir = scope.rng.next2D();
@@ -169,10 +143,10 @@ private:
             return contribution;
 
         SurfaceInteraction next;
-        chargeRay(RayKind::Continuation, scope.raysSoFar, scope.counters);
+        chargeRay(RayKind::Continuation, scope.cost, scope.counters);
         const Ray ray = si.spawnRay(wi);
         const bool scattersAgain = prefix.depth + 1 < maxDepth_;
-        const bool hit = lighting_.traceThroughNull(ray, next, scope.raysSoFar, scope.counters);
+        const bool hit = lighting_.traceThroughNull(ray, next, scope.cost, scope.counters);
         const bool useMis = !bs->isDelta();
         if (!hit) {
             contribution += bs->weight * lighting_.escapedRadianceMis(si.p, wi, bs->pdf, useMis);

@@ -34,6 +34,29 @@ nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const Re
                             double(total) / pixels, run, ctx);
 }
 
+namespace {
+// What the RRS methods did at one kind of vertex; factors and costs are means over the
+// vertices at which a method was consulted (1 and 0 when there were none).
+nlohmann::json kindStatistics(const VertexKindCounters& k, double cameraSamples) {
+    const double n = double(k.vertices);
+    nlohmann::json depths = nlohmann::json::array();
+    for (int d = 0; d < VertexKindCounters::kDepths; ++d) {
+        const double nd = double(k.depthVertices[size_t(d)]);
+        depths.push_back({{"depth", d + 1},
+                          {"vertices", k.depthVertices[size_t(d)]},
+                          {"mean_factor", nd > 0 ? k.depthFactorSum[size_t(d)] / nd : 1.0}});
+    }
+    return {{"vertices", k.vertices},
+            {"vertices_per_camera_sample", n / cameraSamples},
+            {"mean_factor", n > 0 ? k.factorSum / n : 1.0},
+            {"split_vertices", k.split},
+            {"extra_branches", k.extraBranches},
+            {"roulette_kills", k.killed},
+            {"mean_cost", n > 0 ? k.costSum / n : 0.0},
+            {"by_depth", depths}};
+}
+}  // namespace
+
 nlohmann::json renderStatistics(int width, int height, double minSpp, double maxSpp, double meanSpp,
                                 const RenderRun& run, const ReportContext& ctx) {
     const RenderCounters& c = run.counters;
@@ -62,12 +85,14 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["mean_path_length"] = double(c.cameraRays + c.continuationRays) / samples;
     j["mean_cost_per_sample"] = run.costSum / samples;
     // Leaves of the splitting tree: every camera sample is one path, each split adds n - 1.
-    j["paths_per_camera_sample"] = 1.0 + double(c.extraBranches) / samples;
-    j["scattering_vertices"] = c.scatteringVertices;
-    j["split_vertices"] = c.splitVertices;
-    j["roulette_killed_vertices"] = c.killedVertices;
+    j["paths_per_camera_sample"] = 1.0 + double(c.extraBranches()) / samples;
+    j["scattering_vertices"] = c.scatteringVertices();
+    j["split_vertices"] = c.splitVertices();
+    j["roulette_killed_vertices"] = c.killedVertices();
     j["mean_primary_rrs_factor"] =
-        c.primaryVertices ? c.primarySplitSum / double(c.primaryVertices) : 1.0;
+        c.primaryVertices() ? c.primarySplitSum() / double(c.primaryVertices()) : 1.0;
+    j["rrs_by_kind"] = {{"surface", kindStatistics(c.kinds[0], samples)},
+                        {"medium", kindStatistics(c.kinds[1], samples)}};
     j["depth_cap_hits"] = c.depthCapHits;
     j["non_finite_samples"] = c.nonFiniteSamples;
     if (c.realScatterEvents || c.nullCollisions || c.majorantSteps || c.workBoundHits) {
@@ -116,6 +141,29 @@ void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
     if (!json) throw std::runtime_error(paths.json + ": cannot write statistics");
 }
 
+namespace {
+// ", RRS at N surface / M medium vertices: mean factor ..., ... split, ... killed" when the
+// render consulted a method at both kinds of vertex (nothing for surface-only renders).
+std::string kindSummary(const nlohmann::json& stats) {
+    if (!stats.contains("rrs_by_kind")) return "";
+    const auto& kinds = stats["rrs_by_kind"];
+    if (kinds["medium"]["vertices"].get<uint64_t>() == 0) return "";
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(2);
+    const char* sep = "; per vertex kind: ";
+    for (const char* kind : {"surface", "medium"}) {
+        const auto& k = kinds[kind];
+        s << sep << kind << " " << k["vertices_per_camera_sample"].get<double>()
+          << " vertices per camera sample, mean factor " << k["mean_factor"].get<double>() << ", "
+          << k["split_vertices"].get<uint64_t>() << " split, "
+          << k["roulette_kills"].get<uint64_t>() << " killed";
+        sep = "; ";
+    }
+    return s.str();
+}
+}  // namespace
+
 std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths) {
     std::ostringstream s;
     s.setf(std::ios::fixed);
@@ -133,7 +181,7 @@ std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths)
       << " M continuation), mean path length " << stats["mean_path_length"].get<double>() << ", "
       << stats["paths_per_camera_sample"].get<double>()
       << " paths per camera sample, mean primary RRS factor "
-      << stats["mean_primary_rrs_factor"].get<double>()
+      << stats["mean_primary_rrs_factor"].get<double>() << kindSummary(stats)
       << (stats["interrupted"].get<bool>()
               ? ". Interrupted: the image holds the samples rendered so far"
               : "")

@@ -1,23 +1,61 @@
 // Per-thread counters of one render, summed at the end (no atomics on the per-ray path).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace ears {
+
+// What the RRS methods did at the vertices of one kind (surface or medium).
+struct VertexKindCounters {
+    static constexpr int kDepths = 4;  // per-depth figures for depths 1..kDepths
+    uint64_t vertices = 0;             // vertices at which a policy was consulted
+    double factorSum = 0;              // sum of their factors q
+    uint64_t split = 0;                // vertices that got more than one continuation
+    uint64_t extraBranches = 0;        // sum of (n - 1) over split vertices: paths added
+    uint64_t killed = 0;               // vertices whose path roulette ended (n == 0)
+    double costSum = 0;                // sum of the vertices' subtree costs
+    std::array<uint64_t, kDepths> depthVertices{};
+    std::array<double, kDepths> depthFactorSum{};
+
+    void add(int depth, float q, int n, double cost) {
+        ++vertices;
+        factorSum += q;
+        if (n == 0) ++killed;
+        if (n > 1) {
+            ++split;
+            extraBranches += uint64_t(n - 1);
+        }
+        costSum += cost;
+        if (depth >= 1 && depth <= kDepths) {
+            ++depthVertices[size_t(depth - 1)];
+            depthFactorSum[size_t(depth - 1)] += q;
+        }
+    }
+    VertexKindCounters& operator+=(const VertexKindCounters& o) {
+        vertices += o.vertices;
+        factorSum += o.factorSum;
+        split += o.split;
+        extraBranches += o.extraBranches;
+        killed += o.killed;
+        costSum += o.costSum;
+        for (int d = 0; d < kDepths; ++d) {
+            depthVertices[size_t(d)] += o.depthVertices[size_t(d)];
+            depthFactorSum[size_t(d)] += o.depthFactorSum[size_t(d)];
+        }
+        return *this;
+    }
+};
 
 struct RenderCounters {
     uint64_t cameraSamples = 0;
     uint64_t cameraRays = 0;
     uint64_t shadowRays = 0;
     uint64_t continuationRays = 0;
-    uint64_t scatteringVertices = 0;  // vertices at which a policy was consulted
-    uint64_t splitVertices = 0;       // vertices that got more than one continuation
-    uint64_t extraBranches = 0;       // sum of (n - 1) over split vertices: paths added
-    uint64_t killedVertices = 0;      // vertices whose path roulette ended (n == 0)
-    uint64_t depthCapHits = 0;        // paths stopped by the work bound, not by max_depth
-    uint64_t nonFiniteSamples = 0;    // camera samples discarded for NaN/Inf (should stay 0)
-    double primarySplitSum = 0;       // sum of q at depth-1 vertices
-    uint64_t primaryVertices = 0;
+    // Per vertex kind, indexed by VertexKind (0 surface, 1 medium).
+    std::array<VertexKindCounters, 2> kinds{};
+    uint64_t depthCapHits = 0;      // paths stopped by the work bound, not by max_depth
+    uint64_t nonFiniteSamples = 0;  // camera samples discarded for NaN/Inf (should stay 0)
     // Media (volpath) work counters.
     uint64_t realScatterEvents = 0;
     uint64_t nullCollisions = 0;
@@ -25,19 +63,26 @@ struct RenderCounters {
     uint64_t workBoundHits = 0;
 
     uint64_t totalRays() const { return cameraRays + shadowRays + continuationRays; }
+    // Both kinds together.
+    uint64_t scatteringVertices() const { return kinds[0].vertices + kinds[1].vertices; }
+    uint64_t splitVertices() const { return kinds[0].split + kinds[1].split; }
+    uint64_t extraBranches() const { return kinds[0].extraBranches + kinds[1].extraBranches; }
+    uint64_t killedVertices() const { return kinds[0].killed + kinds[1].killed; }
+    uint64_t primaryVertices() const {
+        return kinds[0].depthVertices[0] + kinds[1].depthVertices[0];
+    }
+    double primarySplitSum() const {
+        return kinds[0].depthFactorSum[0] + kinds[1].depthFactorSum[0];
+    }
+
     RenderCounters& operator+=(const RenderCounters& o) {
         cameraSamples += o.cameraSamples;
         cameraRays += o.cameraRays;
         shadowRays += o.shadowRays;
         continuationRays += o.continuationRays;
-        scatteringVertices += o.scatteringVertices;
-        splitVertices += o.splitVertices;
-        extraBranches += o.extraBranches;
-        killedVertices += o.killedVertices;
+        for (size_t k = 0; k < kinds.size(); ++k) kinds[k] += o.kinds[k];
         depthCapHits += o.depthCapHits;
         nonFiniteSamples += o.nonFiniteSamples;
-        primarySplitSum += o.primarySplitSum;
-        primaryVertices += o.primaryVertices;
         realScatterEvents += o.realScatterEvents;
         nullCollisions += o.nullCollisions;
         majorantSteps += o.majorantSteps;

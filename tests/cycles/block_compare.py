@@ -7,8 +7,10 @@ standard error; the two means are compared by Welch's t-test. A block disagrees 
 p-value falls below the Sidak-corrected level (alpha over all blocks of the case) and its
 ratio also differs from 1 by more than a practical floor (default 1 %): with a few million
 samples a block resolves differences far below what matters, and both renderers compute in
-single precision. A case passes when no block disagrees. Pure Python, so that it runs in
-Blender's interpreter without extra modules.
+single precision. The whole image's mean is tested the same way (one more test in the Sidak
+correction): a small bias spread over every block can be significant there while no single
+block shows it. A case passes when neither a block nor the image mean disagrees. Pure
+Python, so that it runs in Blender's interpreter without extra modules.
 """
 
 import math
@@ -88,6 +90,26 @@ def _mean_se(values):
     return m, math.sqrt(var / k), var
 
 
+def welch(values_a, values_b):
+    """Means, standard errors and the two-sided p-value of Welch's t-test."""
+    ma, sea, va = _mean_se(values_a)
+    mb, seb, vb = _mean_se(values_b)
+    se = math.sqrt(sea * sea + seb * seb)
+    if se > 0:
+        ka, kb = len(values_a), len(values_b)
+        num = (va / ka + vb / kb) ** 2
+        den = (va / ka) ** 2 / (ka - 1) + (vb / kb) ** 2 / (kb - 1)
+        dof = num / den if den > 0 else ka + kb - 2  # Welch-Satterthwaite
+        p = two_sided_t_p((ma - mb) / se, dof)
+    else:
+        p = 1.0 if ma == mb else 0.0
+    return ma, sea, mb, seb, p
+
+
+def _ratio(a, b):
+    return a / b if b > 0 else (1.0 if a == 0 else float("inf"))
+
+
 def compare(images_a, images_b, block=8, alpha=0.01, floor=0.01):
     """images_a / images_b: K >= 2 independent images per renderer. Returns a dict with
     per-block ratios (a / b), p-values, the failing blocks and the overall verdict."""
@@ -98,25 +120,13 @@ def compare(images_a, images_b, block=8, alpha=0.01, floor=0.01):
     rows, cols = len(ba[0]), len(ba[0][0])
     if (len(bb[0]), len(bb[0][0])) != (rows, cols):
         raise ValueError("the two renderers' images differ in size")
-    level = sidak_level(alpha, rows * cols)
+    level = sidak_level(alpha, rows * cols + 1)
     ratio, pvalue, failures = [], [], []
     for y in range(rows):
         rrow, prow = [], []
         for x in range(cols):
-            ma, sea, va = _mean_se([b[y][x] for b in ba])
-            mb, seb, vb = _mean_se([b[y][x] for b in bb])
-            se = math.sqrt(sea * sea + seb * seb)
-            if se > 0:
-                t = (ma - mb) / se
-                # Welch-Satterthwaite degrees of freedom
-                ka, kb = len(ba), len(bb)
-                num = (va / ka + vb / kb) ** 2
-                den = (va / ka) ** 2 / (ka - 1) + (vb / kb) ** 2 / (kb - 1)
-                dof = num / den if den > 0 else ka + kb - 2
-                p = two_sided_t_p(t, dof)
-            else:
-                p = 1.0 if ma == mb else 0.0
-            r = ma / mb if mb > 0 else (1.0 if ma == 0 else float("inf"))
+            ma, sea, mb, seb, p = welch([b[y][x] for b in ba], [b[y][x] for b in bb])
+            r = _ratio(ma, mb)
             rrow.append(r)
             prow.append(p)
             if p < level and abs(r - 1.0) > floor:
@@ -124,14 +134,17 @@ def compare(images_a, images_b, block=8, alpha=0.01, floor=0.01):
                                  "p": p, "se_ours": sea, "se_cycles": seb})
         ratio.append(rrow)
         pvalue.append(prow)
-    mean_a = sum(sum(sum(p) for p in row) for img in images_a for row in img)
-    mean_b = sum(sum(sum(p) for p in row) for img in images_b for row in img)
-    mean_a /= len(images_a)
-    mean_b /= len(images_b)
+    image_a = [sum(sum(row) for row in blocks) / (rows * cols) for blocks in ba]
+    image_b = [sum(sum(row) for row in blocks) / (rows * cols) for blocks in bb]
+    ma, sea, mb, seb, image_p = welch(image_a, image_b)
+    mean_ratio = _ratio(ma, mb)
+    if image_p < level and abs(mean_ratio - 1.0) > floor:
+        failures.append({"block": "image", "ours": ma, "cycles": mb, "ratio": mean_ratio,
+                         "p": image_p, "se_ours": sea, "se_cycles": seb})
     finite = [r for row in ratio for r in row if math.isfinite(r)]
     return {
         "block": block, "alpha": alpha, "floor": floor, "level": level,
-        "mean_ratio": mean_a / mean_b if mean_b > 0 else float("inf"),
+        "mean_ratio": mean_ratio, "image_p": image_p,
         "ratio": ratio, "p": pvalue, "failures": failures,
         "min_ratio": min(finite) if finite else None,
         "max_ratio": max(finite) if finite else None,
@@ -144,7 +157,7 @@ def ratio_table(result):
     cols = len(result["ratio"][0])
     lines = ["| row | " + " | ".join(str(i) for i in range(cols)) + " |",
              "|---" * (cols + 1) + "|"]
-    failing = {tuple(f["block"]) for f in result["failures"]}
+    failing = {tuple(f["block"]) for f in result["failures"] if f["block"] != "image"}
     for y, row in enumerate(result["ratio"]):
         cells = []
         for x, r in enumerate(row):

@@ -59,6 +59,16 @@ class Compare(unittest.TestCase):
         self.assertEqual([f["block"] for f in result["failures"]], [[2, 1]])
         self.assertAlmostEqual(result["failures"][0]["ratio"], 1 / 1.05, delta=0.01)
 
+    def test_a_small_bias_everywhere_is_found_in_the_image_mean(self):
+        # 2.5 % higher in every pixel, with noise that hides it in each block (a block's
+        # standard error is about 1.2 %, so the bias is 2 of them where the Sidak level asks
+        # for 3.4), but not in the mean over all 16 blocks (6 standard errors).
+        rng = random.Random(3)
+        a = [noisy_image(rng, 32, 1.0, 0.3) for _ in range(6)]
+        b = [noisy_image(rng, 32, 1.025, 0.3) for _ in range(6)]
+        result = block_compare.compare(a, b)
+        self.assertEqual([f["block"] for f in result["failures"]], ["image"])
+
     def test_a_bias_below_the_floor_is_accepted(self):
         # 0.3 % is resolved by these samples only with a large floor-free test; the 1 % floor
         # accepts it.

@@ -154,7 +154,7 @@ TEST(PolicySpecialisation, LearningRendersMatchThroughEitherIntegrator) {
         const LearningResult a = renderWith(direct, volpath);
         const LearningResult b = renderWith(forwarding, volpath);
         ASSERT_EQ(a.iterations.size(), b.iterations.size());
-        EXPECT_GT(a.run.counters.splitVertices, 0u);  // EARS decided something
+        EXPECT_GT(a.run.counters.splitVertices(), 0u);  // EARS decided something
         for (size_t i = 0; i < a.merged.pixels().size(); ++i) {
             const Rgb x = a.merged.pixels()[i], y = b.merged.pixels()[i];
             ASSERT_EQ(x.r, y.r) << "pixel " << i << (volpath ? " (volpath)" : " (path)");

@@ -96,8 +96,8 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             options.rrDepth = 2;
             options.seed = uint64_t(k) + 1;
             const SessionResult r = runRenderSession(scene, options, nullptr);
-            splitVertices += double(r.run.counters.splitVertices);
-            killedVertices += double(r.run.counters.killedVertices);
+            splitVertices += double(r.run.counters.splitVertices());
+            killedVertices += double(r.run.counters.killedVertices());
             const auto& px = r.images.color.pixels();
             for (size_t i = 0; i < px.size(); ++i)
                 for (int c = 0; c < 3; ++c) {

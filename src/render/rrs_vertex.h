@@ -1,0 +1,67 @@
+// One Russian-roulette-and-splitting vertex, written once for surface and medium vertices
+// of both integrators so that every RRS rule lives here: the policy's factor q (with the
+// splitting budget), stochastic rounding into n = floor(q + xi) continuations, the per-kind
+// counters, the continuations themselves (the integrator's callback), and the splat of
+// the vertex's statistics into the policy.
+#pragma once
+
+#include "core/rgb.h"
+#include "render/integrator.h"
+#include "render/render_stats.h"
+#include "rrs/stochastic_rounding.h"
+#include "rrs/vertex_context.h"
+
+namespace ears {
+
+// What an RRS vertex needs from the camera sample it belongs to.
+struct RrsSampleScope {
+    Pcg32& rng;
+    RenderCounters& counters;
+    DepthFactorSums* factors = nullptr;  // non-null when false-colour maps are recorded
+    // The camera sample's cost so far (the cost model of render_stats.h).
+    double cost = 0;
+};
+
+struct RrsVertexOutcome {
+    Rgb sum;  // sum of the continuations' contributions, in the integrator's units
+    float q = 1.0f;
+    int n = 1;
+};
+
+// `decides`: the method is consulted (a smooth surface vertex or a medium vertex); other
+// vertices continue once, uncounted. `maxCostPerSample`: no splitting once the camera
+// sample's tree has cost this much (any rule that depends only on the past keeps the
+// estimator unbiased). `continuation(q)` traces one continuation, whose prefix the
+// integrator divides by q, and returns its contribution. `toVertexUnits(q)` turns a
+// contribution into the vertex's reflected-radiance estimate before dividing by q (what the
+// policy learns from): 1 for an integrator whose contributions are relative to the vertex,
+// q / prefix throughput for one that carries pixel units.
+template <class Policy, class Continuation, class ToVertexUnits>
+inline RrsVertexOutcome rrsVertex(Policy& policy, const VertexContext& ctx, bool decides,
+                                  bool learns, double maxCostPerSample, RrsSampleScope& scope,
+                                  Continuation&& continuation, ToVertexUnits&& toVertexUnits) {
+    RrsVertexOutcome out;
+    if (decides) {
+        out.q = policy.factor(ctx);
+        if (out.q > 1.0f && scope.cost > maxCostPerSample) out.q = 1.0f;
+        out.n = out.q == 1.0f ? 1 : stochasticRound(out.q, scope.rng.nextFloat());
+    }
+    const double costBefore = scope.cost;
+    Rgb sumSq;
+    for (int i = 0; i < out.n; ++i) {
+        const Rgb c = continuation(out.q);
+        out.sum += c;
+        if (learns) sumSq += c * c;
+    }
+    if (!decides) return out;
+    const double cost = scope.cost - costBefore;
+    scope.counters.kinds[size_t(ctx.kind)].add(ctx.depth, out.q, out.n, cost);
+    if (scope.factors) scope.factors->add(ctx.depth, out.q);
+    if (learns) {
+        const Rgb s = toVertexUnits(out.q);
+        policy.record(ctx, out.sum * s, sumSq * s * s, cost, out.n);
+    }
+    return out;
+}
+
+}  // namespace ears

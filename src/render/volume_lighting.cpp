@@ -1,0 +1,117 @@
+#include "render/volume_lighting.h"
+
+#include "media/medium.h"
+#include "media/phase_function.h"
+#include "scene/medium_boundary.h"
+#include "scene/scene.h"
+#include "scene/shadow_ray.h"
+
+namespace ears {
+
+namespace {
+// Surfaces a shadow ray may cross before it is given up (degenerate stacks of coincident
+// boundaries).
+constexpr int kMaxShadowCrossings = 256;
+}  // namespace
+
+VolumeLighting::VolumeLighting(const Scene& scene, bool strictNormals, LightSampling lightSampling)
+    : scene_(scene), strictNormals_(strictNormals), lightSampling_(lightSampling) {}
+
+Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& weights,
+                              TrackingScope scope) const {
+    // Random numbers are drawn even when there is no light: the sample stream of a vertex
+    // has a fixed layout.
+    const float uLight = scope.rng.nextFloat();
+    const Vec2 uPoint = scope.rng.next2D();
+    float pmf = 0;
+    const Emitter* emitter = scene_.sampleEmitter(uLight, &pmf);
+    if (!emitter) return {};
+    // Charged even when the sample is rejected: one light sample per continuation.
+    chargeRay(RayKind::Shadow, scope.cost, scope.counters);
+    const std::optional<EmitterSample> es = emitter->sample(v.p, uPoint);
+    if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
+    if (!es->delta && lightSampling_ == LightSampling::ScatterOnly) return {};
+
+    Rgb f;
+    float scatterPdf = 0;
+    const Medium* medium = v.medium;
+    const ShadowTarget target(*es);
+    Ray ray = v.si ? target.from(*v.si) : target.from(v.p);
+    if (v.si) {
+        const Vec3 wiLocal = v.si->shading.toLocal(es->wi);
+        if (strictNormals_ && dot(es->wi, v.si->ng) * wiLocal.z <= 0) return {};
+        f = v.bsdf->eval(v.query, v.woLocal, wiLocal);
+        scatterPdf = v.bsdf->pdf(v.query, v.woLocal, wiLocal);
+        medium = mediumAfterCrossing(*v.si, es->wi, v.medium);
+    } else {
+        f = Rgb(v.phase->eval(v.wo, es->wi));
+        scatterPdf = v.phase->pdf(v.wo, es->wi);
+    }
+    if (f.isBlack()) return {};
+
+    // March the shadow ray through boundaries: any non-null surface blocks it. Each
+    // segment after a crossing is re-aimed at the same end point (scene/shadow_ray.h).
+    SpectralTransmittance T;
+    const TransmittanceRoulette roulette{0.05f};
+    for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
+        SurfaceInteraction hit;
+        const bool blockedOrCrossed = scene_.intersect(ray, hit);
+        if (blockedOrCrossed && !hit.shape->bsdf->isNull()) {
+            // Surfaces with a pass-through lobe (thindielectric, mask) attenuate the shadow
+            // ray by their null transmission (Mitsuba 3's volpath); others block it.
+            const Rgb through =
+                hit.shape->bsdf->nullTransmission(BsdfQuery{hit.uv}, hit.shading.toLocal(hit.wo));
+            if (through.isBlack()) return {};
+            T.Tray *= through;
+        }
+        const float tEnd = blockedOrCrossed ? hit.t : ray.tMax;
+        if (medium) {
+            const SpectralTransmittance seg = spectralMisTransmittance(
+                *medium, ray, 0.0f, tEnd, scope.hero, scope.rng, scope.work, roulette);
+            T.Tray *= seg.Tray;
+            T.rU *= seg.rU;
+            T.rL *= seg.rL;
+            if (T.Tray.isBlack()) return {};
+        }
+        if (!blockedOrCrossed) break;
+        medium = mediumAfterCrossing(hit, ray.d, medium);
+        ray = target.from(hit);
+        chargeRay(RayKind::Shadow, scope.cost, scope.counters);
+    }
+    const float lightPdf = es->pdf * pmf;
+    const Rgb rL = weights.rU * T.rL * lightPdf;
+    const Rgb rU = weights.rU * T.rU * scatterPdf;
+    const Rgb num = weights.beta * f * T.Tray * es->radiance;
+    const bool lightOnly = es->delta || lightSampling_ == LightSampling::EmitterOnly;
+    const float denom = lightOnly ? rL.average() : (rL + rU).average();
+    return denom > 0 ? num / denom : Rgb();
+}
+
+Rgb VolumeLighting::surfaceEmission(const SurfaceInteraction& si, const ArrivingPath& path) const {
+    const Emitter* e = si.shape->emitter.get();
+    const Rgb Le = e->radianceSurface(si, si.wo);
+    if (Le.isBlack()) return {};
+    if (path.specular || lightSampling_ == LightSampling::ScatterOnly)
+        return path.weights.beta * Le / path.weights.rU.average();
+    if (lightSampling_ == LightSampling::EmitterOnly) return {};
+    const Rgb rL = path.weights.rL * (scene_.emitterPmf(e) * e->pdfSurface(path.previous, si));
+    return path.weights.beta * Le / (path.weights.rU + rL).average();
+}
+
+Rgb VolumeLighting::escapedRadiance(const Vec3& d, const ArrivingPath& path) const {
+    Rgb L;
+    for (const Emitter* e : scene_.infiniteEmitters()) {
+        const Rgb Le = e->radianceEscaped(d);
+        if (Le.isBlack()) continue;
+        if (path.specular || lightSampling_ == LightSampling::ScatterOnly) {
+            L += path.weights.beta * Le / path.weights.rU.average();
+        } else if (lightSampling_ == LightSampling::Mis) {
+            const Rgb rL =
+                path.weights.rL * (scene_.emitterPmf(e) * e->pdfEscaped(path.previous, d));
+            L += path.weights.beta * Le / (path.weights.rU + rL).average();
+        }
+    }
+    return L;
+}
+
+}  // namespace ears
