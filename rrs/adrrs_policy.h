@@ -24,6 +24,10 @@ public:
     // allowSplitting = true: "adrrs"; false: "adrr".
     AdrrsPolicy(const RrsParams& params, bool allowSplitting)
         : CachedLearningPolicy(params, allowSplitting, false) {}
+    // One kind of a per-kind pair, on the pair's cache.
+    AdrrsPolicy(const RrsParams& params, bool allowSplitting,
+                std::shared_ptr<StatisticsCache> shared, bool rebuilds)
+        : CachedLearningPolicy(params, allowSplitting, std::move(shared), rebuilds) {}
 
     std::string name() const override { return allowSplitting_ ? "adrrs" : "adrr"; }
     float factor(const VertexContext& ctx) const override;

@@ -5,6 +5,7 @@ namespace ears {
 CacheParams cacheParamsFrom(const RrsParams& params) {
     CacheParams c;
     c.bounds = params.sceneBounds;
+    c.mediumBounds = params.mediaBounds;
     c.usableThreshold = params.usableThreshold;
     c.splitThreshold = params.splitThreshold;
     c.memoryCapBytes = params.memoryCapBytes;
@@ -13,24 +14,28 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     return c;
 }
 
-namespace {
-// The cache of one policy: the EARS decision table only for EARS, and the within-vertex
-// sums only where a splitting factor reads them (EARS-RRS: ADRRS reads the mean, EARS-RR
-// only the roulette factor), since they cost memory and work at every split vertex.
-CacheParams forPolicy(CacheParams c, bool allowSplitting, bool earsDecisions) {
+CacheParams cacheParamsFor(const RrsParams& params, bool allowSplitting, bool earsDecisions) {
+    CacheParams c = cacheParamsFrom(params);
     c.earsDecisions = earsDecisions;
     c.withinVertexVariance = c.withinVertexVariance && allowSplitting && earsDecisions;
     return c;
 }
-}  // namespace
 
 CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSplitting,
                                            bool earsDecisions)
+    : CachedLearningPolicy(
+          params, allowSplitting,
+          std::make_shared<StatisticsCache>(cacheParamsFor(params, allowSplitting, earsDecisions)),
+          true) {}
+
+CachedLearningPolicy::CachedLearningPolicy(const RrsParams& params, bool allowSplitting,
+                                           std::shared_ptr<StatisticsCache> shared, bool rebuilds)
     : params_(params),
       allowSplitting_(allowSplitting),
       clamp_{params.splittingMin, params.splittingMax},
       classic_(params.rrDepth, params.classicMaxSurvival),
-      cache_(forPolicy(cacheParamsFrom(params), allowSplitting, earsDecisions)),
+      cache_(std::move(shared)),
+      rebuildsCache_(rebuilds),
       pretraining_(params.pretrainIterations > 0) {
     usesAlbedo_ = pretraining_;
 }
@@ -40,6 +45,8 @@ void CachedLearningPolicy::beginIteration(int iteration) {
     usesAlbedo_ = pretraining_;  // classic RR reads the albedo
 }
 
-void CachedLearningPolicy::endIteration(double) { cache_.rebuild(); }
+void CachedLearningPolicy::endIteration(double) {
+    if (rebuildsCache_) cache_->rebuild();
+}
 
 }  // namespace ears

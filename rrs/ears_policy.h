@@ -13,6 +13,10 @@ public:
     // allowSplitting = true: "ears-rrs"; false: "ears-rr" (factors capped at 1).
     EarsPolicy(const RrsParams& params, bool allowSplitting)
         : CachedLearningPolicy(params, allowSplitting, true) {}
+    // One kind of a per-kind pair, on the pair's cache (which must keep EARS decisions).
+    EarsPolicy(const RrsParams& params, bool allowSplitting,
+               std::shared_ptr<StatisticsCache> shared, bool rebuilds)
+        : CachedLearningPolicy(params, allowSplitting, std::move(shared), rebuilds) {}
 
     std::string name() const override { return allowSplitting_ ? "ears-rrs" : "ears-rr"; }
     // From earsStartDepth, at smooth vertices; 1 where the bin holds no samples yet.

@@ -74,9 +74,10 @@ public:
     // Called by the integrator as soon as it knows where the next scattering vertex is, so
     // that the decision data can be loading while the vertex is shaded: returns the value
     // for VertexContext::cacheSlot (-1 for policies without a cache).
-    virtual int64_t prepareVertex(VertexKind kind, const Vec3& position,
-                                  const Vec3& direction) const {
-        (void)kind, (void)position, (void)direction;
+    // `directionResolution` as VertexContext::directionResolution.
+    virtual int64_t prepareVertex(VertexKind kind, const Vec3& position, const Vec3& direction,
+                                  int directionResolution) const {
+        (void)kind, (void)position, (void)direction, (void)directionResolution;
         return -1;
     }
 

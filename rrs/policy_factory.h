@@ -14,11 +14,17 @@ namespace ears {
 // EARS authors' names noRR, classicRR, classicRRA (no adaptive sampling here: plain
 // classic, with a warning), ADRR, ADRRS, EAR, EARS. Unknown names throw ears::InputError
 // listing the valid ones.
+// A name "S/M" is a method per vertex kind: S at surface vertices, M at medium vertices
+// (rrs/per_kind_policy.h); "M/M" is the same as "M".
 std::unique_ptr<RrsPolicy> createRrsPolicy(const std::string& name, const RrsParams& params);
 
-// The project's canonical name for an accepted name ("EARS" -> "ears-rrs"); throws like
-// createRrsPolicy for unknown names.
+// The project's canonical name for an accepted name ("EARS" -> "ears-rrs", "classic/EARS"
+// -> "classic/ears-rrs", "adrrs/adrrs" -> "adrrs"); throws like createRrsPolicy for unknown
+// names.
 std::string canonicalRrsName(const std::string& name);
+
+// The method name of a surface method and a medium method ("S/M", or "S" when they agree).
+std::string perKindRrsName(const std::string& surface, const std::string& medium);
 
 // The canonical names, in order of increasing sophistication.
 std::vector<std::string> rrsPolicyNames();

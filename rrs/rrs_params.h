@@ -27,6 +27,7 @@ struct RrsParams {
 
     // Statistics cache (rrs/statistics_cache.h).
     Bounds3 sceneBounds;  // invalid bounds -> unit cube
+    Bounds3 mediaBounds;  // the medium vertices' root; invalid -> sceneBounds
     size_t memoryCapBytes = size_t(24) << 20;
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 namespace ears {
@@ -52,15 +53,24 @@ BinEstimate deriveEstimate(const BinTotals& t, const SplitTotals* split, int dep
 
 }  // namespace
 
+namespace {
+bool usable(const Bounds3& b) { return b.valid() && isFinite(b.lo) && isFinite(b.hi); }
+}  // namespace
+
 StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
     Bounds3 bounds = params.bounds;
-    if (!bounds.valid() || !isFinite(bounds.lo) || !isFinite(bounds.hi))
-        bounds = Bounds3{Vec3(0.0f), Vec3(1.0f)};
+    if (!usable(bounds)) bounds = Bounds3{Vec3(0.0f), Vec3(1.0f)};
     params_.bounds = bounds;
+    if (!usable(params_.mediumBounds)) params_.mediumBounds = bounds;
+    kindBounds_[size_t(root(VertexKind::Surface))] = params_.bounds;
+    kindBounds_[size_t(root(VertexKind::Medium))] = params_.mediumBounds;
+    // Every render thread keeps its own splat bins, which the memory cap counts.
+    threads_ = std::max<int>(
+        1, int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
     for (int k = 0; k < kKindCount; ++k) {
         nodes_.emplace_back();
-        nodes_.back().bounds = bounds;
-        tree_.push_back({bounds.center(), -1});
+        nodes_.back().bounds = kindBounds_[size_t(k)];
+        tree_.push_back({kindBounds_[size_t(k)].center(), -1});
     }
     // Uniform pre-split: breadth-first so that leaves of one level are contiguous.
     for (int level = 0; level < params_.presplitDepth; ++level) {
@@ -78,22 +88,23 @@ void StatisticsCache::buildGrid() {
     for (int leaf : leaves) deepest = std::max(deepest, nodes_[leaf].depth);
     gridDepth_ = std::min(deepest, kMaxGridDepth);
     gridResolution_ = 1 << gridDepth_;
-    const Vec3 extent = params_.bounds.extent();
-    const auto scale = [&](float e) { return e > 0 ? float(gridResolution_) / e : 0.0f; };
-    gridScale_ = Vec3(scale(extent.x), scale(extent.y), scale(extent.z));
     gridCells_ = size_t(gridResolution_) * size_t(gridResolution_) * size_t(gridResolution_);
     const size_t cells = gridCells_;
     grid_.assign(kKindCount * cells, 0);
-    const Vec3 cellSize(extent.x / float(gridResolution_), extent.y / float(gridResolution_),
-                        extent.z / float(gridResolution_));
-    for (int k = 0; k < kKindCount; ++k)
+    const auto scale = [&](float e) { return e > 0 ? float(gridResolution_) / e : 0.0f; };
+    for (int k = 0; k < kKindCount; ++k) {
+        const Bounds3& bounds = kindBounds_[size_t(k)];
+        const Vec3 extent = bounds.extent();
+        gridScale_[size_t(k)] = Vec3(scale(extent.x), scale(extent.y), scale(extent.z));
+        const Vec3 cellSize(extent.x / float(gridResolution_), extent.y / float(gridResolution_),
+                            extent.z / float(gridResolution_));
         parallelFor(size_t(gridResolution_), [&](size_t zIndex) {
             const int z = int(zIndex);
             for (int y = 0; y < gridResolution_; ++y)
                 for (int x = 0; x < gridResolution_; ++x) {
-                    const Vec3 center = params_.bounds.lo + Vec3((float(x) + 0.5f) * cellSize.x,
-                                                                 (float(y) + 0.5f) * cellSize.y,
-                                                                 (float(z) + 0.5f) * cellSize.z);
+                    const Vec3 center = bounds.lo + Vec3((float(x) + 0.5f) * cellSize.x,
+                                                         (float(y) + 0.5f) * cellSize.y,
+                                                         (float(z) + 0.5f) * cellSize.z);
                     int node = root(VertexKind(k));
                     while (tree_[node].firstChild >= 0 && nodes_[node].depth < gridDepth_)
                         node = tree_[node].firstChild + childIndex(node, center);
@@ -104,14 +115,15 @@ void StatisticsCache::buildGrid() {
                         tree_[node].firstChild < 0 ? node : ~node;
                 }
         });
+    }
 }
 
 void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& direction,
-                            const Rgb& sum, const Rgb& sumSq, double cost, int n) {
+                            const Rgb& sum, const Rgb& sumSq, double cost, int n, int resolution) {
     if (n <= 0) return;
     // A non-finite sample would poison the bin for the rest of the render.
     if (!sum.isFinite() || !sumSq.isFinite() || !std::isfinite(cost)) return;
-    splatAt(slotOf(kind, position, direction), sum, sumSq, cost, n);
+    splatAt(slotOf(kind, position, direction, resolution), sum, sumSq, cost, n);
 }
 
 void StatisticsCache::drain(ThreadSplats& splats) const {
@@ -170,9 +182,9 @@ void StatisticsCache::flushThreadBins() {
     }
 }
 
-BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position,
-                                    const Vec3& direction) const {
-    return resolved_[size_t(findLeaf(kind, position)) * kBinCount + directionBin(direction)];
+BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position, const Vec3& direction,
+                                    int resolution) const {
+    return resolved_[slotOf(kind, position, direction, resolution)];
 }
 
 void StatisticsCache::resolve(
@@ -226,7 +238,8 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 }
 
 bool StatisticsCache::canSplit() const {
-    return (nodes_.size() + 8) * nodeBytes(params_.withinVertexVariance, params_.earsDecisions) +
+    return (nodes_.size() + 8) *
+                   nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_) +
                gridBytes() <=
            params_.memoryCapBytes;
 }
@@ -294,11 +307,11 @@ void StatisticsCache::rebuild() {
 }
 
 BinTotals StatisticsCache::totals(VertexKind kind, const Vec3& position, const Vec3& direction,
-                                  int depth) const {
+                                  int depth, int resolution) const {
     int node = root(kind);
     while (tree_[node].firstChild >= 0 && nodes_[node].depth < depth)
         node = tree_[node].firstChild + childIndex(node, position);
-    return nodes_[node].totals[directionBin(direction)];
+    return nodes_[node].totals[size_t(directionBin(direction, resolution))];
 }
 
 int StatisticsCache::leafDepth(VertexKind kind, const Vec3& position) const {
@@ -315,16 +328,28 @@ size_t StatisticsCache::leafCount(VertexKind kind) const {
     return leaves.size();
 }
 
-size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions) {
+size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions, int threads) {
     const size_t within = withinVertexVariance ? 2 * kBinCount * sizeof(SplitTotals) : 0;
     const size_t decisions = earsDecisions ? kBinCount * sizeof(BinDecision) : 0;
-    return sizeof(Node) + sizeof(TraversalNode) + kBinCount * sizeof(BinEstimate) + within +
-           decisions;
+    // resolved_ and derived_ hold one estimate per bin each.
+    const size_t estimates = 2 * kBinCount * sizeof(BinEstimate);
+    return sizeof(Node) + sizeof(TraversalNode) + estimates + within + decisions +
+           size_t(std::max(threads, 0)) * threadBinBytes(withinVertexVariance);
+}
+
+size_t StatisticsCache::threadBinBytes(bool withinVertexVariance) {
+    return kBinCount * (sizeof(BinTotals) + (withinVertexVariance ? sizeof(SplitTotals) : 0));
 }
 
 size_t StatisticsCache::memoryBytes() const {
-    return nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions) +
-           grid_.size() * sizeof(int32_t);
+    size_t bytes =
+        nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, 0);
+    // The splat bins as allocated (each thread grows its own on demand).
+    for (const ThreadSplats& t : threadBins_)
+        bytes += t.bins.capacity() * sizeof(BinTotals) +
+                 t.splitBins.capacity() * sizeof(SplitTotals) +
+                 t.pending.capacity() * sizeof(PendingSplat);
+    return bytes + grid_.size() * sizeof(int32_t);
 }
 
 }  // namespace ears

@@ -14,10 +14,13 @@
 // requires.
 //
 // Medium vertices: kept in a second octree with its own root (VertexKind), so surface and
-// medium statistics never mix, sharing one memory budget. Their directional bins use the
-// same world-frame arriving-direction binning as surfaces: phase functions are symmetric
-// about the arriving direction, so the arriving direction already carries the anisotropy
-// of the in-scattered radiance; a medium has no normal to build a local frame from anyway.
+// medium statistics never mix, sharing one memory budget. The medium root covers the
+// media's bounds (CacheParams::mediumBounds), not the scene's, so that a small cloud in a
+// large scene gets cells of its own. Their directional bins are the same world-frame
+// equal-area bins of the arriving direction, at a resolution that suits the medium's
+// phase function (rrs/direction_bins.h): an isotropic medium's in-scattered radiance does
+// not depend on the arriving direction, so one bin pools all its samples (16x the samples
+// per bin); a forward- or back-scattering one needs more bins as its lobe narrows.
 #pragma once
 
 #include <array>
@@ -40,6 +43,7 @@ namespace ears {
 
 struct CacheParams {
     Bounds3 bounds;                            // scene bounds; invalid -> unit cube
+    Bounds3 mediumBounds;                      // the medium root's; invalid -> `bounds`
     uint64_t usableThreshold = 40000;          // samples before a bin is used for decisions
     uint64_t splitThreshold = 20000;           // a leaf splits when one of its bins has this many
     size_t memoryCapBytes = size_t(24) << 20;  // no split beyond it
@@ -156,22 +160,26 @@ public:
 
     explicit StatisticsCache(const CacheParams& params);
 
-    // Cylindrical equal-area world-frame bin of a direction: u = (z + 1) / 2,
-    // v = atan2(y, x) / (2 pi) wrapped to [0, 1); bin = 4 * int(4u) + int(4v).
-    static int directionBin(const Vec3& direction);
+    // Cylindrical equal-area world-frame bin of a direction at `resolution` r (1, 2 or 4
+    // bins per axis): u = (z + 1) / 2, v = atan2(y, x) / (2 pi) wrapped to [0, 1);
+    // bin = r * int(r u) + int(r v). Resolution 1 is a single bin.
+    static int directionBin(const Vec3& direction, int resolution = kDirectionResolution);
 
     // Thread-safe. `sum`/`sumSq` are sums over `n` continuations, `cost` their total cost.
     void splat(VertexKind kind, const Vec3& position, const Vec3& direction, const Rgb& sum,
-               const Rgb& sumSq, double cost, int n);
+               const Rgb& sumSq, double cost, int n, int resolution = kDirectionResolution);
 
     // The estimate of the deepest node on the position's path whose bin has at least
     // usableThreshold samples; the root's children are always accepted as a fallback.
     // Thread-safe against other lookups and splats (not against rebuild()).
-    BinEstimate lookup(VertexKind kind, const Vec3& position, const Vec3& direction) const;
+    BinEstimate lookup(VertexKind kind, const Vec3& position, const Vec3& direction,
+                       int resolution = kDirectionResolution) const;
     // The same in two steps, for callers that also splat at the vertex: the slot (leaf and
     // bin) is valid until the next rebuild().
-    size_t slotOf(VertexKind kind, const Vec3& position, const Vec3& direction) const {
-        return size_t(findLeaf(kind, position)) * kBinCount + size_t(directionBin(direction));
+    size_t slotOf(VertexKind kind, const Vec3& position, const Vec3& direction,
+                  int resolution = kDirectionResolution) const {
+        return size_t(findLeaf(kind, position)) * kBinCount +
+               size_t(directionBin(direction, resolution));
     }
     const BinEstimate& estimateAt(size_t slot) const { return resolved_[slot]; }
     // The same bin's EARS decision data (only with CacheParams::earsDecisions).
@@ -201,14 +209,25 @@ public:
 
     // Inspection (tests, statistics output). `depth` selects the node on the path at that
     // depth (or the leaf if the path is shallower); totals are as of the last rebuild().
-    BinTotals totals(VertexKind kind, const Vec3& position, const Vec3& direction, int depth) const;
+    BinTotals totals(VertexKind kind, const Vec3& position, const Vec3& direction, int depth,
+                     int resolution = kDirectionResolution) const;
+    // The bounds of a kind's root.
+    const Bounds3& rootBounds(VertexKind kind) const { return kindBounds_[size_t(root(kind))]; }
     int leafDepth(VertexKind kind, const Vec3& position) const;
     Bounds3 leafBounds(VertexKind kind, const Vec3& position) const;
     size_t nodeCount() const { return nodes_.size(); }
     size_t leafCount(VertexKind kind) const;
+    // Everything the cache allocates: the nodes, the derived tables, the descent grid and
+    // every render thread's splat bins.
     size_t memoryBytes() const;
-    // Bytes per node counted against the memory cap (the within-vertex sums add to it).
-    static size_t nodeBytes(bool withinVertexVariance = false, bool earsDecisions = false);
+    // Bytes per node counted against the memory cap (the within-vertex sums add to it),
+    // including one set of splat bins per render thread.
+    static size_t nodeBytes(bool withinVertexVariance = false, bool earsDecisions = false,
+                            int threads = 1);
+    // One render thread's splat bins of one node.
+    static size_t threadBinBytes(bool withinVertexVariance);
+    // Render threads whose splat bins the memory cap reserves (oneTBB's limit at creation).
+    int threads() const { return threads_; }
     // The descent grid's largest size, reserved within the memory cap.
     static size_t gridBytes() {
         return kKindCount * (size_t(1) << (3 * kMaxGridDepth)) * sizeof(int32_t);
@@ -265,7 +284,7 @@ private:
     // on the critical path of every vertex.
     static constexpr int kMaxGridDepth = 5;  // 32^3 cells, 128 KiB per kind
     void buildGrid();
-    int gridCell(const Vec3& p) const;
+    int gridCell(int kindRoot, const Vec3& p) const;
     void split(int node);
     void accumulate(int node);
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
@@ -279,7 +298,9 @@ private:
     std::vector<TraversalNode> tree_;
     int gridDepth_ = 0, gridResolution_ = 1;
     size_t gridCells_ = 1;  // gridResolution_^3, per kind
-    Vec3 gridScale_;        // cells per unit length along each axis
+    std::array<Bounds3, kKindCount> kindBounds_;
+    std::array<Vec3, kKindCount> gridScale_;  // cells per unit length along each axis
+    int threads_ = 1;  // render threads whose splat bins the memory cap counts
     // kind * gridResolution_^3 + cell -> the leaf containing the cell, or ~node for the
     // interior node at the grid's depth whose subtree the lookup descends.
     std::vector<int32_t> grid_;
@@ -303,14 +324,15 @@ private:
 };
 
 // Inline: both run once per vertex on the render threads.
-inline int StatisticsCache::directionBin(const Vec3& d) {
-    constexpr int res = kDirectionResolution;
+inline int StatisticsCache::directionBin(const Vec3& d, int res) {
+    if (res <= 1) return 0;
     const float u = (clampValue(d.z, -1.0f, 1.0f) + 1.0f) * 0.5f;
-    const int iu = clampValue(static_cast<int>(u * res), 0, res - 1);
-    // v = atan2(y, x) / (2 pi) wrapped to [0, 1), cut in four: with four azimuthal bins the
-    // bin is the quadrant of (x, y), found without the atan2 (which dominated the lookup).
-    // Boundaries follow atan2: angle 0 (y = 0, x > 0) starts bin 0, pi/2 bin 1, pi bin 2,
-    // 3 pi / 2 bin 3; the undefined direction x = y = 0 has atan2 = 0, bin 0.
+    const int iu = clampValue(static_cast<int>(u * float(res)), 0, res - 1);
+    // v = atan2(y, x) / (2 pi) wrapped to [0, 1), cut in `res`: with four azimuthal bins
+    // the bin is the quadrant of (x, y), with two the half-plane, found without the atan2
+    // (which dominated the lookup). Boundaries follow atan2: angle 0 (y = 0, x > 0) starts
+    // bin 0, pi/2 bin 1, pi bin 2, 3 pi / 2 bin 3; the undefined direction x = y = 0 has
+    // atan2 = 0, bin 0.
     static_assert(kDirectionResolution == 4, "quadrant binning assumes 4 azimuthal bins");
     int iv = 0;
     if (d.y > 0 && d.x <= 0)
@@ -319,24 +341,27 @@ inline int StatisticsCache::directionBin(const Vec3& d) {
         iv = 2;
     else if (d.y < 0 && d.x >= 0)
         iv = 3;
+    if (res == 2) iv >>= 1;  // quadrants 0, 1 are angles [0, pi), 2, 3 are [pi, 2 pi)
     return iu * res + iv;
 }
 
-inline int StatisticsCache::gridCell(const Vec3& p) const {
+inline int StatisticsCache::gridCell(int kindRoot, const Vec3& p) const {
     const float top = float(gridResolution_ - 1);
     // Written so that NaN lands in cell 0 and far-away points in the border cells.
     const auto axis = [top](float offset, float scale) {
         const float f = offset * scale;
         return int(f >= 0.0f ? (f < top ? f : top) : 0.0f);
     };
-    const Vec3& lo = params_.bounds.lo;
-    const int ix = axis(p.x - lo.x, gridScale_.x), iy = axis(p.y - lo.y, gridScale_.y),
-              iz = axis(p.z - lo.z, gridScale_.z);
+    const Vec3& lo = kindBounds_[size_t(kindRoot)].lo;
+    const Vec3& scale = gridScale_[size_t(kindRoot)];
+    const int ix = axis(p.x - lo.x, scale.x), iy = axis(p.y - lo.y, scale.y),
+              iz = axis(p.z - lo.z, scale.z);
     return (iz * gridResolution_ + iy) * gridResolution_ + ix;
 }
 
 inline int StatisticsCache::findLeaf(VertexKind kind, const Vec3& p) const {
-    const int entry = grid_[size_t(root(kind)) * gridCells_ + size_t(gridCell(p))];
+    const int r = root(kind);
+    const int entry = grid_[size_t(r) * gridCells_ + size_t(gridCell(r, p))];
     if (entry >= 0) return entry;  // the cell lies inside this leaf
     int node = ~entry;             // an interior node at the grid's depth
     do {

@@ -6,6 +6,7 @@
 
 #include "core/rgb.h"
 #include "core/vec.h"
+#include "rrs/direction_bins.h"
 
 namespace ears {
 
@@ -44,6 +45,9 @@ struct VertexContext {
     Rgb albedo;          // diffuse + specular reflectance (surface) or single-scattering
                          // albedo (medium), for classic RR
     bool smooth = true;  // the vertex has a non-delta component (RRS applies only then)
+    // Bins per axis of the statistics cache's direction histogram at this vertex: 4 at
+    // surfaces, the phase function's choice at medium vertices (rrs/direction_bins.h).
+    int directionResolution = kSurfaceDirectionResolution;
     // The statistics-cache slot of this vertex, from RrsPolicy::prepareVertex or from the
     // first lookup, so that factor() and record() descend the octree once (-1: unknown).
     mutable CacheSlot cacheSlot;

@@ -53,7 +53,7 @@ struct CommonOptions {
     std::vector<std::string> defines;
     int spp = 0;
     double seconds = 0;
-    std::string rrs, integrator;
+    std::string rrs, rrsSurface, rrsMedium, integrator;
     int rrDepth = -1, maxDepth = -2, threads = 0, outlierRejection = -1;
     float splittingMin = 0, splittingMax = 0;
     double memoryCapMiB = 0;
@@ -77,7 +77,13 @@ struct CommonOptions {
                "Time budget in seconds (default: the scene's recursive_path budget, if any)")
             ->check(CLI::PositiveNumber);
         app->add_option("--rrs", rrs,
-                        "Russian roulette / splitting method: " + ears::rrsNamesHelp());
+                        "Russian roulette / splitting method: " + ears::rrsNamesHelp() +
+                            "; a pair surface/medium (e.g. classic/ears-rrs) sets one per "
+                            "vertex kind");
+        app->add_option("--rrs-surface", rrsSurface,
+                        "Method at surface vertices (default: the --rrs method)");
+        app->add_option("--rrs-medium", rrsMedium,
+                        "Method at medium vertices (default: the --rrs method)");
         app->add_option(
                "--rr-depth", rrDepth,
                "First depth of classic RR, also during pre-training (default: scene's, or 5)")
@@ -142,6 +148,8 @@ struct CommonOptions {
         if (spp > 0) o.spp = spp;
         if (seconds > 0) o.seconds = seconds;
         if (!rrs.empty()) o.rrs = rrs;
+        if (!rrsSurface.empty()) o.rrsSurface = rrsSurface;
+        if (!rrsMedium.empty()) o.rrsMedium = rrsMedium;
         if (rrDepth >= 0) o.rrDepth = rrDepth;
         if (maxDepth != -2) o.maxDepth = maxDepth;
         if (!integrator.empty()) o.integrator = integrator;

@@ -21,7 +21,8 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
         logInfo("compare: rendering with " + method);
         SessionResult r = runRenderSession(scene, session, cancel);
         ComparisonRow row;
-        row.method = canonicalRrsName(method);
+        row.method =
+            r.stats["rrs"].get<std::string>();  // what rendered, with --rrs-surface/-medium
         row.seconds = r.run.seconds;
         row.spp = r.stats["spp"]["mean"].get<double>();
         row.raysPerSecond = r.stats["rays_per_second"].get<double>();
@@ -29,11 +30,17 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
         row.relMse = relativeMse(r.images.color, reference);
         rows.push_back(row);
         if (!options.outputStem.empty()) {
-            OutputPaths paths = outputPathsFor(options.outputStem + "_" + row.method + ".exr");
+            // A per-kind pair "S/M" is written as "S+M": a file name has no slash.
+            std::string fileName = row.method;
+            for (char& c : fileName)
+                if (c == '/') c = '+';
+            OutputPaths paths = outputPathsFor(options.outputStem + "_" + fileName + ".exr");
             writeRenderOutputs(paths, r.images, r.stats);
         }
     }
-    const std::string baseline = canonicalRrsName(options.baseline);
+    SessionOptions baseSession = options.session;
+    baseSession.rrs = options.baseline;
+    const std::string baseline = canonicalRrsName(sessionRrsName(baseSession, options.baseline));
     const ComparisonRow* base = rows.empty() ? nullptr : &rows.front();
     for (const ComparisonRow& r : rows)
         if (r.method == baseline) base = &r;
@@ -50,11 +57,11 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
 std::string comparisonTable(const std::vector<ComparisonRow>& rows) {
     std::ostringstream s;
     char line[200];
-    std::snprintf(line, sizeof line, "%-10s %9s %8s %10s %10s %12s %9s\n", "method", "seconds",
+    std::snprintf(line, sizeof line, "%-18s %9s %8s %10s %10s %12s %9s\n", "method", "seconds",
                   "spp", "Mrays/s", "rays/spl", "relMSE", "speed-up");
     s << line;
     for (const ComparisonRow& r : rows) {
-        std::snprintf(line, sizeof line, "%-10s %9.2f %8.1f %10.3f %10.3f %12.5g %8.2fx\n",
+        std::snprintf(line, sizeof line, "%-18s %9.2f %8.1f %10.3f %10.3f %12.5g %8.2fx\n",
                       r.method.c_str(), r.seconds, r.spp, r.raysPerSecond / 1e6, r.meanCost,
                       r.relMse, r.speedup);
         s << line;

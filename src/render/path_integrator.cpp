@@ -64,7 +64,8 @@ public:
         }
         // The first vertex's decision data load while the emission and auxiliaries are read.
         const int64_t slot = learns_ && maxDepth_ > 1
-                                 ? policy_.prepareVertex(VertexKind::Surface, si.p, -si.wo)
+                                 ? policy_.prepareVertex(VertexKind::Surface, si.p, -si.wo,
+                                                         kSurfaceDirectionResolution)
                                  : -1;
         if (si.shape->emitter && !settings_.hideEmitters)
             result.radiance += si.shape->emitter->radianceSurface(si, si.wo);
@@ -153,8 +154,10 @@ private:
             return contribution;
         }
         // The next vertex's decision data load while its emission is evaluated.
-        const int64_t nextSlot =
-            learns_ && scattersAgain ? policy_.prepareVertex(VertexKind::Surface, next.p, wi) : -1;
+        const int64_t nextSlot = learns_ && scattersAgain
+                                     ? policy_.prepareVertex(VertexKind::Surface, next.p, wi,
+                                                             kSurfaceDirectionResolution)
+                                     : -1;
         if (next.shape->emitter)
             contribution += bs->weight * lighting_.hitRadianceMis(si.p, next, bs->pdf, useMis);
 

@@ -10,6 +10,7 @@
 #include "render/integrator.h"
 #include "rrs/adrrs_policy.h"
 #include "rrs/ears_policy.h"
+#include "rrs/per_kind_policy.h"
 #include "rrs/policy.h"
 
 namespace ears {
@@ -26,6 +27,8 @@ std::unique_ptr<Integrator> makeSpecialisedIntegrator(const Scene& scene, RrsPol
         return std::make_unique<IntegratorT<ClassicRrPolicy>>(scene, *p, settings);
     if (auto* p = dynamic_cast<NoRrsPolicy*>(&policy))
         return std::make_unique<IntegratorT<NoRrsPolicy>>(scene, *p, settings);
+    if (auto* p = dynamic_cast<PerKindPolicy*>(&policy))
+        return std::make_unique<IntegratorT<PerKindPolicy>>(scene, *p, settings);
     return std::make_unique<IntegratorT<RrsPolicy>>(scene, policy, settings);
 }
 

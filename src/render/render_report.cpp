@@ -66,6 +66,8 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["scene"] = ctx.sceneFile;
     j["integrator"] = ctx.integrator;
     j["rrs"] = ctx.rrs;
+    j["rrs_surface"] = ctx.rrsSurface.empty() ? ctx.rrs : ctx.rrsSurface;
+    j["rrs_medium"] = ctx.rrsMedium.empty() ? ctx.rrs : ctx.rrsMedium;
     j["light_sampling"] = ctx.lightSampling;
     j["resolution"] = {width, height};
     j["spp"] = {{"min", minSpp}, {"max", maxSpp}, {"mean", meanSpp}};

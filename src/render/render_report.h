@@ -14,6 +14,7 @@ struct ReportContext {
     std::string sceneFile;
     std::string integrator;
     std::string rrs;
+    std::string rrsSurface, rrsMedium;  // the method at each kind of vertex
     std::string lightSampling = "mis";
     int threads = 0;
     uint64_t seed = 0;

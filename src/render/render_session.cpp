@@ -8,8 +8,12 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "media/medium.h"
+#include "media/phase_function.h"
 #include "render/integrator.h"
 #include "render/progress_bar.h"
+#include "rrs/direction_bins.h"
+#include "rrs/per_kind_policy.h"
 #include "rrs/policy.h"
 #include "rrs/policy_factory.h"
 #include "rrs/statistics_cache.h"
@@ -41,6 +45,7 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     if (options.cacheHistory) p.cacheHistoryWeight = *options.cacheHistory;
     if (options.withinVertexVariance) p.withinVertexVariance = *options.withinVertexVariance;
     p.sceneBounds = scene.bounds();
+    p.mediaBounds = scene.mediaBounds();
     if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
         throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +
                          std::to_string(p.splittingMin) + ", " + std::to_string(p.splittingMax) +
@@ -66,6 +71,17 @@ nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
 
 }  // namespace
 
+std::string sessionRrsName(const SessionOptions& options, const std::string& sceneDefault) {
+    const std::string both = options.rrs.value_or(sceneDefault);
+    if (!options.rrsSurface && !options.rrsMedium) return both;
+    // A pair given as the common method is split first, so that --rrs a/b --rrs-medium c
+    // means a/c.
+    const size_t slash = both.find('/');
+    const std::string surface = slash == std::string::npos ? both : both.substr(0, slash);
+    const std::string medium = slash == std::string::npos ? both : both.substr(slash + 1);
+    return options.rrsSurface.value_or(surface) + "/" + options.rrsMedium.value_or(medium);
+}
+
 std::string rrsNamesHelp() {
     std::string s;
     for (const std::string& n : rrsPolicyNames()) s += (s.empty() ? "" : ", ") + n;
@@ -90,7 +106,7 @@ std::string iterationTable(const std::vector<IterationRecord>& iterations) {
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel) {
     const IntegratorSettings& is = scene.integrator;
-    const std::string rrsName = options.rrs.value_or(is.rrsStrategy);
+    const std::string rrsName = sessionRrsName(options, is.rrsStrategy);
     const RrsParams params = rrsParamsFor(scene, options);
     std::unique_ptr<RrsPolicy> policy = createRrsPolicy(rrsName, params);
 
@@ -140,6 +156,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ctx.sceneFile = scene.sourceFile;
     ctx.integrator = integrator->name();
     ctx.rrs = policy->name();
+    if (const auto* pair = dynamic_cast<const PerKindPolicy*>(policy.get())) {
+        ctx.rrsSurface = pair->surface().name();
+        ctx.rrsMedium = pair->medium().name();
+    } else {
+        ctx.rrsSurface = ctx.rrsMedium = policy->name();
+    }
     ctx.lightSampling = lightSamplingName(ps.lightSampling);
     ctx.threads = options.threads;
     ctx.seed = seed;
@@ -171,10 +193,25 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         result.stats["iterations"] = iterationsJson(result.iterations);
         if (const StatisticsCache* cache = policy->statisticsCache()) {
             result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
-                                     {"nodes", cache->nodeCount()}};
+                                     {"memory_cap_bytes", cache->params().memoryCapBytes},
+                                     {"nodes", cache->nodeCount()},
+                                     {"surface_leaves", cache->leafCount(VertexKind::Surface)},
+                                     {"medium_leaves", cache->leafCount(VertexKind::Medium)}};
+            const Bounds3& mb = cache->rootBounds(VertexKind::Medium);
+            result.stats["cache"]["medium_root_bounds"] = {{mb.lo.x, mb.lo.y, mb.lo.z},
+                                                           {mb.hi.x, mb.hi.y, mb.hi.z}};
+            // The direction bins of each medium's vertices (rrs/direction_bins.h).
+            nlohmann::json bins = nlohmann::json::array();
+            for (const auto& medium : scene.media) {
+                const int r = directionResolutionForPhase(medium->phase().meanCosine());
+                bins.push_back({{"phase", medium->phase().name()},
+                                {"mean_cosine", medium->phase().meanCosine()},
+                                {"direction_bins", r * r}});
+            }
+            result.stats["cache"]["medium_direction_bins"] = bins;
             // What EARS-RRS' splitting factor read (--split-variance); no other method has
             // a splitting factor that reads a variance.
-            if (policy->name() == "ears-rrs")
+            if (policy->name().find("ears-rrs") != std::string::npos)
                 result.stats["split_variance"] =
                     cache->params().withinVertexVariance ? "within" : "bin";
         }

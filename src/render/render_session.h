@@ -24,6 +24,8 @@ struct SessionOptions {
     std::optional<int> spp;          // overrides the scene's sample count
     std::optional<double> seconds;   // time budget (overrides the scene's)
     std::optional<std::string> rrs;  // overrides the scene's rrsStrategy / "classic"
+    // Per vertex kind (--rrs-surface, --rrs-medium); each defaults to the method above.
+    std::optional<std::string> rrsSurface, rrsMedium;
     std::optional<int> rrDepth;
     std::optional<int> maxDepth;
     std::optional<std::string> integrator;
@@ -63,6 +65,10 @@ struct SessionResult {
 // Throws InputError for bad option values (unknown RRS name, ...).
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel);
+
+// The method of a session: --rrs (or the scene's `sceneDefault`), with --rrs-surface and
+// --rrs-medium replacing its surface or medium part ("S/M" names a pair).
+std::string sessionRrsName(const SessionOptions& options, const std::string& sceneDefault);
 
 // The policy names accepted by --rrs / rrsStrategy, for help texts.
 std::string rrsNamesHelp();

@@ -16,6 +16,7 @@
 #include "render/policy_specialisation.h"
 #include "render/rrs_vertex.h"
 #include "render/volume_lighting.h"
+#include "rrs/direction_bins.h"
 #include "rrs/policy.h"
 #include "scene/medium_boundary.h"
 #include "scene/scene.h"
@@ -107,7 +108,9 @@ private:
             // The surface vertex's decision data load during the medium walk (wasted, and
             // cheap, when the path scatters in the medium or crosses a null boundary).
             const int64_t surfaceSlot =
-                learns_ && hit ? policy_.prepareVertex(VertexKind::Surface, si.p, ray.d) : -1;
+                learns_ && hit ? policy_.prepareVertex(VertexKind::Surface, si.p, ray.d,
+                                                       kSurfaceDirectionResolution)
+                               : -1;
             if (st.medium) {
                 const Medium& medium = *st.medium;
                 // Emission found on this segment belongs to a path of length depth + 1,
@@ -138,9 +141,16 @@ private:
                     });
                 if (scope.work.limitHit || absorbed) return L;
                 if (scattered) {
-                    if (st.depth + 1 < maxDepth_)
-                        L += scatterInMedium(scatterPoint, -ray.d, scatterCoefficients, st, scope);
-                    else if (unlimited_)
+                    if (st.depth + 1 < maxDepth_) {
+                        const int resolution =
+                            directionResolutionForPhase(medium.phase().meanCosine());
+                        const int64_t mediumSlot =
+                            learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
+                                                            resolution)
+                                    : -1;
+                        L += scatterInMedium(scatterPoint, -ray.d, scatterCoefficients, st, scope,
+                                             resolution, mediumSlot);
+                    } else if (unlimited_)
                         scope.counters.depthCapHits++;
                     return L;
                 }
@@ -193,8 +203,11 @@ private:
         return safeRatio(Rgb(q), ctx.throughput);
     }
 
+    // `directionResolution`, `cacheSlot`: the vertex's direction bins and what
+    // RrsPolicy::prepareVertex returned for it (-1: not asked).
     Rgb scatterInMedium(const Vec3& p, const Vec3& wo, const MediumSample& ms,
-                        const VolPathState& st, SampleScope& scope) const {
+                        const VolPathState& st, SampleScope& scope, int directionResolution,
+                        int64_t cacheSlot) const {
         const int vertexDepth = st.depth + 1;
         const PhaseFunction& phase = st.medium->phase();
         VertexContext ctx;
@@ -210,6 +223,8 @@ private:
         ctx.throughput = safeRatio(st.weights.beta, ctx.albedo) / st.weights.rU.average();
         ctx.relativeWeight = ctx.throughput * st.relativeScale;
         ctx.smooth = true;
+        ctx.directionResolution = directionResolution;
+        ctx.cacheSlot = cacheSlot;
         const RrsVertexOutcome v = rrsVertex(
             policy_, ctx, true, learns_, settings_.maxRaysPerSample, scope,
             [&](float q) {

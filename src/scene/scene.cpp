@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "media/medium.h"
 
 namespace ears {
 
@@ -53,6 +54,7 @@ void Scene::build() {
     // The bounding sphere of the geometry, grown to hold the camera, for infinite lights.
     Bounds3 withCamera = bounds_;
     withCamera.expand(camera_.position());
+    mediaBounds_ = computeMediaBounds(withCamera);
     const Vec3 center = withCamera.center();
     const float radius = std::fmax(1e-3f, 0.5f * length(withCamera.extent()));
 
@@ -104,6 +106,27 @@ void Scene::warnAboutOverlappingMedia() const {
                                           "overlap; where the interiors overlap, the medium is "
                                           "the one of the boundary crossed last"));
         }
+}
+
+Bounds3 Scene::computeMediaBounds(const Bounds3& withCamera) const {
+    Bounds3 all;
+    for (const auto& medium : media) {
+        const Medium* m = medium.get();
+        Bounds3 region;
+        bool unbounded = m == cameraMedium;
+        for (const ShapeRef& shape : shapes) {
+            if (shape->exterior == m) unbounded = true;
+            if (shape->interior == m) region.expand(shape->bounds());
+        }
+        if (unbounded) region = withCamera;
+        if (!region.valid()) continue;  // declared but never entered
+        // A grid medium is zero outside its own bounds.
+        const Bounds3 own = m->bounds();
+        region.lo = maxVec(region.lo, own.lo);
+        region.hi = minVec(region.hi, own.hi);
+        if (region.valid()) all.expand(region);
+    }
+    return all;
 }
 
 bool Scene::intersect(const Ray& ray, SurfaceInteraction& si) const {

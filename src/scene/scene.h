@@ -51,6 +51,11 @@ public:
     const Camera& camera() const { return camera_; }
     const Bounds3& bounds() const { return bounds_; }
     bool hasMedia() const { return !media.empty(); }
+    // Where medium scattering can happen: the union over the media of the region each can
+    // fill (inside the shapes that bound it, within its own grid bounds; the scene's
+    // bounds with the camera when it is the camera's medium or some shape's exterior).
+    // Invalid without media.
+    const Bounds3& mediaBounds() const { return mediaBounds_; }
 
     // Light selection (proportional to a per-light weight, see scene.cpp).
     const Emitter* sampleEmitter(float u, float* pmf) const;
@@ -62,6 +67,7 @@ public:
 
 private:
     void warnAboutOverlappingMedia() const;
+    Bounds3 computeMediaBounds(const Bounds3& withCamera) const;
 
     RTCDevice device_ = nullptr;
     RTCScene rtcScene_ = nullptr;
@@ -72,6 +78,7 @@ private:
     Distribution1D lightDistribution_;
     Camera camera_;
     Bounds3 bounds_;
+    Bounds3 mediaBounds_;
     bool hasNullSurfaces_ = false;
 };
 

@@ -54,9 +54,9 @@ public:
                 int n) override {
         inner_.record(ctx, lrSum, lrSumSq, cost, n);
     }
-    int64_t prepareVertex(VertexKind kind, const Vec3& position,
-                          const Vec3& direction) const override {
-        return inner_.prepareVertex(kind, position, direction);
+    int64_t prepareVertex(VertexKind kind, const Vec3& position, const Vec3& direction,
+                          int directionResolution) const override {
+        return inner_.prepareVertex(kind, position, direction, directionResolution);
     }
     void beginIteration(int iteration) override {
         inner_.beginIteration(iteration);

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "media/dense_grid.h"
+#include "media/vol_grid.h"
 #include "render_test_util.h"
 
 namespace ears {
@@ -72,11 +74,17 @@ struct Variant {
     bool withinVertexVariance;  // --split-variance within
 };
 
+// What the variants did at each kind of vertex, summed over their runs.
+struct KindActivity {
+    double split[2] = {0, 0}, killed[2] = {0, 0};
+};
+
 // Renders `runs` independent images per variant and t-tests every pixel and channel
 // against the reference; returns the split-vertex count of each variant.
 std::vector<double> expectAgreesWithReference(const Scene& scene, double referenceSpp,
                                               const std::vector<Variant>& variants, int runs,
-                                              int spp) {
+                                              int spp,
+                                              std::vector<KindActivity>* activity = nullptr) {
     const SessionResult reference = test::renderScene(scene, int(referenceSpp), "none", 1000);
     const Image refMean = reference.film->mean();
     const Image refVar = reference.film->sampleVariance();
@@ -88,6 +96,7 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
                      (variant.withinVertexVariance ? " (within-vertex variance)" : ""));
         std::vector<double> sum(size_t(pixels), 0.0), sumSq(size_t(pixels), 0.0);
         double splitVertices = 0, killedVertices = 0;
+        KindActivity kinds;
         for (int k = 0; k < runs; ++k) {
             SessionOptions options;
             options.spp = spp;
@@ -98,6 +107,10 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             const SessionResult r = runRenderSession(scene, options, nullptr);
             splitVertices += double(r.run.counters.splitVertices());
             killedVertices += double(r.run.counters.killedVertices());
+            for (int k = 0; k < 2; ++k) {
+                kinds.split[k] += double(r.run.counters.kinds[size_t(k)].split);
+                kinds.killed[k] += double(r.run.counters.kinds[size_t(k)].killed);
+            }
             const auto& px = r.images.color.pixels();
             for (size_t i = 0; i < px.size(); ++i)
                 for (int c = 0; c < 3; ++c) {
@@ -108,12 +121,14 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
                 }
         }
         // The learning methods must actually roulette and split here, or the test proves
-        // nothing about them.
+        // nothing about them (those with splitting: ADRRS and EARS-RRS, at either kind).
         EXPECT_GT(killedVertices, 0);
-        if (std::string(method) != "classic") {
+        const std::string name = method;
+        if (name.find("adrrs") != std::string::npos || name.find("ears-rrs") != std::string::npos) {
             EXPECT_GT(splitVertices, 0);
         }
         splits.push_back(splitVertices);
+        if (activity) activity->push_back(kinds);
 
         const double level = test::sidakLevel(1e-3, pixels);
         int failures = 0;
@@ -149,11 +164,94 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
     EXPECT_NE(splits[3], splits[2]);
 }
 
+// A method's name per kind: "S/M" or one name for both.
+std::string kindMethod(const std::string& method, int kind) {
+    const size_t slash = method.find('/');
+    if (slash == std::string::npos) return method;
+    return kind == 0 ? method.substr(0, slash) : method.substr(slash + 1);
+}
+
+// Every variant must have rouletted at the medium vertices, and the splitting methods
+// split there too: an image that is right because medium vertices were never touched
+// proves nothing about them.
+void expectMediumVerticesWereDecided(const std::vector<Variant>& variants,
+                                     const std::vector<KindActivity>& activity) {
+    ASSERT_EQ(variants.size(), activity.size());
+    for (size_t v = 0; v < variants.size(); ++v) {
+        const std::string medium = kindMethod(variants[v].method, 1);
+        SCOPED_TRACE(variants[v].method);
+        if (medium == "none") {
+            EXPECT_EQ(activity[v].killed[1], 0);
+            EXPECT_EQ(activity[v].split[1], 0);
+            continue;
+        }
+        EXPECT_GT(activity[v].killed[1], 0);
+        if (medium == "adrrs" || medium == "ears-rrs") {
+            EXPECT_GT(activity[v].split[1], 0);
+        }
+        const std::string surface = kindMethod(variants[v].method, 0);
+        if (surface == "classic" || surface == "none" || surface == "adrr" ||
+            surface == "ears-rr") {
+            EXPECT_EQ(activity[v].split[0], 0)
+                << "a method without splitting split a surface vertex";
+        }
+    }
+}
+
 TEST(RrsUnbiased, VolumetricPathsAgreeWithTheReference) {
     auto scene = test::sceneFromXml(kFoggyBox);
     ASSERT_TRUE(scene->hasMedia());
-    expectAgreesWithReference(*scene, 20000,
-                              {{"classic", false}, {"adrrs", false}, {"ears-rrs", false}}, 24, 256);
+    // Chromatic sigma_t; every method, and one per kind each way.
+    const std::vector<Variant> variants = {{"classic", false},          {"adrrs", false},
+                                           {"ears-rr", false},          {"ears-rrs", false},
+                                           {"classic/ears-rrs", false}, {"ears-rrs/classic", false},
+                                           {"adrrs/ears-rrs", false},   {"ears-rrs/none", false}};
+    std::vector<KindActivity> activity;
+    expectAgreesWithReference(*scene, 20000, variants, 16, 256, &activity);
+    expectMediumVerticesWereDecided(variants, activity);
+}
+
+// A grid medium (a density ramp read from a .vol file, walked through its majorant grid)
+// and an emissive one (an absorbing-and-scattering medium that glows).
+TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
+    const std::string dir = ::testing::TempDir();
+    const int n = 8;
+    std::vector<float> density;
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) density.push_back(0.2f + 3.0f * float(x + y) / (2 * n));
+    const std::string volPath = dir + "/rrs_unbiased_ramp.vol";
+    writeVolFile(volPath, DenseGrid(n, n, n, 1, density),
+                 Bounds3{Vec3(-0.7f, -0.9f, -0.7f), Vec3(0.7f, 0.5f, 0.7f)});
+    const std::string grid = boxScene("volpath", 8,
+                                      R"(
+  <medium type="heterogeneous" id="smoke">
+    <volume name="sigma_t" type="gridvolume"><string name="filename" value=")" +
+                                          volPath +
+                                          R"("/></volume>
+    <rgb name="albedo" value="0.9, 0.8, 0.7"/>
+    <phase type="hg"><float name="g" value="0.5"/></phase>
+  </medium>
+  <shape type="cube"><transform name="to_world"><scale x="0.7" y="0.7" z="0.7"/><translate y="-0.2"/></transform>
+    <bsdf type="null"/><ref name="interior" id="smoke"/></shape>)");
+    const std::string glow = boxScene("volpath", 8, R"(
+  <medium type="heterogeneous" id="glow">
+    <volume name="sigma_t" type="constvolume"><rgb name="value" value="1.2"/></volume>
+    <rgb name="albedo" value="0.6"/>
+    <volume name="radiance" type="constvolume"><rgb name="value" value="2, 1, 0.5"/></volume>
+    <phase type="isotropic"/>
+  </medium>
+  <shape type="sphere"><point name="center" x="0" y="-0.4" z="0"/><float name="radius" value="0.5"/>
+    <bsdf type="null"/><ref name="interior" id="glow"/></shape>)");
+    const std::vector<Variant> variants = {
+        {"ears-rrs", false}, {"classic/ears-rrs", false}, {"ears-rrs/classic", false}};
+    for (const std::string& xml : {grid, glow}) {
+        auto scene = test::sceneFromXml(xml);
+        ASSERT_TRUE(scene->hasMedia());
+        std::vector<KindActivity> activity;
+        expectAgreesWithReference(*scene, 20000, variants, 16, 256, &activity);
+        expectMediumVerticesWereDecided(variants, activity);
+    }
 }
 
 }  // namespace

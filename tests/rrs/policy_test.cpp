@@ -134,7 +134,7 @@ TEST(EarsPolicy, PreparedSlotGivesTheSameDecisionsAndSplats) {
         for (int i = 0; i < 60; ++i) {
             VertexContext a = vertex(p, 6, Rgb(1.0f));
             a.direction = d;
-            a.cacheSlot = prepared.prepareVertex(VertexKind::Surface, p, d);
+            a.cacheSlot = prepared.prepareVertex(VertexKind::Surface, p, d, 4);
             EXPECT_GE(int64_t(a.cacheSlot), 0);
             VertexContext b = vertex(p, 6, Rgb(1.0f));
             b.direction = d;
@@ -154,14 +154,14 @@ TEST(EarsPolicy, PreparedSlotGivesTheSameDecisionsAndSplats) {
     // The learned factor splits here (E = 5, Var = 25, cost 2, imageFactor 0.5).
     VertexContext a = vertex(p, 6, Rgb(1.0f));
     a.direction = d;
-    a.cacheSlot = prepared.prepareVertex(VertexKind::Surface, p, d);
+    a.cacheSlot = prepared.prepareVertex(VertexKind::Surface, p, d, 4);
     EXPECT_GT(prepared.factor(a), 1.0f);
     VertexContext copy = a;
     EXPECT_EQ(int64_t(copy.cacheSlot), -1);
     copy.kind = VertexKind::Medium;  // nothing recorded in the medium tree
     EXPECT_EQ(prepared.factor(copy), 1.0f);
     // Policies without a cache have no slot to prepare.
-    EXPECT_EQ(ClassicRrPolicy().prepareVertex(VertexKind::Surface, p, d), -1);
+    EXPECT_EQ(ClassicRrPolicy().prepareVertex(VertexKind::Surface, p, d, 4), -1);
 }
 
 // EARS decides from the compact bfloat16 table: its factor must be the one the full

@@ -2,6 +2,8 @@
 // concurrent splatting, octree splits, deepest-usable lookup and the memory cap.
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -400,12 +402,15 @@ TEST(StatisticsCache, SplitsAtThresholdAndLooksUpDeepestUsable) {
 }
 
 TEST(StatisticsCache, MemoryCapStopsSplitting) {
+    // The cap reserves every render thread's splat bins: two threads here.
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     CacheParams params = noSplitParams();
     params.splitThreshold = 50;
     const size_t presplitNodes = 2 * (1 + 8 + 64 + 512);
-    params.memoryCapBytes =
-        StatisticsCache::gridBytes() + (presplitNodes + 3 * 8) * StatisticsCache::nodeBytes();
+    params.memoryCapBytes = StatisticsCache::gridBytes() +
+                            (presplitNodes + 3 * 8) * StatisticsCache::nodeBytes(false, false, 2);
     StatisticsCache cache(params);
+    ASSERT_EQ(cache.threads(), 2);
     const Vec3 cell = kBounds.extent() / 8.0f;
     // Ten leaves above the threshold, leaf i with 60 + 10 i samples.
     std::vector<Vec3> points;
@@ -443,6 +448,90 @@ TEST(StatisticsCache, InvalidBoundsFallBackToUnitCube) {
     EXPECT_EQ(cache.totals(VertexKind::Surface, Vec3(0.1f), Vec3(0, 0, 1), 3).count, 1.0);
     // Points outside the bounds go to the nearest leaf.
     EXPECT_EQ(cache.totals(VertexKind::Surface, Vec3(0.99f), Vec3(0, 0, 1), 3).count, 1.0);
+}
+
+// Bins at resolution r: u = (z + 1) / 2, v = atan2 / (2 pi), bin = r int(r u) + int(r v).
+int bruteBinAt(const Vec3& d, int r) {
+    const double u = (d.z + 1.0) / 2.0;
+    double v = std::atan2(double(d.y), double(d.x)) / (2 * M_PI);
+    if (v < 0) v += 1;
+    return std::min(int(u * r), r - 1) * r + std::min(int(v * r), r - 1);
+}
+
+TEST(StatisticsCache, CoarserDirectionBinsAreEqualAreaAndMatchTheFormula) {
+    for (int r : {1, 2}) {
+        SCOPED_TRACE("resolution " + std::to_string(r));
+        Pcg32 rng(7, uint64_t(r));
+        std::vector<double> counts(size_t(r * r), 0.0);
+        const int n = 80000;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 d = squareToUniformSphere(rng.next2D());
+            const int bin = StatisticsCache::directionBin(d, r);
+            ASSERT_EQ(bin, bruteBinAt(d, r));
+            counts[size_t(bin)] += 1;
+        }
+        if (r == 1) {
+            EXPECT_EQ(counts[0], n);
+            continue;
+        }
+        const test::ChiSquareResult c =
+            test::chiSquareTest(counts, std::vector<double>(counts.size(), n / double(r * r)));
+        EXPECT_GT(c.pValue, 1e-4) << c.message;
+    }
+}
+
+// A medium vertex's bins at its phase function's resolution: an isotropic medium pools
+// every arriving direction into one bin, and the splat and the lookup agree on it.
+TEST(StatisticsCache, OneBinPoolsEveryDirectionOfAMediumVertex) {
+    StatisticsCache cache(noSplitParams());
+    const Vec3 p = kBounds.center();
+    Pcg32 rng(3, 3);
+    for (int i = 0; i < 1000; ++i)
+        cache.splat(VertexKind::Medium, p, squareToUniformSphere(rng.next2D()), Rgb(1), Rgb(1), 2,
+                    1, /*resolution=*/1);
+    cache.rebuild();
+    for (const Vec3& d : {Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0, 0, -1)}) {
+        EXPECT_EQ(cache.totals(VertexKind::Medium, p, d, 3, 1).count, 1000);
+        EXPECT_TRUE(cache.lookup(VertexKind::Medium, p, d, 1).valid);
+        // The same point and direction at the surface resolution is another bin, empty
+        // unless it is bin 0.
+        if (StatisticsCache::directionBin(d) != 0) {
+            EXPECT_FALSE(cache.lookup(VertexKind::Medium, p, d).valid);
+        }
+    }
+    // Kinds never mix: the surface tree saw nothing.
+    EXPECT_FALSE(cache.lookup(VertexKind::Surface, p, Vec3(0, 0, 1), 1).valid);
+}
+
+// The medium root covers the media, not the scene: a small cloud in a large scene gets
+// cells of its own, and surface vertices keep the scene's octree.
+TEST(StatisticsCache, TheMediumRootCoversTheMediaBounds) {
+    CacheParams params = noSplitParams();
+    const Bounds3 cloud{Vec3(0.0f, 0.25f, 2.5f), Vec3(0.5f, 0.5f, 3.0f)};
+    params.mediumBounds = cloud;
+    StatisticsCache cache(params);
+    EXPECT_EQ(cache.rootBounds(VertexKind::Medium).lo, cloud.lo);
+    EXPECT_EQ(cache.rootBounds(VertexKind::Medium).hi, cloud.hi);
+    EXPECT_EQ(cache.rootBounds(VertexKind::Surface).lo, kBounds.lo);
+    const Vec3 inside = cloud.lo + cloud.extent() * Vec3(0.3f, 0.6f, 0.9f);
+    const Bounds3 leaf = cache.leafBounds(VertexKind::Medium, inside);
+    EXPECT_TRUE(leaf.contains(inside));
+    for (int a = 0; a < 3; ++a) EXPECT_FLOAT_EQ(leaf.extent()[a], cloud.extent()[a] / 8);
+    EXPECT_FLOAT_EQ(cache.leafBounds(VertexKind::Surface, inside).extent().x,
+                    kBounds.extent().x / 8);
+    // Without media bounds the medium root takes the scene's.
+    StatisticsCache plain(noSplitParams());
+    EXPECT_EQ(plain.rootBounds(VertexKind::Medium).hi, kBounds.hi);
+}
+
+// The memory the cache reports counts the render threads' splat bins once they exist.
+TEST(StatisticsCache, MemoryCountsTheThreadsSplatBins) {
+    StatisticsCache cache(noSplitParams());
+    const size_t before = cache.memoryBytes();
+    cache.splat(VertexKind::Surface, kBounds.center(), Vec3(0, 0, 1), Rgb(1), Rgb(1), 1, 1);
+    cache.rebuild();  // drains this thread's log into its bins
+    EXPECT_GE(cache.memoryBytes(),
+              before + cache.nodeCount() * StatisticsCache::threadBinBytes(false));
 }
 
 }  // namespace
