@@ -40,21 +40,25 @@ void ImageStatistics::Accumulator::push(double squaredError, double cost) {
         std::push_heap(largest_.begin(), largest_.end(), kHeapOrder);
     }
     errorSum_ += squaredError;
+    errorSqSum_ += squaredError * squaredError;
     costSum_ += cost;
 }
 
 void ImageStatistics::Accumulator::clear() {
-    errorSum_ = costSum_ = 0;
+    errorSum_ = errorSqSum_ = costSum_ = 0;
     count_ = 0;
     largest_.clear();
 }
 
-ImageStatistics::ImageStatistics(int outlierRejection)
-    : outlierRejection_(std::max(outlierRejection, 0)), pass_(outlierRejection_) {}
+ImageStatistics::ImageStatistics(double outlierRejection)
+    : outlierRejection_(std::isfinite(outlierRejection) ? std::max(outlierRejection, 0.0) : 0.0),
+      keep_(int(std::ceil(outlierRejection_))),
+      pass_(keep_) {}
 
 void ImageStatistics::merge(Accumulator& acc) {
     std::lock_guard<std::mutex> lock(mutex_);
     pass_.errorSum_ += acc.errorSum_;
+    pass_.errorSqSum_ += acc.errorSqSum_;
     pass_.costSum_ += acc.costSum_;
     pass_.count_ += acc.count_;
     for (const Entry& e : acc.largest_) pass_.push(e.first, e.second);
@@ -63,17 +67,30 @@ void ImageStatistics::merge(Accumulator& acc) {
 
 void ImageStatistics::endPass() {
     std::lock_guard<std::mutex> lock(mutex_);
+    rejectionCredit_ += outlierRejection_;
+    const size_t drop = std::min(pass_.largest_.size(), size_t(std::floor(rejectionCredit_)));
+    // Whole samples a short pass could not give up are forgiven, not carried over.
+    rejectionCredit_ -= std::floor(rejectionCredit_);
+    // The kept heap's smallest entries go back into the sums; the `drop` largest leave.
+    std::sort_heap(pass_.largest_.begin(), pass_.largest_.end(), kHeapOrder);  // descending
+    for (size_t i = drop; i < pass_.largest_.size(); ++i) {
+        const double e = pass_.largest_[i].first;
+        pass_.errorSum_ += e;
+        pass_.errorSqSum_ += e * e;
+        pass_.costSum_ += pass_.largest_[i].second;
+    }
     errorSum_ += pass_.errorSum_;
+    errorSqSum_ += pass_.errorSqSum_;
     costSum_ += pass_.costSum_;
-    count_ += pass_.count_ - pass_.largest_.size();
-    rejected_ += pass_.largest_.size();
+    count_ += pass_.count_ - drop;
+    rejected_ += drop;
     pass_.clear();
 }
 
 void ImageStatistics::beginIteration() {
     std::lock_guard<std::mutex> lock(mutex_);
     pass_.clear();
-    errorSum_ = costSum_ = 0;
+    errorSum_ = errorSqSum_ = costSum_ = 0;
     count_ = rejected_ = 0;
 }
 
@@ -84,8 +101,13 @@ IterationEstimate ImageStatistics::endIteration() {
     e.samples = count_;
     e.rejected = rejected_;
     if (count_ > 0) {
-        e.variance = errorSum_ / double(count_);
-        e.cost = costSum_ / double(count_);
+        const double n = double(count_);
+        e.variance = errorSum_ / n;
+        e.cost = costSum_ / n;
+        if (count_ > 1 && e.variance > 0) {
+            const double spread = std::max(errorSqSum_ / n - e.variance * e.variance, 0.0);
+            e.varianceRelativeError = std::sqrt(spread / (n - 1)) / e.variance;
+        }
         e.imageFactor = std::sqrt(e.cost / std::max(e.variance, kMinVariance));
         if (!std::isfinite(e.imageFactor)) e.imageFactor = last_.imageFactor;
     } else {

@@ -34,7 +34,10 @@ inline double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate) {
 }
 
 struct IterationEstimate {
-    double variance = 0;     // V: mean squared relative error per camera sample
+    double variance = 0;  // V: mean squared relative error per camera sample
+    // Relative standard error of V from its samples (0 with fewer than two): how much of
+    // a change between iterations' V is noise.
+    double varianceRelativeError = 0;
     double cost = 0;         // C: mean cost per camera sample
     double imageFactor = 1;  // sqrt(C / V); 1 when undefined (no samples)
     size_t samples = 0;      // camera samples kept after outlier rejection
@@ -65,6 +68,7 @@ public:
             if (largest_.size() == keep_ &&
                 (keep_ == 0 || squaredError <= largest_.front().first)) {
                 errorSum_ += squaredError;
+                errorSqSum_ += squaredError * squaredError;
                 costSum_ += cost;
                 return;
             }
@@ -76,20 +80,25 @@ public:
     private:
         friend class ImageStatistics;
         size_t keep_;
-        double errorSum_ = 0, costSum_ = 0;
+        double errorSum_ = 0, errorSqSum_ = 0, costSum_ = 0;
         size_t count_ = 0;
         void push(double squaredError, double cost);
 
         std::vector<std::pair<double, double>> largest_;  // min-heap of (error, cost)
     };
 
-    explicit ImageStatistics(int outlierRejection = 10);
+    // `outlierRejection`: camera samples dropped per pass, on average. A fraction (the
+    // paper's 0.001 % of the pixels is 0.16 on a 128 x 128 image) drops one sample in the
+    // pass where the fractions add up to one, so small images keep the paper's share of
+    // rejected samples instead of none.
+    explicit ImageStatistics(double outlierRejection = 10);
 
-    Accumulator makeAccumulator() const { return Accumulator(outlierRejection_); }
+    Accumulator makeAccumulator() const { return Accumulator(keep_); }
     // Thread-safe (a mutex; call once per tile, not per sample). Clears `acc`.
     void merge(Accumulator& acc);
-    // Ends a 1-spp pass: drops the outlierRejection samples of the pass with the largest
-    // squared error from both V and C (all of them if the pass has fewer).
+    // Ends a 1-spp pass: drops the pass's samples with the largest squared error from both
+    // V and C, as many as the outlier rejection has accumulated whole samples (all of them
+    // if the pass has fewer).
     void endPass();
     void beginIteration();
     // Finishes the iteration (ending an open pass) and returns its estimates; the image
@@ -98,13 +107,15 @@ public:
 
     double imageFactor() const { return last_.imageFactor; }
     const IterationEstimate& lastIteration() const { return last_; }
-    int outlierRejection() const { return outlierRejection_; }
+    double outlierRejection() const { return outlierRejection_; }
 
 private:
-    int outlierRejection_;
+    double outlierRejection_;
+    double rejectionCredit_ = 0;  // fractional samples owed to the rejection
+    int keep_ = 0;  // largest samples an accumulator keeps apart: the most a pass may drop
     std::mutex mutex_;
     Accumulator pass_;
-    double errorSum_ = 0, costSum_ = 0;
+    double errorSum_ = 0, errorSqSum_ = 0, costSum_ = 0;
     size_t count_ = 0, rejected_ = 0;
     IterationEstimate last_;
 };

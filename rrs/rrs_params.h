@@ -21,7 +21,7 @@ struct RrsParams {
     float splittingMin = 0.05f;
     float splittingMax = 20.0f;
     // Camera samples with the largest squared relative error dropped per 1-spp pass.
-    int outlierRejection = 10;
+    double outlierRejection = 10;  // per pass, on average (see ImageStatistics)
     // Iterations that use classic RR while the cache is being filled.
     int pretrainIterations = 3;
 

@@ -60,6 +60,8 @@ struct CommonOptions {
     double cacheHistory = -1;
     std::string splitVariance;
     std::string lightSampling;
+    std::string factorControl;
+    int mediumBins = 0;
     std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
@@ -128,6 +130,17 @@ struct CommonOptions {
             "--integrator", integrator,
             "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
             "the scene: with media the volumetric one, without media the surface one)");
+        app->add_option("--factor-control", factorControl,
+                        "Image factor of the learning methods: 'guarded' (damped, and back to "
+                        "the best iteration's factor after a measurably less efficient "
+                        "iteration; the default) or 'paper' (each iteration's sqrt(C/V), as "
+                        "the EARS authors)")
+            ->check(CLI::IsMember({"guarded", "paper"}));
+        app->add_option("--medium-bins", mediumBins,
+                        "Direction bins of the statistics cache at medium vertices: 1, 4 or 16 "
+                        "(default: by the medium's phase function, 1 for |g| <= 0.2, 4 up to "
+                        "0.3, 16 beyond)")
+            ->check(CLI::IsMember({1, 4, 16}));
         app->add_option("--light-sampling", lightSampling,
                         "Direct-light estimators: 'mis' (the default), or one strategy alone "
                         "as a self-check: 'nee' (light sampling) or 'bsdf' (BSDF and phase "
@@ -160,6 +173,8 @@ struct CommonOptions {
         if (cacheHistory >= 0) o.cacheHistory = cacheHistory;
         if (!splitVariance.empty()) o.withinVertexVariance = splitVariance == "within";
         if (!lightSampling.empty()) o.lightSampling = lightSampling;
+        if (!factorControl.empty()) o.factorControl = factorControl;
+        if (mediumBins > 0) o.mediumBins = mediumBins;
         o.seed = seed;
         o.progress = !quiet;
         return o;

@@ -61,6 +61,9 @@ struct PathSettings {
     bool hideEmitters = false;
     bool strictNormals = false;                        // see IntegratorSettings::strictNormals
     LightSampling lightSampling = LightSampling::Mis;  // --light-sampling (self-checks)
+    // Bins per axis of the medium vertices' direction histogram; 0 = by phase function
+    // (rrs/direction_bins.h). --medium-bins, for A/B runs.
+    int mediumDirectionResolution = 0;
     int workDepthCap = 1000;        // hard bound on path depth when maxDepth is unlimited
     double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
     uint64_t maxMediumCollisions = 1000000;  // work bound per camera sample in media

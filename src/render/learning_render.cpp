@@ -52,12 +52,14 @@ void blendInto(Image& into, double wInto, const Image& from, double wFrom) {
 
 LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
                               const LearningBudget& budget, const PassOptions& baseOptions,
-                              int outlierRejection, const std::atomic<bool>* cancel,
-                              const ProgressCallback& progress) {
+                              double outlierRejection, const std::atomic<bool>* cancel,
+                              const ProgressCallback& progress, FactorControl factorControl) {
     LearningResult result;
     const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
     ImageStatistics statistics(outlierRejection);
     IterationMerger merger(true);
+    ImageFactorControl control(factorControl);
+    double factorInUse = 1.0;  // what the policies start with
     // The pixel estimate starts at a constant 0.5 (no information yet).
     Image pixelEstimate(width, height);
     for (auto& p : pixelEstimate.pixels()) p = Rgb(0.5f);
@@ -136,8 +138,14 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         record.efficiency =
             estimate.cost * estimate.variance > 0 ? 1.0 / (estimate.cost * estimate.variance) : 0.0;
         record.imageFactor = estimate.imageFactor;
+        record.varianceRelativeError = estimate.varianceRelativeError;
         record.pretraining = policy.pretraining();
         record.rejected = estimate.rejected;
+        record.factorUsed = factorInUse;
+        const FactorDecision decision = control.update(estimate, factorInUse, record.pretraining);
+        record.nextFactor = decision.next;
+        record.factorRejected = decision.rejected;
+        factorInUse = decision.next;
         result.iterations.push_back(record);
 
         // An interrupted iteration has pixels with one sample more than others; its mean
@@ -154,7 +162,7 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         if (film.hasFactorMaps()) {
             result.factorFilm = std::make_unique<Film>(std::move(film));
         }
-        policy.endIteration(estimate.imageFactor);
+        policy.endIteration(factorInUse);
         if (run.interrupted) break;
         // The next iteration's pixel estimate: the denoised merged image. Denoising costs
         // about as much as a 1-spp pass at high resolution, so it runs whenever the merged

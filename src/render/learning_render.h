@@ -11,6 +11,7 @@
 #include "core/image.h"
 #include "render/film.h"
 #include "render/render_loop.h"
+#include "rrs/image_factor_control.h"
 
 namespace ears {
 
@@ -21,11 +22,15 @@ struct IterationRecord {
     int index = 0;
     int spp = 0;
     double seconds = 0;
-    double cost = 0;         // C: mean rays per camera sample (after outlier rejection)
-    double variance = 0;     // V: mean squared relative error per camera sample
-    double efficiency = 0;   // 1 / (C V)
-    double imageFactor = 1;  // sqrt(C / V), used by the next iteration
-    double mergeWeight = 0;  // final weight of the iteration in the merged image
+    double cost = 0;                   // C: mean rays per camera sample (after outlier rejection)
+    double variance = 0;               // V: mean squared relative error per camera sample
+    double efficiency = 0;             // 1 / (C V)
+    double imageFactor = 1;            // sqrt(C / V) of this iteration: the paper's next factor
+    double varianceRelativeError = 0;  // of V, from its samples
+    double factorUsed = 1;             // the image factor this iteration decided with
+    double nextFactor = 1;             // what the next iteration uses (rrs/image_factor_control.h)
+    bool factorRejected = false;       // measurably less efficient than the best: reverted
+    double mergeWeight = 0;            // final weight of the iteration in the merged image
     bool pretraining = false;
     size_t rejected = 0;  // outlier samples dropped
 };
@@ -53,7 +58,8 @@ std::vector<int> learningSppSchedule(int totalSpp);
 
 LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
                               const LearningBudget& budget, const PassOptions& baseOptions,
-                              int outlierRejection, const std::atomic<bool>* cancel,
-                              const ProgressCallback& progress);
+                              double outlierRejection, const std::atomic<bool>* cancel,
+                              const ProgressCallback& progress,
+                              FactorControl factorControl = FactorControl::Guarded);
 
 }  // namespace ears

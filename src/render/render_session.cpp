@@ -34,12 +34,15 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     p.rrDepth = options.rrDepth.value_or(is.rrDepth);
     p.splittingMin = options.splittingMin.value_or(is.splittingMin);
     p.splittingMax = options.splittingMax.value_or(is.splittingMax);
-    p.outlierRejection = options.outlierRejection.value_or(is.outlierRejection);
+    p.outlierRejection = double(options.outlierRejection.value_or(is.outlierRejection));
     if (p.outlierRejection < 0) {
         // The paper drops 0.001 % of the pixels per pass; the authors' fixed 10 is that at
         // 1 Mpx. A fixed count would distort V on small images.
         const double pixels = double(scene.film.regionWidth()) * scene.film.regionHeight();
-        p.outlierRejection = int(std::lround(1e-5 * pixels));
+        // Kept fractional: below 100,000 pixels it drops one sample every few passes
+        // rather than none (ImageStatistics), so V of a small image is not ruled by its
+        // few brightest samples.
+        p.outlierRejection = 1e-5 * pixels;
     }
     if (options.memoryCapMiB) p.memoryCapBytes = size_t(*options.memoryCapMiB * 1024.0 * 1024.0);
     if (options.cacheHistory) p.cacheHistoryWeight = *options.cacheHistory;
@@ -63,6 +66,10 @@ nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
                        {"relative_variance", r.variance},
                        {"efficiency", r.efficiency},
                        {"image_factor", r.imageFactor},
+                       {"variance_relative_error", r.varianceRelativeError},
+                       {"factor_used", r.factorUsed},
+                       {"next_factor", r.nextFactor},
+                       {"factor_rejected", r.factorRejected},
                        {"merge_weight", r.mergeWeight},
                        {"pretraining", r.pretraining},
                        {"outliers_rejected", r.rejected}});
@@ -91,13 +98,18 @@ std::string rrsNamesHelp() {
 std::string iterationTable(const std::vector<IterationRecord>& iterations) {
     std::ostringstream s;
     char line[200];
-    std::snprintf(line, sizeof line, "%4s %5s %8s %10s %12s %12s %10s %8s %s\n", "iter", "spp",
-                  "seconds", "cost", "rel.var", "efficiency", "factor", "weight", "");
+    std::snprintf(line, sizeof line, "%4s %5s %8s %10s %12s %12s %8s %8s %8s %8s %s\n", "iter",
+                  "spp", "seconds", "cost", "rel.var", "efficiency", "used", "sqrt(C/V)", "next",
+                  "weight", "");
     s << line;
     for (const IterationRecord& r : iterations) {
-        std::snprintf(line, sizeof line, "%4d %5d %8.2f %10.3f %12.5g %12.5g %10.4g %8.3f %s\n",
-                      r.index, r.spp, r.seconds, r.cost, r.variance, r.efficiency, r.imageFactor,
-                      r.mergeWeight, r.pretraining ? "(pre-training, classic RR)" : "");
+        std::snprintf(line, sizeof line,
+                      "%4d %5d %8.2f %10.3f %12.5g %12.5g %8.4g %8.4g %8.4g %8.3f %s\n", r.index,
+                      r.spp, r.seconds, r.cost, r.variance, r.efficiency, r.factorUsed,
+                      r.imageFactor, r.nextFactor, r.mergeWeight,
+                      r.pretraining      ? "(pre-training, classic RR)"
+                      : r.factorRejected ? "(less efficient than the best: back to its factor)"
+                                         : "");
         s << line;
     }
     return s.str();
@@ -115,6 +127,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ps.hideEmitters = is.hideEmitters;
     ps.strictNormals = is.strictNormals;
     if (options.lightSampling) ps.lightSampling = parseLightSampling(*options.lightSampling);
+    if (options.mediumBins) {
+        const int bins = *options.mediumBins;
+        if (bins != 1 && bins != 4 && bins != 16)
+            throw InputError("--medium-bins: expected 1, 4 or 16, got " + std::to_string(bins));
+        ps.mediumDirectionResolution = bins == 1 ? 1 : bins == 4 ? 2 : 4;
+    }
     // A scene without media never runs medium code: the surface integrator serves it even
     // when the file asks for volpath. Media force the volumetric integrator, whatever the
     // file says (a surface integrator would silently ignore them).
@@ -170,8 +188,11 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         LearningBudget lb;
         lb.spp = budget.spp;
         lb.seconds = budget.seconds;  // with both, the render stops at whichever comes first
+        const FactorControl control = options.factorControl
+                                          ? parseFactorControl(*options.factorControl)
+                                          : FactorControl::Guarded;
         LearningResult lr = renderLearning(scene, *integrator, *policy, lb, pass,
-                                           params.outlierRejection, cancel, progress);
+                                           params.outlierRejection, cancel, progress, control);
         bar.finish();
         result.run = lr.run;
         result.iterations = lr.iterations;
@@ -191,6 +212,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         result.stats = renderStatistics(width, height, spp, spp + 1, spp, result.run, ctx);
         result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
         result.stats["iterations"] = iterationsJson(result.iterations);
+        result.stats["factor_control"] = factorControlName(control);
         if (const StatisticsCache* cache = policy->statisticsCache()) {
             result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
                                      {"memory_cap_bytes", cache->params().memoryCapBytes},
@@ -203,7 +225,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             // The direction bins of each medium's vertices (rrs/direction_bins.h).
             nlohmann::json bins = nlohmann::json::array();
             for (const auto& medium : scene.media) {
-                const int r = directionResolutionForPhase(medium->phase().meanCosine());
+                const int r = ps.mediumDirectionResolution > 0
+                                  ? ps.mediumDirectionResolution
+                                  : directionResolutionForPhase(medium->phase().meanCosine());
                 bins.push_back({{"phase", medium->phase().name()},
                                 {"mean_cosine", medium->phase().meanCosine()},
                                 {"direction_bins", r * r}});

@@ -36,6 +36,8 @@ struct SessionOptions {
     std::optional<bool> withinVertexVariance;  // --split-variance within (true) / bin (false)
     std::optional<uint64_t> seed;              // default: the scene's sampler seed
     std::optional<std::string> lightSampling;  // --light-sampling mis | nee | bsdf
+    std::optional<std::string> factorControl;  // --factor-control guarded | paper
+    std::optional<int> mediumBins;             // --medium-bins 1 | 4 | 16 (default: by phase)
     int threads = 0;                           // for the report; the caller sets TBB's limit
     bool auxiliary = false;                    // albedo + normal layers
     bool varianceLayer = false;

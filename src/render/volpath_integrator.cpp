@@ -143,7 +143,9 @@ private:
                 if (scattered) {
                     if (st.depth + 1 < maxDepth_) {
                         const int resolution =
-                            directionResolutionForPhase(medium.phase().meanCosine());
+                            settings_.mediumDirectionResolution > 0
+                                ? settings_.mediumDirectionResolution
+                                : directionResolutionForPhase(medium.phase().meanCosine());
                         const int64_t mediumSlot =
                             learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
                                                             resolution)

@@ -61,7 +61,7 @@ def _camera(scene, cam):
     data = bpy.data.cameras.new("camera")
     data.sensor_fit = "HORIZONTAL"
     data.angle = math.radians(float(cam["fov_x"]))
-    data.clip_start = 1e-4
+    data.clip_start = twin_scene.NEAR_CLIP
     data.clip_end = 1e5
     obj = bpy.data.objects.new("camera", data)
     scene.collection.objects.link(obj)

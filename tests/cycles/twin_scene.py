@@ -20,6 +20,8 @@ the `surfaces` case):
   every boundary. A shape's Cycles volume is therefore interior - exterior, which must be
   non-negative with equal g, and a closed surface inside a medium must name it as both
   interior and exterior to stay foggy inside;
+* the camera's near clip is 1e-4 in both (Mitsuba's default 0.01 would skip the first
+  centimetre of a medium around the camera);
 * `max_bounces` b: Cycles max/diffuse/glossy/transmission/volume bounces b, ours
   max_depth b + 2 (0 bounces = direct light only). Null crossings count in neither.
 """
@@ -28,6 +30,12 @@ import copy
 import json
 import math
 import os
+
+
+# Both cameras start their rays this far out (Cycles: clip_start). Mitsuba's default near
+# clip, 0.01, also skips the medium in front of a camera inside one: 1 cm of fog made the
+# camera-in-fog case 0.6 % brighter than Cycles with its 1e-4.
+NEAR_CLIP = 1e-4
 
 
 class CaseError(Exception):
@@ -223,6 +231,7 @@ def write_ears_scene(case, folder):
                   '  </medium>']
     lines += ['  <sensor type="perspective">',
               '    <float name="fov" value="%.9g"/>' % float(cam["fov_x"]),
+              '    <float name="near_clip" value="%.9g"/>' % NEAR_CLIP,
               '    <string name="fov_axis" value="x"/>',
               '    <transform name="to_world"><lookat origin="%s" target="%s" up="%s"/></transform>'
               % (fmt(cam["origin"]), fmt(cam["target"]), fmt(cam["up"]))]

@@ -95,6 +95,72 @@ TEST(ImageStatistics, OutlierRejectionDropsExactlyTheKLargestPerPass) {
     EXPECT_DOUBLE_EQ(stats.imageFactor(), e.imageFactor);
 }
 
+// V's relative standard error, over the samples kept after rejection, against brute force;
+// and it is what it claims: across independent iterations, V scatters by that much.
+TEST(ImageStatistics, VarianceRelativeErrorMatchesBruteForceAndTheSpreadOfV) {
+    Pcg32 rng(11, 2);
+    ImageStatistics stats(2);
+    std::vector<double> vs;
+    double claimed = 0;
+    for (int it = 0; it < 200; ++it) {
+        stats.beginIteration();
+        std::vector<double> kept;
+        for (int pass = 0; pass < 4; ++pass) {
+            ImageStatistics::Accumulator acc = stats.makeAccumulator();
+            std::vector<double> errors;
+            for (int i = 0; i < 500; ++i) {
+                const double e = std::pow(rng.nextFloat(), 3.0) * 4.0;  // skewed, like d^2
+                errors.push_back(e);
+                acc.addError(e, 1.0);
+            }
+            stats.merge(acc);
+            stats.endPass();
+            std::sort(errors.begin(), errors.end());
+            kept.insert(kept.end(), errors.begin(), errors.end() - 2);  // the 2 largest dropped
+        }
+        const IterationEstimate e = stats.endIteration();
+        const double n = double(kept.size());
+        const double mean = std::accumulate(kept.begin(), kept.end(), 0.0) / n;
+        double sq = 0;
+        for (double k : kept) sq += (k - mean) * (k - mean);
+        const double expected = std::sqrt(sq / n / (n - 1)) / mean;
+        ASSERT_NEAR(e.variance, mean, 1e-9 * mean);
+        ASSERT_NEAR(e.varianceRelativeError, expected, 1e-6 * expected);
+        vs.push_back(e.variance);
+        claimed += e.varianceRelativeError;
+    }
+    claimed /= double(vs.size());
+    const double mean = std::accumulate(vs.begin(), vs.end(), 0.0) / double(vs.size());
+    double sq = 0;
+    for (double v : vs) sq += (v - mean) * (v - mean);
+    const double observed = std::sqrt(sq / double(vs.size() - 1)) / mean;
+    // 200 iterations estimate the spread to about 5 %; allow 20 %.
+    EXPECT_NEAR(observed, claimed, 0.2 * claimed);
+}
+
+// A fractional rejection (the paper's 0.001 % on a small image) drops one sample in the
+// pass where the fractions add up to a whole one: 0.25 a pass drops the largest sample of
+// every fourth pass.
+TEST(ImageStatistics, FractionalRejectionDropsOneSampleEveryFewPasses) {
+    ImageStatistics stats(0.25);
+    stats.beginIteration();
+    double keptSum = 0;
+    for (int pass = 1; pass <= 8; ++pass) {
+        ImageStatistics::Accumulator acc = stats.makeAccumulator();
+        for (int i = 0; i < 10; ++i) {
+            const double e = pass * 100 + i;  // the largest of the pass is pass * 100 + 9
+            acc.addError(e, 1.0);
+            keptSum += pass % 4 == 0 && i == 9 ? 0 : e;
+        }
+        stats.merge(acc);
+        stats.endPass();
+    }
+    const IterationEstimate e = stats.endIteration();
+    EXPECT_EQ(e.rejected, 2u);
+    EXPECT_EQ(e.samples, 78u);
+    EXPECT_NEAR(e.variance, keptSum / 78, 1e-9);
+}
+
 TEST(ImageStatistics, NoRejectionAndTinyPasses) {
     ImageStatistics none(0);
     ImageStatistics::Accumulator acc = none.makeAccumulator();
