@@ -62,6 +62,7 @@ struct CommonOptions {
     std::string lightSampling;
     std::string factorControl;
     int mediumBins = 0;
+    std::string cost;
     std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
@@ -136,6 +137,12 @@ struct CommonOptions {
                         "iteration; the default) or 'paper' (each iteration's sqrt(C/V), as "
                         "the EARS authors)")
             ->check(CLI::IsMember({"guarded", "paper"}));
+        app->add_option("--cost", cost,
+                        "Cost model of the learning methods: 'rays' (every ray costs 1, as the "
+                        "EARS authors; the default) or 'work' (rays plus density lookups and "
+                        "majorant segments in media, weighted by their time measured at "
+                        "start-up)")
+            ->check(CLI::IsMember({"rays", "work"}));
         app->add_option("--medium-bins", mediumBins,
                         "Direction bins of the statistics cache at medium vertices: 1, 4 or 16 "
                         "(default: by the medium's phase function, 1 for |g| <= 0.2, 4 up to "
@@ -175,6 +182,7 @@ struct CommonOptions {
         if (!lightSampling.empty()) o.lightSampling = lightSampling;
         if (!factorControl.empty()) o.factorControl = factorControl;
         if (mediumBins > 0) o.mediumBins = mediumBins;
+        if (!cost.empty()) o.cost = cost;
         o.seed = seed;
         o.progress = !quiet;
         return o;

@@ -8,6 +8,7 @@
 #include "core/rgb.h"
 #include "core/rng.h"
 #include "core/vec.h"
+#include "render/cost_model.h"
 #include "render/light_sampling.h"
 #include "render/render_stats.h"
 
@@ -64,6 +65,7 @@ struct PathSettings {
     // Bins per axis of the medium vertices' direction histogram; 0 = by phase function
     // (rrs/direction_bins.h). --medium-bins, for A/B runs.
     int mediumDirectionResolution = 0;
+    CostModel costModel;            // what a path's work costs (--cost); rays only by default
     int workDepthCap = 1000;        // hard bound on path depth when maxDepth is unlimited
     double maxRaysPerSample = 1e5;  // splitting budget per camera sample (no more splits beyond)
     uint64_t maxMediumCollisions = 1000000;  // work bound per camera sample in media

@@ -50,16 +50,16 @@ public:
     CameraSampleResult sample(const CameraSampleInput& in, Pcg32& rng,
                               RenderCounters& counters) const override {
         CameraSampleResult result;
-        SampleScope scope{rng, counters};
+        SampleScope scope(rng, counters);
         if (in.recordFactors) scope.factors = &result.factors;
         counters.cameraSamples++;
         if (maxDepth_ == 0) return result;
         SurfaceInteraction si;
-        chargeRay(RayKind::Camera, scope.cost, counters);
-        const bool hit = lighting_.traceThroughNull(in.ray, si, scope.cost, counters);
+        chargeRay(RayKind::Camera, scope.rays, counters);
+        const bool hit = lighting_.traceThroughNull(in.ray, si, scope.rays, counters);
         if (!hit) {
             if (!settings_.hideEmitters) result.radiance = lighting_.escapedRadiance(in.ray.d);
-            result.cost = scope.cost;
+            result.cost = scope.cost();
             return result;
         }
         // The first vertex's decision data load while the emission and auxiliaries are read.
@@ -79,7 +79,7 @@ public:
             const VertexResult v = scatter(si, prefix, scope, slot);
             result.radiance += v.reflected;
         }
-        result.cost = scope.cost;
+        result.cost = scope.cost();
         if (!result.radiance.isFinite()) {
             counters.nonFiniteSamples++;
             result.radiance = Rgb();
@@ -109,7 +109,7 @@ private:
         ctx.cacheSlot = cacheSlot;
 
         if (smooth && policy_.usesAlbedo()) ctx.albedo = bsdf.albedo(query);
-        const double costBefore = scope.cost;
+        const double costBefore = scope.cost();
         const RrsVertexOutcome v = rrsVertex(
             policy_, ctx, smooth, learns_, settings_.maxRaysPerSample, scope,
             [&](float q) {
@@ -118,7 +118,7 @@ private:
             [](float) { return Rgb(1.0f); });
         VertexResult r;
         r.reflected = v.q > 0 ? v.sum / v.q : Rgb();
-        r.cost = scope.cost - costBefore;
+        r.cost = scope.cost() - costBefore;
         return r;
     }
 
@@ -131,7 +131,7 @@ private:
         // A path through this vertex and one more segment has depth + 1 segments.
         const bool mayReachLight = prefix.depth + 1 <= maxDepth_;
         if (smooth && mayReachLight)
-            contribution += lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng, scope.cost,
+            contribution += lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng, scope.rays,
                                                 scope.counters);
 
         const float uLobe = scope.rng.nextFloat();
@@ -144,10 +144,10 @@ private:
             return contribution;
 
         SurfaceInteraction next;
-        chargeRay(RayKind::Continuation, scope.cost, scope.counters);
+        chargeRay(RayKind::Continuation, scope.rays, scope.counters);
         const Ray ray = si.spawnRay(wi);
         const bool scattersAgain = prefix.depth + 1 < maxDepth_;
-        const bool hit = lighting_.traceThroughNull(ray, next, scope.cost, scope.counters);
+        const bool hit = lighting_.traceThroughNull(ray, next, scope.rays, scope.counters);
         const bool useMis = !bs->isDelta();
         if (!hit) {
             contribution += bs->weight * lighting_.escapedRadianceMis(si.p, wi, bs->pdf, useMis);

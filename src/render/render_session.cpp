@@ -10,6 +10,7 @@
 #include "core/log.h"
 #include "media/medium.h"
 #include "media/phase_function.h"
+#include "render/cost_calibration.h"
 #include "render/integrator.h"
 #include "render/progress_bar.h"
 #include "rrs/direction_bins.h"
@@ -127,6 +128,13 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ps.hideEmitters = is.hideEmitters;
     ps.strictNormals = is.strictNormals;
     if (options.lightSampling) ps.lightSampling = parseLightSampling(*options.lightSampling);
+    // The work cost model is measured on this machine and scene before rendering; only the
+    // learning methods read costs, and only media add work to the rays.
+    std::optional<CostCalibration> calibration;
+    if (options.cost && parseCostMode(*options.cost) == CostMode::Work) {
+        calibration = calibrateWorkCost(scene);
+        ps.costModel = calibration->model;
+    }
     if (options.mediumBins) {
         const int bins = *options.mediumBins;
         if (bins != 1 && bins != 4 && bins != 16)
@@ -213,6 +221,15 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
         result.stats["iterations"] = iterationsJson(result.iterations);
         result.stats["factor_control"] = factorControlName(control);
+        nlohmann::json cost = {{"mode", costModeName(ps.costModel.mode)},
+                               {"per_lookup", ps.costModel.perLookup},
+                               {"per_segment", ps.costModel.perSegment}};
+        if (calibration) {
+            cost["ray_ns"] = calibration->raySeconds * 1e9;
+            cost["lookup_ns"] = calibration->lookupSeconds * 1e9;
+            cost["segment_ns"] = calibration->segmentSeconds * 1e9;
+        }
+        result.stats["cost_model"] = cost;
         if (const StatisticsCache* cache = policy->statisticsCache()) {
             result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
                                      {"memory_cap_bytes", cache->params().memoryCapBytes},

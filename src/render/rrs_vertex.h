@@ -6,6 +6,8 @@
 #pragma once
 
 #include "core/rgb.h"
+#include "media/tracking.h"
+#include "render/cost_model.h"
 #include "render/integrator.h"
 #include "render/render_stats.h"
 #include "rrs/stochastic_rounding.h"
@@ -15,11 +17,17 @@ namespace ears {
 
 // What an RRS vertex needs from the camera sample it belongs to.
 struct RrsSampleScope {
+    RrsSampleScope(Pcg32& r, RenderCounters& c) : rng(r), counters(c) {}
+
     Pcg32& rng;
     RenderCounters& counters;
     DepthFactorSums* factors = nullptr;  // non-null when false-colour maps are recorded
-    // The camera sample's cost so far (the cost model of render_stats.h).
-    double cost = 0;
+    double rays = 0;                     // rays traced so far (render_stats.h charges them)
+    const TrackingWork* work = nullptr;  // the sample's tracking work, in media
+    CostModel model;
+
+    // The camera sample's cost so far (render/cost_model.h).
+    double cost() const { return work ? model.cost(rays, *work) : rays; }
 };
 
 struct RrsVertexOutcome {
@@ -43,10 +51,10 @@ inline RrsVertexOutcome rrsVertex(Policy& policy, const VertexContext& ctx, bool
     RrsVertexOutcome out;
     if (decides) {
         out.q = policy.factor(ctx);
-        if (out.q > 1.0f && scope.cost > maxCostPerSample) out.q = 1.0f;
+        if (out.q > 1.0f && scope.cost() > maxCostPerSample) out.q = 1.0f;
         out.n = out.q == 1.0f ? 1 : stochasticRound(out.q, scope.rng.nextFloat());
     }
-    const double costBefore = scope.cost;
+    const double costBefore = scope.cost();
     Rgb sumSq;
     for (int i = 0; i < out.n; ++i) {
         const Rgb c = continuation(out.q);
@@ -54,7 +62,7 @@ inline RrsVertexOutcome rrsVertex(Policy& policy, const VertexContext& ctx, bool
         if (learns) sumSq += c * c;
     }
     if (!decides) return out;
-    const double cost = scope.cost - costBefore;
+    const double cost = scope.cost() - costBefore;
     scope.counters.kinds[size_t(ctx.kind)].add(ctx.depth, out.q, out.n, cost);
     if (scope.factors) scope.factors->add(ctx.depth, out.q);
     if (learns) {

@@ -38,6 +38,12 @@ struct VolPathState {
 
 // Per-camera-sample bookkeeping shared by the whole splitting tree.
 struct SampleScope : RrsSampleScope {
+    SampleScope(Pcg32& r, RenderCounters& c, const CostModel& m) : RrsSampleScope(r, c) {
+        RrsSampleScope::work = &work;
+        model = m;
+    }
+    SampleScope(const SampleScope&) = delete;  // the base points at this scope's work
+
     TrackingWork work;
     int hero = 0;
     CameraSampleResult* auxiliary = nullptr;  // set while the first surface is not found
@@ -65,7 +71,7 @@ public:
     CameraSampleResult sample(const CameraSampleInput& in, Pcg32& rng,
                               RenderCounters& counters) const override {
         CameraSampleResult result;
-        SampleScope scope{{rng, counters}, TrackingWork{}, 0, nullptr};
+        SampleScope scope(rng, counters, settings_.costModel);
         scope.work.limit = settings_.maxMediumCollisions;
         // The hero channel drives all distance sampling of this camera sample; one-sample
         // MIS over the three choices (the division by average(r)) keeps every channel
@@ -79,10 +85,10 @@ public:
             st.medium = scene_.cameraMedium;
             st.relativeScale = in.relativeScale;
             st.previous = in.ray.o;
-            chargeRay(RayKind::Camera, scope.cost, counters);
+            chargeRay(RayKind::Camera, scope.rays, counters);
             result.radiance = traceSegment(in.ray, st, scope);
         }
-        result.cost = scope.cost;
+        result.cost = scope.cost();
         counters.realScatterEvents += scope.work.realCollisions;
         counters.nullCollisions += scope.work.nullCollisions();
         counters.majorantSteps += scope.work.segments;
@@ -172,7 +178,7 @@ private:
                 ray.o = si.spawnOrigin(ray.d);
                 ray.tMin = 0;
                 ray.tMax = kInfinity;
-                chargeRay(RayKind::Continuation, scope.cost, scope.counters);
+                chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                 continue;
             }
             if (scope.auxiliary) {
@@ -196,7 +202,7 @@ private:
         return ArrivingPath{st.weights, st.specular, st.previous};
     }
     static TrackingScope tracking(SampleScope& scope) {
-        return TrackingScope{scope.rng, scope.work, scope.hero, scope.cost, scope.counters};
+        return TrackingScope{scope.rng, scope.work, scope.hero, scope.rays, scope.counters};
     }
 
     // Contributions carry pixel units with the prefix divided by q: q / throughput turns
@@ -248,7 +254,7 @@ private:
                     Ray ray;
                     ray.o = p;
                     ray.d = ps.wi;
-                    chargeRay(RayKind::Continuation, scope.cost, scope.counters);
+                    chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                     c += traceSegment(ray, child, scope);
                 }
                 return c;
@@ -307,7 +313,7 @@ private:
                     VolPathState through = st;
                     through.weights.beta *= bs->weight / q;
                     through.medium = mediumAfterCrossing(si, wi, st.medium);
-                    chargeRay(RayKind::Continuation, scope.cost, scope.counters);
+                    chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                     c += traceSegment(si.spawnRay(wi), through, scope);
                 } else if (bs && !bs->weight.isBlack() && !mayScatter) {
                     if (unlimited_) scope.counters.depthCapHits++;
@@ -319,7 +325,7 @@ private:
                             bs->pdf > 0 ? child.weights.rU / bs->pdf : child.weights.rU;
                         child.specular = bs->isDelta();
                         child.medium = mediumAfterCrossing(si, wi, st.medium);
-                        chargeRay(RayKind::Continuation, scope.cost, scope.counters);
+                        chargeRay(RayKind::Continuation, scope.rays, scope.counters);
                         c += traceSegment(si.spawnRay(wi), child, scope);
                     }
                 }

@@ -27,7 +27,7 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     const Emitter* emitter = scene_.sampleEmitter(uLight, &pmf);
     if (!emitter) return {};
     // Charged even when the sample is rejected: one light sample per continuation.
-    chargeRay(RayKind::Shadow, scope.cost, scope.counters);
+    chargeRay(RayKind::Shadow, scope.rays, scope.counters);
     const std::optional<EmitterSample> es = emitter->sample(v.p, uPoint);
     if (!es || !(es->pdf > 0) || es->radiance.isBlack()) return {};
     if (!es->delta && lightSampling_ == LightSampling::ScatterOnly) return {};
@@ -76,7 +76,7 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         if (!blockedOrCrossed) break;
         medium = mediumAfterCrossing(hit, ray.d, medium);
         ray = target.from(hit);
-        chargeRay(RayKind::Shadow, scope.cost, scope.counters);
+        chargeRay(RayKind::Shadow, scope.rays, scope.counters);
     }
     const float lightPdf = es->pdf * pmf;
     const Rgb rL = weights.rU * T.rL * lightPdf;

@@ -38,7 +38,7 @@ struct TrackingScope {
     Pcg32& rng;
     TrackingWork& work;
     int hero;
-    double& cost;
+    double& rays;
     RenderCounters& counters;
 };
 
