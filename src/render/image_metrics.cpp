@@ -34,4 +34,21 @@ double relativeMse(const Image& image, const Image& reference, double discardFra
     return sum / double(keep);
 }
 
+double meanSquaredError(const Image& image, const Image& reference) {
+    if (image.width() != reference.width() || image.height() != reference.height())
+        throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" +
+                                    std::to_string(image.height()) + ", reference is " +
+                                    std::to_string(reference.width()) + "x" +
+                                    std::to_string(reference.height()));
+    const size_t n = image.pixels().size();
+    if (n == 0) return 0;
+    double sum = 0;
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double d = double(image.pixels()[i][c]) - double(reference.pixels()[i][c]);
+            sum += d * d;
+        }
+    return sum / double(3 * n);
+}
+
 }  // namespace ears

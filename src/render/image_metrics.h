@@ -11,4 +11,8 @@ namespace ears {
 double relativeMse(const Image& image, const Image& reference, double discardFraction = 1e-4,
                    double epsilon = 1e-2);
 
+// Plain MSE over every pixel and channel (no discard); a non-finite pixel makes it infinite.
+// Throws on mismatching sizes.
+double meanSquaredError(const Image& image, const Image& reference);
+
 }  // namespace ears

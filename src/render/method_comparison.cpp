@@ -28,6 +28,7 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
         row.raysPerSecond = r.stats["rays_per_second"].get<double>();
         row.meanCost = r.stats["mean_cost_per_sample"].get<double>();
         row.relMse = relativeMse(r.images.color, reference);
+        row.mse = meanSquaredError(r.images.color, reference);
         rows.push_back(row);
         if (!options.outputStem.empty()) {
             // A per-kind pair "S/M" is written as "S+M": a file name has no slash.
@@ -71,10 +72,10 @@ std::string comparisonTable(const std::vector<ComparisonRow>& rows) {
 
 std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
     std::ostringstream s;
-    s << "method,seconds,spp,rays_per_second,rays_per_sample,relmse,speedup\n";
+    s << "method,seconds,spp,rays_per_second,rays_per_sample,relmse,mse,speedup\n";
     for (const ComparisonRow& r : rows)
         s << r.method << "," << r.seconds << "," << r.spp << "," << r.raysPerSecond << ","
-          << r.meanCost << "," << r.relMse << "," << r.speedup << "\n";
+          << r.meanCost << "," << r.relMse << "," << r.mse << "," << r.speedup << "\n";
     return s.str();
 }
 
@@ -87,6 +88,7 @@ nlohmann::json comparisonJson(const std::vector<ComparisonRow>& rows) {
                        {"rays_per_second", r.raysPerSecond},
                        {"rays_per_sample", r.meanCost},
                        {"relmse", r.relMse},
+                       {"mse", r.mse},
                        {"speedup", r.speedup}});
     return arr;
 }

@@ -22,6 +22,7 @@ struct ComparisonRow {
     double raysPerSecond = 0;
     double meanCost = 0;  // rays per camera sample
     double relMse = 0;
+    double mse = 0;      // plain mean squared error over every pixel and channel
     double speedup = 1;  // relative to the baseline: (relMSE x time) ratio
 };
 

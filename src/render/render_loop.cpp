@@ -116,6 +116,8 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                             if (options.recordFactors) film.addFactors(x, y, s.factors);
                             if (errors) errors->add(s.radiance, estimate, scale, s.cost);
                             local.costSum += s.cost;
+                            if (s.cost > local.counters.maxSampleCost)
+                                local.counters.maxSampleCost = s.cost;
                         }
                     if (errors) options.statistics->merge(*errors);
                 }

@@ -86,6 +86,7 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     // every branch of the tree.
     j["mean_path_length"] = double(c.cameraRays + c.continuationRays) / samples;
     j["mean_cost_per_sample"] = run.costSum / samples;
+    j["max_cost_per_sample"] = c.maxSampleCost;
     // Leaves of the splitting tree: every camera sample is one path, each split adds n - 1.
     j["paths_per_camera_sample"] = 1.0 + double(c.extraBranches()) / samples;
     j["scattering_vertices"] = c.scatteringVertices();

@@ -1,6 +1,7 @@
 // Per-thread counters of one render, summed at the end (no atomics on the per-ray path).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -61,6 +62,9 @@ struct RenderCounters {
     uint64_t nullCollisions = 0;
     uint64_t majorantSteps = 0;
     uint64_t workBoundHits = 0;
+    // The most expensive camera sample (its whole splitting tree, in the cost model's
+    // units): what the splitting budget and the work bounds keep finite.
+    double maxSampleCost = 0;
 
     uint64_t totalRays() const { return cameraRays + shadowRays + continuationRays; }
     // Both kinds together.
@@ -87,6 +91,7 @@ struct RenderCounters {
         nullCollisions += o.nullCollisions;
         majorantSteps += o.majorantSteps;
         workBoundHits += o.workBoundHits;
+        maxSampleCost = std::max(maxSampleCost, o.maxSampleCost);
         return *this;
     }
 };
