@@ -350,8 +350,10 @@ def main(argv=None):
         results = []
         for scene, path in scenes:
             reference = ensure_reference(suite, scene, path, args.ears, out, version, progress)
-            for spec in methods_of(suite, scene):
-                for seed in suite["seeds"]:
+            # Seed-major, so that the methods take turns: a slow spell of the machine
+            # then falls on every method alike rather than on one method's renders.
+            for seed in suite["seeds"]:
+                for spec in methods_of(suite, scene):
                     r, _ = run_one(suite, scene, path, spec, seed, seconds, reference,
                                    args.ears, out, progress)
                     results.append(r)
