@@ -23,7 +23,14 @@ FactorDecision ImageFactorControl::update(const IterationEstimate& e, double use
     }
     const double efficiency = 1.0 / (e.cost * e.variance);
     const double error = e.varianceRelativeError;
-    if (haveBest_) {
+    if (haveBest_ && used == bestFactor_) {
+        // A new measurement of the best factor itself (after a return to it): it replaces
+        // the old one, since the pixel estimate and the cache have moved on since, and the
+        // step goes on from it. Without this, one lucky early measurement would hold the
+        // factor forever.
+        bestEfficiency_ = efficiency;
+        bestRelativeError_ = error;
+    } else if (haveBest_) {
         // Two standard errors of the difference, relative to the best efficiency.
         const double margin =
             2.0 * std::sqrt(error * error + bestRelativeError_ * bestRelativeError_);
@@ -33,7 +40,7 @@ FactorDecision ImageFactorControl::update(const IterationEstimate& e, double use
             return d;
         }
     }
-    if (!haveBest_ || efficiency > bestEfficiency_) {
+    if (!haveBest_ || efficiency >= bestEfficiency_) {
         haveBest_ = true;
         bestEfficiency_ = efficiency;
         bestRelativeError_ = error;

@@ -11,7 +11,9 @@
 //    the paper's fixed point and halves any oscillation or feedback;
 //  * an iteration that was less efficient than the best learning iteration so far, by more
 //    than two standard errors of the two measurements (from V's sampling error), is
-//    rejected: the next iteration returns to the best iteration's factor.
+//    rejected: the next iteration returns to the best iteration's factor, whose
+//    efficiency that iteration then measures anew (the newer measurement replaces the old
+//    one, so an early lucky measurement cannot hold the factor).
 // So the factor in use is never one that measurably lowered efficiency below the best seen.
 // Pre-training iterations (classic RR) only propose: their efficiency is that of another
 // method. `--factor-control paper` keeps the authors' undamped step for A/B runs.

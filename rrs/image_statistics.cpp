@@ -117,78 +117,78 @@ IterationEstimate ImageStatistics::endIteration() {
     return e;
 }
 
-double IterationMerger::weightOf(double spp, double variance) const {
-    if (!weightByVariance_) return spp;
-    // A zero or broken variance must not swamp (or zero) the combination.
-    if (!(variance > kMinVariance) || !std::isfinite(variance)) variance = kMinVariance;
-    return spp / variance;
-}
-
-void IterationMerger::accumulate(const Image& mean, double weight) {
-    const std::vector<Rgb>& px = mean.pixels();
-    if (sum_.empty()) sum_.assign(px.size() * 3, 0.0);
-    for (size_t i = 0; i < px.size(); ++i)
-        for (int c = 0; c < 3; ++c) sum_[3 * i + c] += weight * double(px[i][c]);
-    weightSum_ += weight;
-}
-
-void IterationMerger::add(const Image& mean, double spp, double variance) {
-    if (weights_.empty()) {
+void IterationMerger::add(const Image& mean, double spp, double variance, bool pretraining,
+                          double varianceRelativeError) {
+    if (iterations_.empty()) {
         width_ = mean.width();
         height_ = mean.height();
     } else if (mean.width() != width_ || mean.height() != height_) {
         throw std::invalid_argument("IterationMerger: iteration images differ in resolution");
     }
-    const size_t index = weights_.size();
-    if (!weightByVariance_) {
-        accumulate(mean, spp);
-        weights_.push_back(spp);
-        return;
+    const int k = weightByVariance_ && !pretraining ? 1 : 0;
+    Class& c = classes_[k];
+    const std::vector<Rgb>& px = mean.pixels();
+    if (c.sum.empty()) c.sum.assign(px.size() * 3, 0.0);
+    for (size_t i = 0; i < px.size(); ++i)
+        for (int ch = 0; ch < 3; ++ch) c.sum[3 * i + ch] += spp * double(px[i][ch]);
+    c.spp += spp;
+    // Iteration 0's V is measured against the constant first estimate: left out. A broken
+    // V must not enter the pool.
+    if (!iterations_.empty() && std::isfinite(variance) && variance > 0) {
+        c.varianceSum += spp * variance;
+        c.varianceSpp += spp;
+        // An unknown error counts as imprecise.
+        const double r = std::isfinite(varianceRelativeError) ? varianceRelativeError : 1e30;
+        c.varianceErrorSq += (spp * r * variance) * (spp * r * variance);
     }
-    if (index == 0) {
-        first_ = mean;
-        firstSpp_ = spp;
-        weights_.push_back(spp);
-    } else if (index == 1) {
-        second_ = mean;
-        secondSpp_ = spp;
-        varianceOfIterationOne_ = variance;
-        weights_.push_back(spp);
-    } else if (index == 2) {
-        // V_1 weights iterations 0 and 2, V_2 iteration 1.
-        weights_[0] = weightOf(firstSpp_, varianceOfIterationOne_);
-        weights_[1] = weightOf(secondSpp_, variance);
-        weights_.push_back(weightOf(spp, varianceOfIterationOne_));
-        accumulate(first_, weights_[0]);
-        accumulate(second_, weights_[1]);
-        accumulate(mean, weights_[2]);
-        second_ = Image();
-    } else {
-        weights_.push_back(weightOf(spp, previousVariance_));
-        accumulate(mean, weights_.back());
+    iterations_.push_back({spp, k});
+}
+
+double IterationMerger::pooledVariance(int k) const {
+    const Class& c = classes_[k];
+    if (c.varianceSpp > 0) return std::max(c.varianceSum / c.varianceSpp, kMinVariance);
+    const Class& o = classes_[1 - k];
+    if (o.varianceSpp > 0) return std::max(o.varianceSum / o.varianceSpp, kMinVariance);
+    return 0;
+}
+
+bool IterationMerger::weighsByVariance() const {
+    if (!weightByVariance_) return false;
+    for (const Class& c : classes_) {
+        if (c.spp == 0) continue;  // an empty class needs no weight
+        if (!(c.varianceSpp > 0)) return false;
+        const double v = c.varianceSum / c.varianceSpp;
+        const double se = std::sqrt(c.varianceErrorSq) / c.varianceSpp;
+        if (!(v > 0) || !(se / v <= kMaxPooledVarianceError)) return false;
     }
-    previousVariance_ = variance;
+    return true;
+}
+
+double IterationMerger::classWeight(int k) const {
+    if (!weighsByVariance()) return 1.0;
+    const double v = pooledVariance(k);
+    return v > 0 ? 1.0 / v : 1.0;
+}
+
+std::vector<double> IterationMerger::weights() const {
+    std::vector<double> w;
+    for (const Entry& e : iterations_) w.push_back(e.spp * classWeight(e.cls));
+    return w;
 }
 
 Image IterationMerger::merged() const {
-    if (weights_.empty()) return {};
-    const bool pending = weightByVariance_ && weights_.size() <= 2;
+    if (iterations_.empty()) return {};
     Image out(width_, height_);
     std::vector<Rgb>& px = out.pixels();
-    if (pending) {
-        // spp-weighted until the neighbouring variances exist.
-        const double total = firstSpp_ + (second_.empty() ? 0.0 : secondSpp_);
-        for (size_t i = 0; i < px.size(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                double v = firstSpp_ * double(first_.pixels()[i][c]);
-                if (!second_.empty()) v += secondSpp_ * double(second_.pixels()[i][c]);
-                px[i][c] = static_cast<float>(total > 0 ? v / total : first_.pixels()[i][c]);
-            }
-        return out;
-    }
+    double total = 0;
+    for (int k = 0; k < 2; ++k) total += classes_[k].spp * classWeight(k);
     for (size_t i = 0; i < px.size(); ++i)
-        for (int c = 0; c < 3; ++c)
-            px[i][c] = static_cast<float>(weightSum_ > 0 ? sum_[3 * i + c] / weightSum_ : 0.0);
+        for (int ch = 0; ch < 3; ++ch) {
+            double v = 0;
+            for (int k = 0; k < 2; ++k)
+                if (!classes_[k].sum.empty()) v += classes_[k].sum[3 * i + ch] * classWeight(k);
+            px[i][ch] = static_cast<float>(total > 0 ? v / total : 0.0);
+        }
     return out;
 }
 

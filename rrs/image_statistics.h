@@ -121,46 +121,62 @@ private:
 };
 
 // The final image as an inverse-variance combination of iterations (paper Sec. 5, the
-// authors' merge): final = sum_i w_i img_i / sum_i w_i, w_i = spp_i / V_i for the learning
-// methods, w_i = spp_i otherwise. Iteration 0 (rendered against the constant initial pixel
-// estimate, so its V is meaningless) gets w_0 = spp_0 / V_1 once V_1 exists.
+// authors' merge, with pooled variances): the learning methods weight an iteration by
+// spp_i / V of its class, where the classes are the pre-training iterations (classic RR)
+// and the learning iterations, and a class's V is the spp-weighted mean of its iterations'
+// V (iteration 0's V is measured against the constant first estimate and left out).
+// Within a class the merge is then a plain spp-weighted mean, which is unbiased; only the
+// two classes' weights depend on measurements, each pooled over many iterations' samples.
+// Those weights are still correlated with the class images they weight (the samples that
+// make a class bright also make its V large), so they are used only once both pooled V are
+// precise, to within kMaxPooledVarianceError in relative standard error; until then the
+// classes are weighted by spp, which is unbiased.
+//
+// Weights from the iterations' own or neighbouring V are not unbiased: such a V comes from
+// the samples of an image in the same normalised sum (its own, the previous one, or the
+// pixel estimate's), and on small images one sample can rule it: with 64 pixels and rare
+// bright paths a 1-spp iteration measures V = 0.01 when it saw no bright path and 0.9 when
+// it saw one, and the neighbouring-V merge came out 51 % too bright
+// (tests/render/volumetric_toy_test.cpp). Other methods weight by spp.
 class IterationMerger {
 public:
     explicit IterationMerger(bool weightByVariance) : weightByVariance_(weightByVariance) {}
 
     // `mean` is the iteration's per-pixel mean over its `spp` samples, `variance` its V
-    // (measured against that iteration's pixel estimate); all iterations must have the
-    // same resolution.
-    //
-    // Learning methods weight iteration i by spp_i / V, with V measured in a *neighbouring*
-    // iteration: V_(i-1) for i >= 2, V_1 for iteration 0 (its own V is measured against the
-    // constant first estimate) and V_2 for iteration 1. V_i itself comes from iteration i's
-    // samples, and on a small image one sample can dominate it (a bright path in a dark
-    // pixel has a squared relative error of 1e4 and more), so weights from the own V give
-    // such samples almost no weight and bias the merge (by 60 % at 8 x 8 pixels in
-    // tests/render/rrs_unbiased_test.cpp). Until iteration 2 is added the weights are
-    // spp_i (no neighbouring V exists yet for iteration 1).
-    void add(const Image& mean, double spp, double variance);
+    // (measured against that iteration's pixel estimate), `pretraining` its class; all
+    // iterations must have the same resolution.
+    // `varianceRelativeError`: V's relative standard error (IterationEstimate).
+    void add(const Image& mean, double spp, double variance, bool pretraining = false,
+             double varianceRelativeError = 0);
+    // Whether the classes are weighted by their pooled V yet (false: by spp).
+    bool weighsByVariance() const;
+    static constexpr double kMaxPooledVarianceError = 0.1;
     // Empty before the first add().
     Image merged() const;
     // The weight currently given to every iteration added so far (iteration 0 first).
-    std::vector<double> weights() const { return weights_; }
-    int iterations() const { return int(weights_.size()); }
+    std::vector<double> weights() const;
+    int iterations() const { return int(iterations_.size()); }
 
 private:
-    double weightOf(double spp, double variance) const;
-    void accumulate(const Image& mean, double weight);
+    struct Class {
+        std::vector<double> sum;  // sum of spp_i img_i, per pixel and channel
+        double spp = 0;
+        double varianceSum = 0, varianceSpp = 0;  // sum of spp_i V_i, sum of spp_i
+        double varianceErrorSq = 0;               // sum of (spp_i se(V_i))^2
+    };
+    // The class's pooled V, or the other class's when it has none yet (so that the two
+    // are then weighted by spp), or 0 when neither has one.
+    double pooledVariance(int k) const;
+    double classWeight(int k) const;
 
     bool weightByVariance_;
-    std::vector<double> sum_;  // sum of w_i img_i over iterations with final weights
-    double weightSum_ = 0;
     int width_ = 0, height_ = 0;  // of the first iteration; all must match
-    // Iterations 0 and 1 wait for V_1 and V_2 (learning methods only).
-    Image first_, second_;
-    double firstSpp_ = 0, secondSpp_ = 0;
-    double varianceOfIterationOne_ = 0;  // V_1, for iterations 0 and 2
-    double previousVariance_ = 0;        // V of the last iteration added
-    std::vector<double> weights_;
+    Class classes_[2];            // 0: pre-training, 1: learning
+    struct Entry {
+        double spp;
+        int cls;
+    };
+    std::vector<Entry> iterations_;
 };
 
 }  // namespace ears

@@ -42,6 +42,13 @@ if(EARS_PYTHON3)
     set_tests_properties(cycles.${module} PROPERTIES LABELS cycles TIMEOUT 120)
   endforeach()
 endif()
+# The benchmark suite machinery end to end on the smoke suite (tests/bench/suite.py).
+if(EARS_PYTHON3)
+  add_test(NAME bench.smoke_suite
+           COMMAND ${EARS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_suite.py)
+  set_tests_properties(bench.smoke_suite PROPERTIES LABELS bench TIMEOUT 600
+                       ENVIRONMENT EARS_BINARY=${PROJECT_BINARY_DIR}/ears)
+endif()
 add_test(NAME cycles.quick_twin_renders
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/cycles-check.sh --quick
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cycles-check)

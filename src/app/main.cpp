@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -63,6 +64,7 @@ struct CommonOptions {
     std::string factorControl;
     int mediumBins = 0;
     std::string cost;
+    std::string checkpoints;  // "5,10,20"
     std::optional<uint64_t> seed;
     bool quiet = false;
     std::string resolution;  // WxH
@@ -143,6 +145,10 @@ struct CommonOptions {
                         "majorant segments in media, weighted by their time measured at "
                         "start-up)")
             ->check(CLI::IsMember({"rays", "work"}));
+        app->add_option("--checkpoints", checkpoints,
+                        "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
+                        "stopped then would output is written as <stem>_t<time>.exr (render) or "
+                        "its relMSE recorded (compare), so one render gives error over time");
         app->add_option("--medium-bins", mediumBins,
                         "Direction bins of the statistics cache at medium vertices: 1, 4 or 16 "
                         "(default: by the medium's phase function, 1 for |g| <= 0.2, 4 up to "
@@ -161,6 +167,30 @@ struct CommonOptions {
         app->add_option("--res", resolution,
                         "Override the film size, e.g. 512x512 (drops any crop window)");
         app->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
+    }
+
+    // --checkpoints as ascending positive seconds; an input error otherwise.
+    std::vector<double> checkpointTimes() const {
+        std::vector<double> out;
+        std::stringstream list(checkpoints);
+        for (std::string item; std::getline(list, item, ',');) {
+            if (item.empty()) continue;
+            size_t used = 0;
+            double t = 0;
+            try {
+                t = std::stod(item, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != item.size() || !(t > 0) || !std::isfinite(t) ||
+                (!out.empty() && t <= out.back()))
+                throw ears::InputError(
+                    "--checkpoints expects increasing positive seconds such "
+                    "as 5,10,20, got '" +
+                    checkpoints + "'");
+            out.push_back(t);
+        }
+        return out;
     }
 
     ears::SessionOptions session() const {
@@ -217,6 +247,20 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     std::signal(SIGINT, onInterrupt);
     // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
     ears::logInfo("rendering " + common.sceneFile + " (Ctrl-C writes the image rendered so far)");
+    const std::vector<double> times = common.checkpointTimes();
+    if (!times.empty()) {
+        options.checkpoints.seconds = times;
+        options.checkpoints.callback = [paths](const ears::Checkpoint& c) {
+            std::ostringstream name;
+            name << paths.stem << "_t" << c.target;
+            const std::filesystem::path dir = std::filesystem::path(name.str()).parent_path();
+            if (!dir.empty()) std::filesystem::create_directories(dir);
+            ears::writeExr(name.str() + ".exr", c.image);
+            const nlohmann::json j = {
+                {"target_seconds", c.target}, {"seconds", c.seconds}, {"spp", c.spp}};
+            std::ofstream(name.str() + ".json") << j.dump(2) << "\n";
+        };
+    }
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
     ears::writeRenderOutputs(paths, result.images, result.stats);
@@ -247,7 +291,7 @@ void warnIfReferenceSharesSeed(const std::string& referencePath, uint64_t seed) 
 
 int compareCommand(const CommonOptions& common, const std::string& referencePath,
                    const std::string& methods, const std::string& baseline,
-                   const std::string& output) {
+                   const std::string& output, bool factorMaps) {
     std::unique_ptr<ears::Scene> scene = common.load();
     const ears::Image reference = ears::readImage(referencePath);
     ears::ComparisonOptions options;
@@ -266,8 +310,10 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
             std::to_string(scene->film.regionHeight()) + " (use the same --res)");
     options.session = common.session();
     options.session.progress = false;
+    options.session.factorMaps = factorMaps;
     warnIfReferenceSharesSeed(referencePath, options.session.seed.value_or(scene->sampler.seed));
     options.outputStem = output;
+    options.checkpoints = common.checkpointTimes();
     std::signal(SIGINT, onInterrupt);
     const std::vector<ears::ComparisonRow> rows =
         ears::compareMethods(*scene, reference, options, &gCancel);
@@ -292,7 +338,7 @@ int main(int argc, char** argv) {
     CommonOptions renderOpts, referenceOpts, compareOpts;
     std::string renderOutput, referenceOutput, compareOutput = "out/compare", referenceImage;
     std::string methods = "classic,adrrs,ears-rrs", baseline = "classic";
-    bool aov = false, variance = false, factorMaps = false;
+    bool aov = false, variance = false, factorMaps = false, compareFactorMaps = false;
 
     CLI::App* render =
         app.add_subcommand("render", "Render a Mitsuba XML scene (the default command)");
@@ -324,7 +370,11 @@ int main(int argc, char** argv) {
     compare->add_option("--baseline", baseline,
                         "Method the speed-ups are relative to (default classic)");
     compare->add_option("-o,--output", compareOutput,
-                        "Output stem: <stem>.csv, <stem>.json, <stem>_<method>.exr");
+                        "Output stem: <stem>.csv, <stem>.json, <stem>_<method>.exr (with its "
+                        ".png, .json and a false-colour relative-error map _error.png)");
+    compare->add_flag("--rrs-maps", compareFactorMaps,
+                      "Also write each method's RRS factor maps at depths 1-3 "
+                      "(<stem>_<method>_rrs_d1.png ...)");
 
     std::string cloudPath;
     ears::CloudParams cloud;
@@ -381,7 +431,8 @@ int main(int argc, char** argv) {
     try {
         if (*compare) {
             compareOpts.threads = threads;
-            return compareCommand(compareOpts, referenceImage, methods, baseline, compareOutput);
+            return compareCommand(compareOpts, referenceImage, methods, baseline, compareOutput,
+                                  compareFactorMaps);
         }
         ears::SessionOptions options = active->session();
         options.threads = threads;

@@ -34,6 +34,24 @@ double relativeMse(const Image& image, const Image& reference, double discardFra
     return sum / double(keep);
 }
 
+Image relativeErrorImage(const Image& image, const Image& reference, double epsilon) {
+    if (image.width() != reference.width() || image.height() != reference.height())
+        throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" +
+                                    std::to_string(image.height()) + ", reference is " +
+                                    std::to_string(reference.width()) + "x" +
+                                    std::to_string(reference.height()));
+    Image out(image.width(), image.height());
+    for (size_t i = 0; i < image.pixels().size(); ++i) {
+        double e = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double d = double(image.pixels()[i][c]) - double(reference.pixels()[i][c]);
+            e += d * d / (double(reference.pixels()[i][c]) * reference.pixels()[i][c] + epsilon);
+        }
+        out.pixels()[i] = Rgb(float(std::isfinite(e) ? e / 3.0 : 1e30));
+    }
+    return out;
+}
+
 double meanSquaredError(const Image& image, const Image& reference) {
     if (image.width() != reference.width() || image.height() != reference.height())
         throw std::invalid_argument("image is " + std::to_string(image.width()) + "x" +

@@ -11,6 +11,11 @@ namespace ears {
 double relativeMse(const Image& image, const Image& reference, double discardFraction = 1e-4,
                    double epsilon = 1e-2);
 
+// Per pixel, the channel-averaged relative squared error (I - R)^2 / (R^2 + epsilon) of
+// relativeMse, in all three channels (a non-finite pixel gets 1e30). Throws on mismatching
+// sizes.
+Image relativeErrorImage(const Image& image, const Image& reference, double epsilon = 1e-2);
+
 // Plain MSE over every pixel and channel (no discard); a non-finite pixel makes it infinite.
 // Throws on mismatching sizes.
 double meanSquaredError(const Image& image, const Image& reference);

@@ -1,6 +1,7 @@
 #include "render/learning_render.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "rrs/denoiser.h"
 #include "rrs/image_statistics.h"
@@ -53,11 +54,13 @@ void blendInto(Image& into, double wInto, const Image& from, double wFrom) {
 LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
                               const LearningBudget& budget, const PassOptions& baseOptions,
                               double outlierRejection, const std::atomic<bool>* cancel,
-                              const ProgressCallback& progress, FactorControl factorControl) {
+                              const ProgressCallback& progress, FactorControl factorControl,
+                              const CheckpointRequest& checkpoints) {
     LearningResult result;
     const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
     ImageStatistics statistics(outlierRejection);
     IterationMerger merger(true);
+    CheckpointSchedule schedule(checkpoints);
     ImageFactorControl control(factorControl);
     double factorInUse = 1.0;  // what the policies start with
     // The pixel estimate starts at a constant 0.5 (no information yet).
@@ -110,8 +113,23 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         // Progress over the whole render, not the iteration.
         const int sppBefore = result.totalSpp;
         ProgressCallback overall;
-        if (progress)
+        if (progress || checkpoints.active())
             overall = [&](const PassProgress& p) {
+                const double now = std::chrono::duration<double>(Clock::now() - start).count();
+                const std::vector<double> due = schedule.due(now);
+                if (!due.empty() && checkpoints.active()) {
+                    // What an interrupt now would write: the merged iterations so far and
+                    // this iteration's complete passes, weighted as the merger would.
+                    IterationMerger sofar = merger;
+                    if (p.passesDone > 0)
+                        // (its V is not measured yet: NaN keeps it out of the pool)
+                        sofar.add(film.mean(), p.passesDone, NAN, policy.pretraining());
+                    const Image image = sofar.merged();
+                    for (double target : due)
+                        checkpoints.callback(
+                            Checkpoint{target, now, sppBefore + p.passesDone, image});
+                }
+                if (!progress) return;
                 PassProgress g;
                 g.passesDone = sppBefore + p.passesDone;
                 g.passesPlanned = budget.spp;
@@ -152,7 +170,8 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         // image is still unbiased per pixel. Its spp for weighting is the passes completed
         // (at least one, so a single interrupted pass is not dropped).
         const Image mean = film.mean();
-        merger.add(mean, std::max(1, run.passes), estimate.variance);
+        merger.add(mean, std::max(1, run.passes), estimate.variance, record.pretraining,
+                   estimate.varianceRelativeError);
         result.totalSpp += run.passes;
         if (film.hasAuxiliary()) {
             blendInto(result.albedo, auxiliarySpp, film.albedo(), run.passes);

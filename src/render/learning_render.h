@@ -60,6 +60,7 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
                               const LearningBudget& budget, const PassOptions& baseOptions,
                               double outlierRejection, const std::atomic<bool>* cancel,
                               const ProgressCallback& progress,
-                              FactorControl factorControl = FactorControl::Guarded);
+                              FactorControl factorControl = FactorControl::Guarded,
+                              const CheckpointRequest& checkpoints = {});
 
 }  // namespace ears

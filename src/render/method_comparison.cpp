@@ -18,6 +18,14 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
         if (cancel && cancel->load()) break;
         SessionOptions session = options.session;
         session.rrs = method;
+        std::vector<ComparisonRow::Point> points;
+        if (!options.checkpoints.empty()) {
+            session.checkpoints.seconds = options.checkpoints;
+            session.checkpoints.callback = [&](const Checkpoint& c) {
+                points.push_back(
+                    {c.target, c.seconds, double(c.spp), relativeMse(c.image, reference)});
+            };
+        }
         logInfo("compare: rendering with " + method);
         SessionResult r = runRenderSession(scene, session, cancel);
         ComparisonRow row;
@@ -29,6 +37,7 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
         row.meanCost = r.stats["mean_cost_per_sample"].get<double>();
         row.relMse = relativeMse(r.images.color, reference);
         row.mse = meanSquaredError(r.images.color, reference);
+        row.checkpoints = points;
         rows.push_back(row);
         if (!options.outputStem.empty()) {
             // A per-kind pair "S/M" is written as "S+M": a file name has no slash.
@@ -37,6 +46,8 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
                 if (c == '/') c = '+';
             OutputPaths paths = outputPathsFor(options.outputStem + "_" + fileName + ".exr");
             writeRenderOutputs(paths, r.images, r.stats);
+            writePng(paths.stem + "_error.png",
+                     falseColorError(relativeErrorImage(r.images.color, reference)));
         }
     }
     SessionOptions baseSession = options.session;
@@ -79,6 +90,16 @@ std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
     return s.str();
 }
 
+namespace {
+nlohmann::json checkpointsJson(const std::vector<ComparisonRow::Point>& points) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const ComparisonRow::Point& p : points)
+        arr.push_back(
+            {{"target", p.target}, {"seconds", p.seconds}, {"spp", p.spp}, {"relmse", p.relMse}});
+    return arr;
+}
+}  // namespace
+
 nlohmann::json comparisonJson(const std::vector<ComparisonRow>& rows) {
     nlohmann::json arr = nlohmann::json::array();
     for (const ComparisonRow& r : rows)
@@ -89,6 +110,7 @@ nlohmann::json comparisonJson(const std::vector<ComparisonRow>& rows) {
                        {"rays_per_sample", r.meanCost},
                        {"relmse", r.relMse},
                        {"mse", r.mse},
+                       {"checkpoints", checkpointsJson(r.checkpoints)},
                        {"speedup", r.speedup}});
     return arr;
 }

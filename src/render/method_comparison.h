@@ -22,8 +22,13 @@ struct ComparisonRow {
     double raysPerSecond = 0;
     double meanCost = 0;  // rays per camera sample
     double relMse = 0;
-    double mse = 0;      // plain mean squared error over every pixel and channel
-    double speedup = 1;  // relative to the baseline: (relMSE x time) ratio
+    double mse = 0;  // plain mean squared error over every pixel and channel
+    double speedup = 1;
+    // relMSE of the image at each --checkpoints time (what a render stopped then outputs).
+    struct Point {
+        double target, seconds, spp, relMse;
+    };
+    std::vector<Point> checkpoints;  // relative to the baseline: (relMSE x time) ratio
 };
 
 struct ComparisonOptions {
@@ -31,6 +36,7 @@ struct ComparisonOptions {
     std::string baseline = "classic";  // speed-ups are relative to it (first method if absent)
     SessionOptions session;            // budget, seed, depth... shared by every method
     std::string outputStem;            // when set: <stem>_<method>.exr per method
+    std::vector<double> checkpoints;   // seconds: relMSE over time
 };
 
 // Renders the scene once per method and measures relMSE against `reference`. Speed-up is

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "core/image.h"
 #include "render/film.h"
@@ -40,6 +41,41 @@ struct PassOptions {
     ImageStatistics* statistics = nullptr;
     // Record per-pixel RRS factors at depths 1..3 into the film's factor maps.
     bool recordFactors = false;
+};
+
+// The image a render would output if it were stopped now (--checkpoints): after the pass
+// that crossed the checkpoint's time, what an interrupt there would write.
+struct Checkpoint {
+    double target = 0;   // the requested time
+    double seconds = 0;  // when the image was taken, since the render started
+    int spp = 0;         // complete passes in the image
+    const Image& image;
+};
+using CheckpointCallback = std::function<void(const Checkpoint&)>;
+
+// Requested checkpoint times (ascending) and what to do at each.
+struct CheckpointRequest {
+    std::vector<double> seconds;
+    CheckpointCallback callback;
+
+    bool active() const { return !seconds.empty() && callback; }
+};
+
+// Which requested times a render has passed: due(t) answers each time once.
+class CheckpointSchedule {
+public:
+    explicit CheckpointSchedule(const CheckpointRequest& request) : request_(request) {}
+    // The requested times passed by `seconds` and not answered before (ascending).
+    std::vector<double> due(double seconds) {
+        std::vector<double> out;
+        while (next_ < request_.seconds.size() && request_.seconds[next_] <= seconds)
+            out.push_back(request_.seconds[next_++]);
+        return out;
+    }
+
+private:
+    const CheckpointRequest& request_;
+    size_t next_ = 0;
 };
 
 struct PassProgress {

@@ -121,6 +121,27 @@ Image falseColorFactors(const Image& factors) {
     return out;
 }
 
+Image falseColorError(const Image& error) {
+    // Control points of the ramp (linear RGB), evenly spaced in log10(error) from -4 to 1.
+    static const Rgb kRamp[] = {Rgb(0.0f, 0.0f, 0.0f),    Rgb(0.12f, 0.02f, 0.30f),
+                                Rgb(0.55f, 0.05f, 0.35f), Rgb(0.95f, 0.25f, 0.08f),
+                                Rgb(1.0f, 0.65f, 0.05f),  Rgb(1.0f, 1.0f, 0.75f)};
+    constexpr int kLast = int(sizeof(kRamp) / sizeof(kRamp[0])) - 1;
+    Image out(error.width(), error.height());
+    for (size_t i = 0; i < error.pixels().size(); ++i) {
+        const float e = error.pixels()[i].r;
+        const float t =
+            std::isfinite(e)
+                ? clampValue((std::log10(std::max(e, 1e-12f)) + 4.0f) / 5.0f, 0.0f, 1.0f)
+                : 1.0f;
+        const float x = t * float(kLast);
+        const int k = std::min(int(x), kLast - 1);
+        const float f = x - float(k);
+        out.pixels()[i] = kRamp[k] * (1.0f - f) + kRamp[k + 1] * f;
+    }
+    return out;
+}
+
 void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
                         const nlohmann::json& stats) {
     const std::filesystem::path dir = std::filesystem::path(paths.exr).parent_path();

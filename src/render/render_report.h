@@ -37,6 +37,10 @@ struct RenderImages {
 // False colour of an RRS factor map: roulette (q < 1) towards red, splitting (q > 1)
 // towards blue, q = 1 white; saturated at q = 1/8 and q = 8 (log scale).
 Image falseColorFactors(const Image& factors);
+// False colours of a per-pixel relative squared error (render/image_metrics.h) on a log
+// scale: black at 1e-4 and below, through purple, red and orange, to pale yellow at 10 and
+// above (a perceptually ordered ramp, readable in grey too).
+Image falseColorError(const Image& error);
 
 // Paths derived from the requested output (an .exr path or a stem).
 OutputPaths outputPathsFor(const std::string& requested);

@@ -199,8 +199,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         const FactorControl control = options.factorControl
                                           ? parseFactorControl(*options.factorControl)
                                           : FactorControl::Guarded;
-        LearningResult lr = renderLearning(scene, *integrator, *policy, lb, pass,
-                                           params.outlierRejection, cancel, progress, control);
+        LearningResult lr =
+            renderLearning(scene, *integrator, *policy, lb, pass, params.outlierRejection, cancel,
+                           progress, control, options.checkpoints);
         bar.finish();
         result.run = lr.run;
         result.iterations = lr.iterations;
@@ -259,7 +260,21 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     } else {
         result.film = std::make_unique<Film>(width, height, options.auxiliary);
         if (options.factorMaps) result.film->enableFactorMaps();
-        result.run = renderPasses(scene, *integrator, *result.film, budget, pass, cancel, progress);
+        CheckpointSchedule schedule(options.checkpoints);
+        ProgressCallback plainProgress = progress;
+        if (options.checkpoints.active())
+            plainProgress = [&](const PassProgress& p) {
+                const std::vector<double> due = schedule.due(p.seconds);
+                if (!due.empty()) {
+                    const Image image = result.film->mean();
+                    for (double target : due)
+                        options.checkpoints.callback(
+                            Checkpoint{target, p.seconds, p.passesDone, image});
+                }
+                if (progress) progress(p);
+            };
+        result.run =
+            renderPasses(scene, *integrator, *result.film, budget, pass, cancel, plainProgress);
         bar.finish();
         result.images.color = result.film->mean();
         if (options.auxiliary) {

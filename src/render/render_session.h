@@ -39,6 +39,7 @@ struct SessionOptions {
     std::optional<std::string> factorControl;  // --factor-control guarded | paper
     std::optional<int> mediumBins;             // --medium-bins 1 | 4 | 16 (default: by phase)
     std::optional<std::string> cost;           // --cost rays | work
+    CheckpointRequest checkpoints;             // --checkpoints: images at these times
     int threads = 0;                           // for the report; the caller sets TBB's limit
     bool auxiliary = false;                    // albedo + normal layers
     bool varianceLayer = false;

@@ -9,8 +9,9 @@ A suite file (JSON) names its scenes (file relative to the project root, -D defi
 optional: skipped with a message when the file is absent, extra_methods of its own), the
 resolution, the time
 budget per render, the methods (per-kind pairs "surface/medium" included), the seeds,
-the threads, the baseline of the speed-ups and the reference (its time or spp, method and
-seed). A method is a name, or {"label": ..., "method": ..., "options": [...]} for a method
+the threads, the baseline of the speed-ups, the reference (its time or spp, method and
+seed), and optionally checkpoints (seconds: relMSE over time from each render) and rrs_maps
+(true: each render writes its RRS factor maps). A method is a name, or {"label": ..., "method": ..., "options": [...]} for a method
 with extra renderer options (e.g. {"label": "ears-rrs+work", "method": "ears-rrs",
 "options": ["--cost", "work"]}). Each reference is rendered once and cached under a key of the scene file's bytes,
 its defines, the resolution, the reference settings and the renderer's version (the last
@@ -217,6 +218,10 @@ def run_one(suite, scene, scene_path, spec, seed, seconds, reference, ears, out,
     cmd = [ears, "compare", scene_path, "--reference", reference, "--time", str(seconds),
            "--methods", method, "--baseline", method, "--seed", str(seed), "-o", stem] + \
         common_args(suite, scene) + extra
+    if suite.get("checkpoints"):
+        cmd += ["--checkpoints", ",".join("%g" % t for t in suite["checkpoints"])]
+    if suite.get("rrs_maps"):
+        cmd += ["--rrs-maps"]
     start = time.time()
     run(cmd, "%s / %s / seed %d" % (scene["name"], label, seed))
     wall = time.time() - start
@@ -228,7 +233,7 @@ def run_one(suite, scene, scene_path, spec, seed, seconds, reference, ears, out,
         "suite": suite["name"], "scene": scene["name"], "method": label, "seed": seed,
         "options": extra,
         "budget_seconds": seconds, "seconds": row["seconds"], "spp": row["spp"],
-        "relmse": row["relmse"], "mse": row.get("mse"),
+        "relmse": row["relmse"], "mse": row.get("mse"), "checkpoints": row.get("checkpoints", []),
         "rays_per_second": row["rays_per_second"], "rays_per_sample": row["rays_per_sample"],
         "mean_cost_per_sample": stats.get("mean_cost_per_sample"),
         "mean_path_length": stats.get("mean_path_length"),

@@ -214,67 +214,89 @@ Image constantImage(float v) {
     return img;
 }
 
-// Iteration i is weighted by spp_i / V of a neighbouring iteration (V_1 for 0 and 2, V_2
-// for 1, V_(i-1) beyond), never by its own V; spp weights until iteration 2 arrives.
-TEST(IterationMerger, InverseVarianceWeightsFromNeighbouringIterations) {
+// Iteration i is weighted by spp_i / V of its class (pre-training or learning), the class's
+// V the spp-weighted mean of its iterations' (iteration 0's left out), once both pooled V
+// are precise (here every V is exact: relative error 0).
+TEST(IterationMerger, InverseVarianceWeightsPooledPerClass) {
     IterationMerger merger(true);
-    merger.add(constantImage(1.0f), 4, 123.0);  // V_0 is never used
+    merger.add(constantImage(1.0f), 4, 123.0, true);  // V_0 is never used
     EXPECT_FLOAT_EQ(merger.merged().at(0, 0).r, 1.0f);
-    EXPECT_EQ(merger.weights(), (std::vector<double>{4}));
-    merger.add(constantImage(2.0f), 8, 0.5);
-    EXPECT_EQ(merger.weights(), (std::vector<double>{4, 8}));
-    EXPECT_NEAR(merger.merged().at(0, 0).r, (4 * 1.0 + 8 * 2.0) / 12, 1e-6);
-    merger.add(constantImage(4.0f), 16, 0.25);
+    EXPECT_EQ(merger.weights(), (std::vector<double>{4}));  // no V yet: spp
+    merger.add(constantImage(2.0f), 8, 0.5, true);
     std::vector<double> w = merger.weights();
-    ASSERT_EQ(w.size(), 3u);
-    EXPECT_DOUBLE_EQ(w[0], 4 / 0.5);   // spp_0 / V_1
-    EXPECT_DOUBLE_EQ(w[1], 8 / 0.25);  // spp_1 / V_2
-    EXPECT_DOUBLE_EQ(w[2], 16 / 0.5);  // spp_2 / V_1
-    merger.add(constantImage(8.0f), 16, 100.0);
+    EXPECT_DOUBLE_EQ(w[0], 4 / 0.5);
+    EXPECT_DOUBLE_EQ(w[1], 8 / 0.5);
+    EXPECT_NEAR(merger.merged().at(0, 0).r, (4 * 1.0 + 8 * 2.0) / 12, 1e-6);
+    // Learning iterations: their own pool.
+    merger.add(constantImage(4.0f), 16, 0.25, false);
+    merger.add(constantImage(8.0f), 16, 0.125, false);
     w = merger.weights();
-    EXPECT_DOUBLE_EQ(w[3], 16 / 0.25);  // spp_3 / V_2: its own V of 100 plays no part
+    ASSERT_EQ(w.size(), 4u);
+    const double vLearn = (16 * 0.25 + 16 * 0.125) / 32;
+    EXPECT_DOUBLE_EQ(w[0], 4 / 0.5);
+    EXPECT_DOUBLE_EQ(w[2], 16 / vLearn);
+    EXPECT_DOUBLE_EQ(w[3], 16 / vLearn);
     const double expected =
         (w[0] * 1 + w[1] * 2 + w[2] * 4 + w[3] * 8) / (w[0] + w[1] + w[2] + w[3]);
     EXPECT_NEAR(merger.merged().at(0, 0).g, expected, 1e-5);
     EXPECT_NEAR(merger.merged().at(1, 0).b, 2 * expected, 1e-5);
+    // A broken V stays out of the pool.
+    merger.add(constantImage(8.0f), 16, NAN, false);
+    EXPECT_DOUBLE_EQ(merger.weights()[4], 16 / vLearn);
     EXPECT_THROW(merger.add(Image(3, 3), 1, 1), std::invalid_argument);
+    // An imprecise V (relative error 50 %) turns the weights back to spp.
+    merger.add(constantImage(8.0f), 16, 0.2, false, 0.5);
+    EXPECT_FALSE(merger.weighsByVariance());
+    EXPECT_DOUBLE_EQ(merger.weights()[0], 4);
+    EXPECT_DOUBLE_EQ(merger.weights()[5], 16);
 }
 
-// Why the own V must not weight its iteration: a pixel whose rare bright sample also
-// drives V. Each iteration's pixel value is 10 with probability 0.1 (else 0; mean 1), and
-// V is 100x larger exactly when the pixel is bright. Weighting by the own V pulls the
-// merge to about 0.1. The neighbouring-V rule is not exactly unbiased either (the weight
-// of iteration i, from V_(i-1), sits in the normaliser of image i - 1), but its bias,
-// bounded above by the measured bias plus four standard errors, must be under a quarter
-// of the own-V rule's in this worst case.
-TEST(IterationMerger, NeighbouringVarianceWeightsCutTheBiasWhenVFollowsThePixel) {
+// Why no iteration's own (or neighbouring) V may weight it: a pixel whose rare bright
+// sample also drives V. Each iteration's pixel value is 10 with probability 0.1 (else 0;
+// mean 1), and V is 100x larger exactly when the pixel is bright. Weighting by the own V
+// pulls the merge to about 0.1, by the previous iteration's V (the rule before this one)
+// above 1. Pooled per class, V is too imprecise here to weight by (relative error about
+// 1 / sqrt(iterations)), so the classes are weighted by spp and the merge is unbiased: its
+// mean agrees with 1 within four standard errors.
+TEST(IterationMerger, PooledVariancesKeepTheMergeUnbiasedWhenVFollowsThePixel) {
     Pcg32 rng(9, 2);
-    const int merges = 4000, iterationsPerMerge = 12;
-    double sum = 0, sumSq = 0, ownSum = 0;
+    const int merges = 20000, iterationsPerMerge = 12, pretraining = 3;
+    double sum = 0, sumSq = 0, ownSum = 0, previousSum = 0;
     for (int m = 0; m < merges; ++m) {
         IterationMerger merger(true);
-        double ownWeighted = 0, ownWeights = 0;
+        double ownWeighted = 0, ownWeights = 0, prevWeighted = 0, prevWeights = 0;
+        double previousV = 0;
         for (int i = 0; i < iterationsPerMerge; ++i) {
             const bool bright = rng.nextFloat() < 0.1f;
             const float value = bright ? 10.0f : 0.0f;
             const double variance = bright ? 50.0 : 0.5;
-            merger.add(constantImage(value), 1, variance);
+            // Each V is one sample's worth: its relative error is large, as measured.
+            merger.add(constantImage(value), 1, variance, i < pretraining, 1.0);
             if (i >= 1) {  // the own-V rule, for comparison
                 ownWeighted += value / variance;
                 ownWeights += 1 / variance;
             }
+            if (i >= 2) {  // the neighbouring (previous) V rule
+                prevWeighted += value / previousV;
+                prevWeights += 1 / previousV;
+            }
+            previousV = variance;
         }
         const double v = merger.merged().at(0, 0).r;
         sum += v;
         sumSq += v * v;
         ownSum += ownWeighted / ownWeights;
+        previousSum += prevWeighted / prevWeights;
     }
     const double mean = sum / merges;
     const double se = std::sqrt((sumSq / merges - mean * mean) / (merges - 1));
     const double ownBias = std::fabs(ownSum / merges - 1.0);
-    EXPECT_GT(ownBias, 0.5);  // the failure the rule avoids is real here
-    EXPECT_LT(std::fabs(mean - 1.0) + 4 * se, 0.25 * ownBias)
-        << "neighbouring rule " << mean << " +- " << se << ", own-V rule bias " << ownBias;
+    const double previousBias = std::fabs(previousSum / merges - 1.0);
+    EXPECT_GT(ownBias, 0.5);  // the failures the rule avoids are real here
+    EXPECT_GT(previousBias, 0.05);
+    EXPECT_LT(std::fabs(mean - 1.0), 4 * se)
+        << "pooled rule " << mean << " +- " << se << ", own-V bias " << ownBias
+        << ", previous-V bias " << previousBias;
 }
 
 TEST(IterationMerger, SppWeightsForNonLearningMethods) {
