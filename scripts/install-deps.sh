@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages the renderer needs, only those that are missing.
 # Idempotent: a second run does nothing and prints nothing but a summary line.
 #   --with-blender   also Blender (Cycles), for the cross-check scripts/cycles-check.sh
+#   --with-chromium  also Chromium, for the test of the benchmark report in a browser
 set -euo pipefail
 
 packages=(
@@ -13,7 +14,9 @@ packages=(
 for arg in "$@"; do
   case "$arg" in
     --with-blender) packages+=(blender) ;;
-    *) echo "install-deps: unknown option '$arg' (known: --with-blender)" >&2; exit 2 ;;
+    --with-chromium) packages+=(chromium) ;;
+    *) echo "install-deps: unknown option '$arg' (known: --with-blender, --with-chromium)" >&2
+       exit 2 ;;
   esac
 done
 

@@ -48,6 +48,12 @@ if(EARS_PYTHON3)
            COMMAND ${EARS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_suite.py)
   set_tests_properties(bench.smoke_suite PROPERTIES LABELS bench TIMEOUT 600
                        ENVIRONMENT EARS_BINARY=${PROJECT_BINARY_DIR}/ears)
+  # The report in headless Chromium; skipped (exit 77) when Chromium is not installed
+  # (scripts/install-deps.sh --with-chromium).
+  add_test(NAME bench.report_in_browser
+           COMMAND ${EARS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_report_browser.py)
+  set_tests_properties(bench.report_in_browser PROPERTIES LABELS bench TIMEOUT 600
+                       SKIP_RETURN_CODE 77 ENVIRONMENT EARS_BINARY=${PROJECT_BINARY_DIR}/ears)
 endif()
 add_test(NAME cycles.quick_twin_renders
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/cycles-check.sh --quick

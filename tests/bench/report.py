@@ -77,6 +77,12 @@ function initViewer(id) {
   show(0);
 }
 document.querySelectorAll('.viewer').forEach(v => initViewer(v.id));
+// A self-check a headless browser can read from the DOM: how many images loaded.
+window.addEventListener('load', () => {
+  const imgs = Array.from(document.images);
+  document.body.dataset.imagesTotal = imgs.length;
+  document.body.dataset.imagesLoaded = imgs.filter(i => i.complete && i.naturalWidth > 0).length;
+});
 """
 
 
