@@ -245,6 +245,7 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
         output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
     const ears::OutputPaths paths = ears::outputPathsFor(output);
     std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);  // what cluster schedulers and `timeout` send
     // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
     ears::logInfo("rendering " + common.sceneFile + " (Ctrl-C writes the image rendered so far)");
     const std::vector<double> times = common.checkpointTimes();
@@ -263,6 +264,7 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     }
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     ears::writeRenderOutputs(paths, result.images, result.stats);
     if (!result.iterations.empty() && !common.quiet)
         std::cout << ears::iterationTable(result.iterations);
@@ -315,9 +317,11 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     options.outputStem = output;
     options.checkpoints = common.checkpointTimes();
     std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);  // what cluster schedulers and `timeout` send
     const std::vector<ears::ComparisonRow> rows =
         ears::compareMethods(*scene, reference, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     std::cout << ears::comparisonTable(rows);
     const std::filesystem::path dir = std::filesystem::path(output).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);

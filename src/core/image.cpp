@@ -149,4 +149,15 @@ void writePng(const std::string& path, const Image& rgb, float exposureScale) {
         throw std::runtime_error(path + ": cannot write PNG");
 }
 
+size_t repairTexels(Image& image) {
+    size_t repaired = 0;
+    for (Rgb& p : image.pixels())
+        for (int c = 0; c < 3; ++c)
+            if (!(p[c] >= 0.0f) || !std::isfinite(p[c])) {
+                p[c] = 0.0f;
+                ++repaired;
+            }
+    return repaired;
+}
+
 }  // namespace ears

@@ -43,6 +43,10 @@ void writeExr(const std::string& path, const Image& rgb,
 // Writes an 8-bit sRGB PNG (values clamped to [0,1] after exposure scaling).
 void writePng(const std::string& path, const Image& rgb, float exposureScale = 1.0f);
 
+// Sets NaN, infinite and negative texel values to 0 and returns how many there were (image
+// files used as lights or textures may carry them; the loader reports the repair).
+size_t repairTexels(Image& image);
+
 float srgbToLinear(float v);
 float linearToSrgb(float v);
 

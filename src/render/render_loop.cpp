@@ -55,10 +55,13 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     const auto start = Clock::now();
     RenderRun run;
     std::atomic<bool> outOfTime{false};
+    // Every render completes at least one pass before its time budget may stop it: a
+    // budget shorter than one pass gives a 1-spp image, not a black one.
+    bool mayTimeOut = false;
 
     auto stopRequested = [&]() {
         if (cancel && cancel->load(std::memory_order_relaxed)) return true;
-        if (budget.wholePasses) return false;  // time is checked between passes
+        if (budget.wholePasses || !mayTimeOut) return false;  // time is checked between passes
         if (budget.seconds > 0 && secondsSince(start) >= budget.seconds) {
             outOfTime.store(true, std::memory_order_relaxed);
             return true;
@@ -125,6 +128,7 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
         if (options.statistics) options.statistics->endPass();
         if (aborted.load()) passComplete = false;
         if (passComplete) run.passes++;
+        if (run.passes > 0) mayTimeOut = true;
         if (progress) {
             PassProgress p;
             p.passesDone = run.passes;

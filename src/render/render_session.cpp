@@ -293,6 +293,22 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     if (result.run.counters.workBoundHits > 0)
         logWarning(std::to_string(result.run.counters.workBoundHits) +
                    " camera samples reached the per-path work bound in media and were cut short");
+    // The output never holds NaN or infinity, whatever produced it (samples are checked one
+    // by one, but a merge or a layer could still carry one): such pixels become black,
+    // and are counted and reported.
+    uint64_t repaired = 0;
+    for (Image* image : {&result.images.color, &result.images.albedo, &result.images.normal,
+                         &result.images.variance})
+        for (Rgb& p : image->pixels())
+            for (int c = 0; c < 3; ++c)
+                if (!std::isfinite(p[c])) {
+                    p[c] = 0.0f;
+                    ++repaired;
+                }
+    result.stats["non_finite_pixels_repaired"] = repaired;
+    if (repaired > 0)
+        logWarning(std::to_string(repaired) +
+                   " pixel values of the output were NaN or infinite and were written as 0");
     return result;
 }
 

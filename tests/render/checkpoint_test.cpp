@@ -72,8 +72,8 @@ TEST(Checkpoints, SppGrowsAndTheErrorFallsOverTime) {
         const double early = relativeMse(taken.front().image, exact, 0.0);
         const double late = relativeMse(taken.back().image, exact, 0.0);
         if (taken.back().spp >= 2 * std::max(taken.front().spp, 1)) {
-            EXPECT_LT(late, early) << "relMSE " << early << " at " << taken.front().spp
-                                   << " spp, " << late << " at " << taken.back().spp << " spp";
+            EXPECT_LT(late, early) << "relMSE " << early << " at " << taken.front().spp << " spp, "
+                                   << late << " at " << taken.back().spp << " spp";
         }
     }
 }

@@ -58,8 +58,13 @@ std::string readText(const fs::path& path) {
     return text.str();
 }
 
-TEST(CommandLine, InterruptWritesThePartialImage) {
-    const fs::path out = fs::temp_directory_path() / "ears_interrupt_test";
+// SIGINT (Ctrl-C) and SIGTERM (what cluster schedulers and `timeout` send) alike.
+class InterruptSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(InterruptSignal, WritesThePartialImage) {
+    const int signal = GetParam();
+    const fs::path out =
+        fs::temp_directory_path() / ("ears_interrupt_test_" + std::to_string(signal));
     fs::remove_all(out);
     fs::create_directories(out);
     const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
@@ -84,7 +89,7 @@ TEST(CommandLine, InterruptWritesThePartialImage) {
         FAIL() << "no 'rendering' line within 60 s: " << readText(log);
     }
     std::this_thread::sleep_for(std::chrono::seconds(1));
-    kill(pid, SIGINT);
+    kill(pid, signal);
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of writing the image";
     EXPECT_EQ(WEXITSTATUS(status), 130);
@@ -100,6 +105,27 @@ TEST(CommandLine, InterruptWritesThePartialImage) {
     std::stringstream text;
     text << json.rdbuf();
     EXPECT_NE(text.str().find("\"interrupted\": true"), std::string::npos);
+    fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(CommandLine, InterruptSignal, ::testing::Values(SIGINT, SIGTERM));
+
+// A time budget shorter than one pass still renders one whole pass (issue 12: it wrote a
+// black 0-spp image with exit 0).
+TEST(CommandLine, ATinyTimeBudgetRendersOnePass) {
+    const fs::path out = fs::temp_directory_path() / "ears_tiny_budget_test";
+    fs::remove_all(out);
+    const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/indirect-room.xml";
+    const std::string cmd = std::string(EARS_BINARY) + " " + scene +
+                            " --time 1e-9 --res 16x16 -q -o " + (out / "tiny.exr").string() +
+                            " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const std::string json = readText(out / "tiny.json");
+    EXPECT_NE(json.find("\"min\": 1"), std::string::npos) << json;
+    const Image img = readImage((out / "tiny.exr").string());
+    double sum = 0;
+    for (const Rgb& p : img.pixels()) sum += p.average();
+    EXPECT_GT(sum, 0.0);
     fs::remove_all(out);
 }
 

@@ -93,6 +93,35 @@ TEST_F(LoaderTest, MalformedNumbersNameTheParameter) {
     EXPECT_TRUE(has(s, "wavelength:value")) << s;
 }
 
+// Non-finite numbers are input errors wherever a number is read: a NaN in the camera's
+// look-at used to abort inside Embree, and NaN or inf radiance, reflectance and positions
+// rendered a wrong image with exit 0 (issue 12).
+TEST_F(LoaderTest, NonFiniteNumbersAreErrorsNamingTheParameter) {
+    const std::string camera = loadError(R"(<scene version="3.0.0"><sensor type="perspective">
+        <transform name="to_world"><lookat origin="0, nan, 4" target="0, 0, 0"/></transform>
+        </sensor><shape type="cube"/></scene>)");
+    EXPECT_TRUE(has(camera, "origin")) << camera;
+    EXPECT_TRUE(has(camera, "nan")) << camera;
+    const std::string translate = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <transform name="to_world"><translate x="inf"/></transform></shape></scene>)");
+    EXPECT_TRUE(has(translate, "expected a number in translate 'x', got 'inf'")) << translate;
+    const std::string overflow = loadError(R"(<scene version="3.0.0"><shape type="sphere">
+        <float name="radius" value="1e400"/></shape></scene>)");
+    EXPECT_TRUE(has(overflow, "radius")) << overflow;
+    const std::string radiance = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <emitter type="area"><rgb name="radiance" value="1, NaN, 1"/></emitter></shape></scene>)");
+    EXPECT_TRUE(has(radiance, "radiance")) << radiance;
+    EXPECT_TRUE(has(radiance, "scene.xml:2:")) << radiance;
+    const std::string matrix = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <transform name="to_world"><matrix value="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 -nan"/></transform>
+        </shape></scene>)");
+    EXPECT_TRUE(has(matrix, "matrix")) << matrix;
+    const std::string point = loadError(R"(<scene version="3.0.0">
+        <emitter type="point"><point name="position" x="0" y="inf" z="0"/></emitter>
+        <shape type="cube"/></scene>)");
+    EXPECT_TRUE(has(point, "position")) << point;
+}
+
 TEST_F(LoaderTest, DanglingReferenceNamesTheId) {
     const std::string e = loadError(
         "<scene version=\"3.0.0\">\n<shape type=\"cube\">\n"

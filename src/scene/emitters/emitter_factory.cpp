@@ -90,7 +90,11 @@ EmitterRef makeEnvMap(const Properties& props) {
     const float scale = props.getFloat({"scale"}, 1.0f);
     const Transform toWorld = props.getTransform({"to_world", "toWorld"});
     try {
-        return std::make_shared<EnvMapEmitter>(readImage(path, gamma == 1), scale, toWorld);
+        Image image = readImage(path, gamma == 1);
+        if (const size_t repaired = repairTexels(image))
+            props.warn("envmap '" + path + "': " + std::to_string(repaired) +
+                       " texel values were NaN, infinite or negative and were set to 0");
+        return std::make_shared<EnvMapEmitter>(std::move(image), scale, toWorld);
     } catch (const InputError& e) {
         props.fail(e.what());  // adds the scene file and line
     }

@@ -1,5 +1,7 @@
 #include "scene/loader/value_text.h"
 
+#include <cmath>
+
 #include <cctype>
 #include <cstdlib>
 
@@ -19,6 +21,9 @@ std::optional<double> parseNumber(std::string_view s) {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     if (end != text.c_str() + text.size()) return std::nullopt;
+    // NaN, inf and overflowing literals (1e400) are no usable scene values: the callers
+    // report them with the file, line and parameter, like any other malformed number.
+    if (!std::isfinite(v)) return std::nullopt;
     return v;
 }
 

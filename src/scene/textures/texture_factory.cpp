@@ -68,6 +68,9 @@ TextureRef createBitmap(const Properties& props) {
         props.fail(std::string("cannot read texture: ") + e.what());
     }
     if (image.empty()) props.fail("texture image '" + path + "' is empty");
+    if (const size_t repaired = repairTexels(image))
+        props.warn("texture '" + path + "': " + std::to_string(repaired) +
+                   " texel values were NaN, infinite or negative and were set to 0");
     return std::make_shared<BitmapTexture>(std::move(image), filter, wrap, textureTransform(props));
 }
 
