@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/log.h"
+#include "core/output_files.h"
 #include "media/procedural_cloud.h"
 #include "media/vdb_grid.h"
 #include "render/method_comparison.h"
@@ -244,6 +245,8 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     if (output.empty())
         output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
     const ears::OutputPaths paths = ears::outputPathsFor(output);
+    // Before rendering: an unwritable output must not throw away a finished image.
+    ears::checkOutputLocation(paths.exr);
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);  // what cluster schedulers and `timeout` send
     // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
@@ -256,10 +259,12 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
             name << paths.stem << "_t" << c.target;
             const std::filesystem::path dir = std::filesystem::path(name.str()).parent_path();
             if (!dir.empty()) std::filesystem::create_directories(dir);
-            ears::writeExr(name.str() + ".exr", c.image);
+            ears::OutputFileSet files;
+            ears::writeExr(files.temporaryFor(name.str() + ".exr"), c.image);
             const nlohmann::json j = {
                 {"target_seconds", c.target}, {"seconds", c.seconds}, {"spp", c.spp}};
-            std::ofstream(name.str() + ".json") << j.dump(2) << "\n";
+            files.write(name.str() + ".json", j.dump(2) + "\n");
+            files.commit();
         };
     }
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
@@ -316,6 +321,10 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     warnIfReferenceSharesSeed(referencePath, options.session.seed.value_or(scene->sampler.seed));
     options.outputStem = output;
     options.checkpoints = common.checkpointTimes();
+    if (output.empty() || output.back() == '/')
+        throw ears::InputError("compare -o '" + output +
+                               "' is a folder; give a stem such as out/compare");
+    ears::checkOutputLocation(output + ".csv");
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);  // what cluster schedulers and `timeout` send
     const std::vector<ears::ComparisonRow> rows =
@@ -325,8 +334,10 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     std::cout << ears::comparisonTable(rows);
     const std::filesystem::path dir = std::filesystem::path(output).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
-    std::ofstream(output + ".csv") << ears::comparisonCsv(rows);
-    std::ofstream(output + ".json") << ears::comparisonJson(rows).dump(2) << "\n";
+    ears::OutputFileSet files;
+    files.write(output + ".csv", ears::comparisonCsv(rows));
+    files.write(output + ".json", ears::comparisonJson(rows).dump(2) + "\n");
+    files.commit();
     std::cout << "Wrote " << output << ".csv and " << output << ".json" << std::endl;
     return gCancel.load() ? 130 : 0;
 }

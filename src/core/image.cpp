@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 
 #include "core/error.h"
 
@@ -133,7 +134,7 @@ void writeExr(const std::string& path, const Image& rgb, const std::vector<Image
     }
 }
 
-void writePng(const std::string& path, const Image& rgb, float exposureScale) {
+std::string encodePng(const Image& rgb, float exposureScale) {
     const int w = rgb.width(), h = rgb.height();
     std::vector<uint8_t> bytes(size_t(w) * h * 3);
     for (size_t i = 0; i < size_t(w) * h; ++i) {
@@ -145,8 +146,21 @@ void writePng(const std::string& path, const Image& rgb, float exposureScale) {
             bytes[3 * i + k] = static_cast<uint8_t>(clampValue(v * 255.0f + 0.5f, 0.0f, 255.0f));
         }
     }
-    if (!stbi_write_png(path.c_str(), w, h, 3, bytes.data(), w * 3))
-        throw std::runtime_error(path + ": cannot write PNG");
+    std::string out;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+    };
+    if (!stbi_write_png_to_func(append, &out, w, h, 3, bytes.data(), w * 3))
+        throw std::runtime_error("cannot encode a PNG image");
+    return out;
+}
+
+void writePng(const std::string& path, const Image& rgb, float exposureScale) {
+    const std::string bytes = encodePng(rgb, exposureScale);
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) throw std::runtime_error(path + ": cannot write PNG");
 }
 
 size_t repairTexels(Image& image) {

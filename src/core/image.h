@@ -42,6 +42,8 @@ void writeExr(const std::string& path, const Image& rgb,
               const std::vector<ImageLayer>& layers = {});
 // Writes an 8-bit sRGB PNG (values clamped to [0,1] after exposure scaling).
 void writePng(const std::string& path, const Image& rgb, float exposureScale = 1.0f);
+// The same PNG's bytes (for writing with render/output_files).
+std::string encodePng(const Image& rgb, float exposureScale = 1.0f);
 
 // Sets NaN, infinite and negative texel values to 0 and returns how many there were (image
 // files used as lights or textures may carry them; the loader reports the repair).

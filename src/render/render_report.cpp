@@ -6,9 +6,23 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/error.h"
+#include "core/output_files.h"
+
 namespace ears {
 
 OutputPaths outputPathsFor(const std::string& requested) {
+    if (requested.empty() || requested.back() == '/')
+        throw InputError("output '" + requested +
+                         "' is a folder; give a file name such as out/image.exr");
+    std::error_code ec;
+    if (std::filesystem::is_directory(requested, ec))
+        throw InputError("output '" + requested +
+                         "' is a folder; give a file name such as out/image.exr");
+    if (std::filesystem::exists(requested, ec) && !std::filesystem::is_regular_file(requested, ec))
+        throw InputError("output '" + requested +
+                         "' exists and is not a regular file (a device such as /dev/null?); "
+                         "the renderer writes <stem>.exr, .png and .json beside it");
     std::filesystem::path p(requested);
     if (p.extension() == ".exr" || p.extension() == ".png" || p.extension() == ".json")
         p.replace_extension("");
@@ -155,14 +169,16 @@ void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
         factorNames.push_back("rrs_factor_depth" + std::to_string(d + 1));
     for (size_t d = 0; d < images.factorMaps.size(); ++d)
         layers.push_back({factorNames[d], &images.factorMaps[d]});
-    writeExr(paths.exr, images.color, layers);
-    writePng(paths.png, images.color);
+    // All files under temporary names first, then renamed together: a failure (a full
+    // disk) is reported and leaves the previous set of files as it was.
+    OutputFileSet files;
+    writeExr(files.temporaryFor(paths.exr), images.color, layers);
+    files.write(paths.png, encodePng(images.color));
     for (size_t d = 0; d < images.factorMaps.size(); ++d)
-        writePng(paths.stem + "_rrs_d" + std::to_string(d + 1) + ".png",
-                 falseColorFactors(images.factorMaps[d]));
-    std::ofstream json(paths.json);
-    json << stats.dump(2) << "\n";
-    if (!json) throw std::runtime_error(paths.json + ": cannot write statistics");
+        files.write(paths.stem + "_rrs_d" + std::to_string(d + 1) + ".png",
+                    encodePng(falseColorFactors(images.factorMaps[d])));
+    files.write(paths.json, stats.dump(2) + "\n");
+    files.commit();
 }
 
 namespace {

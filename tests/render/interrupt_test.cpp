@@ -110,6 +110,38 @@ TEST_P(InterruptSignal, WritesThePartialImage) {
 
 INSTANTIATE_TEST_SUITE_P(CommandLine, InterruptSignal, ::testing::Values(SIGINT, SIGTERM));
 
+// The output location is checked before rendering (an unwritable folder used to lose the
+// finished image), folders and devices are refused with a message, and a render leaves no
+// temporary files behind (issue 12).
+TEST(CommandLine, OutputLocationsAreCheckedBeforeRendering) {
+    const fs::path out = fs::temp_directory_path() / "ears_output_check_test";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/indirect-room.xml";
+    const auto run = [&](const std::string& output, std::string* log) {
+        const fs::path logPath = out / "log.txt";
+        const std::string cmd = std::string(EARS_BINARY) + " " + scene + " --res 8x8 --spp 2 -o '" +
+                                output + "' > '" + logPath.string() + "' 2>&1";
+        const int status = std::system(cmd.c_str());
+        *log = readText(logPath);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    };
+    std::string log;
+    EXPECT_EQ(run((out / "folder").string() + "/", &log), 2);
+    EXPECT_NE(log.find("is a folder"), std::string::npos) << log;
+    EXPECT_EQ(run("/dev/null", &log), 2);
+    EXPECT_NE(log.find("not a regular file"), std::string::npos) << log;
+    std::ofstream(out / "plain.txt") << "a file, not a folder";
+    EXPECT_EQ(run((out / "plain.txt" / "image.exr").string(), &log), 2);
+    EXPECT_NE(log.find("cannot create the folder"), std::string::npos) << log;
+    EXPECT_EQ(log.find("rendering"), std::string::npos) << "rendered before failing: " << log;
+    EXPECT_EQ(run((out / "ok" / "image.exr").string(), &log), 0) << log;
+    for (const auto& entry : fs::directory_iterator(out / "ok"))
+        EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+    EXPECT_TRUE(fs::exists(out / "ok" / "image.json"));
+    fs::remove_all(out);
+}
+
 // A time budget shorter than one pass still renders one whole pass (issue 12: it wrote a
 // black 0-spp image with exit 0).
 TEST(CommandLine, ATinyTimeBudgetRendersOnePass) {

@@ -198,6 +198,30 @@ TEST_F(LoaderTest, ObjSplitsVerticesAndTriangulates) {
     EXPECT_THROW(readObjMesh(path("absent.obj")), InputError);
 }
 
+// Issue 12: out-of-range normal and uv indices were read unchecked (garbage normals, exit
+// 0), and malformed or non-finite coordinates parsed as 0 or NaN.
+TEST_F(LoaderTest, ObjBadIndicesAndCoordinatesAreErrors) {
+    const auto error = [&](const std::string& name, const std::string& text) {
+        try {
+            readObjMesh(write(name, text));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    const std::string normal = error("n.obj", tri + "vn 0 0 1\nf 1//1 2//5 3//1\n");
+    EXPECT_NE(normal.find("missing normal 5"), std::string::npos) << normal;
+    const std::string uv = error("t.obj", tri + "vt 0 0\nf 1/1 2/7 3/1\n");
+    EXPECT_NE(uv.find("missing texture coordinate 7"), std::string::npos) << uv;
+    const std::string word = error("w.obj", "v 0 0 0\nv 0 abc 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_NE(word.find("w.obj:2:"), std::string::npos) << word;
+    EXPECT_NE(word.find("'abc'"), std::string::npos) << word;
+    const std::string nan = error("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_NE(nan.find("nan.obj:1:"), std::string::npos) << nan;
+    EXPECT_TRUE(error("ok.obj", tri + "vn 0 0 1\nf 1//1 2//1 3//1\n").empty());
+}
+
 TEST(LoaderBuiltinMeshes, RectangleAndCubeFaceOutwards) {
     const MeshData r = makeRectangleMesh();
     ASSERT_EQ(r.triangleCount(), 2u);

@@ -1,6 +1,10 @@
 #include <tiny_obj_loader.h>
 
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 #include "core/error.h"
@@ -8,7 +12,31 @@
 
 namespace ears {
 
+namespace {
+// tinyobjloader reads a malformed coordinate ("v 0 abc 0") as 0 and "nan" as NaN without a
+// word, so the vertex lines are checked first: every coordinate a finite number.
+void checkObjCoordinates(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        std::istringstream tokens(line);
+        std::string keyword;
+        if (!(tokens >> keyword) || (keyword != "v" && keyword != "vn" && keyword != "vt"))
+            continue;
+        for (std::string token; tokens >> token;) {
+            if (token[0] == '#') break;  // a comment ends the line
+            char* end = nullptr;
+            const double value = std::strtod(token.c_str(), &end);
+            if (end != token.c_str() + token.size() || !std::isfinite(value))
+                throw InputError(path + ":" + std::to_string(number) + ": '" + keyword +
+                                 "' expects finite numbers, got '" + token + "'");
+        }
+    }
+}
+}  // namespace
+
 MeshData readObjMesh(const std::string& path) {
+    checkObjCoordinates(path);
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
     config.vertex_color = false;
@@ -47,7 +75,18 @@ MeshData readObjMesh(const std::string& path) {
                         throw InputError(path + ": face refers to a missing vertex");
                     const auto id = static_cast<uint32_t>(mesh.positions.size());
                     const tinyobj::real_t* v = &attrib.vertices[size_t(3 * idx.vertex_index)];
+                    if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+                        throw InputError(path + ": vertex " + std::to_string(idx.vertex_index + 1) +
+                                         " is not finite");
                     mesh.positions.push_back({float(v[0]), float(v[1]), float(v[2])});
+                    if (ni >= 0 && size_t(3 * ni + 2) >= attrib.normals.size())
+                        throw InputError(path + ": face refers to missing normal " +
+                                         std::to_string(ni + 1) + " (the file has " +
+                                         std::to_string(attrib.normals.size() / 3) + ")");
+                    if (ti >= 0 && size_t(2 * ti + 1) >= attrib.texcoords.size())
+                        throw InputError(path + ": face refers to missing texture coordinate " +
+                                         std::to_string(ti + 1) + " (the file has " +
+                                         std::to_string(attrib.texcoords.size() / 2) + ")");
                     if (ni >= 0) {
                         const tinyobj::real_t* nn = &attrib.normals[size_t(3 * ni)];
                         mesh.normals.push_back({float(nn[0]), float(nn[1]), float(nn[2])});
