@@ -3,10 +3,13 @@
 // read-only afterwards, so lookups are thread-safe without per-thread accessors.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "core/math.h"
 #include "core/rgb.h"
 #include "core/vec.h"
 
@@ -33,6 +36,13 @@ public:
     // Trilinear interpolation at continuous index coordinates (voxel centres at integers),
     // clamped to the edge voxels.
     Rgb lookup(const Vec3& index) const;
+    // The nearest voxel's value (Mitsuba's filter_type="nearest"), clamped to the edges.
+    Rgb lookupNearest(const Vec3& index) const {
+        const int x = int(std::floor(clampValue(index.x, 0.0f, float(nx_ - 1)) + 0.5f));
+        const int y = int(std::floor(clampValue(index.y, 0.0f, float(ny_ - 1)) + 0.5f));
+        const int z = int(std::floor(clampValue(index.z, 0.0f, float(nz_ - 1)) + 0.5f));
+        return voxel(std::min(x, nx_ - 1), std::min(y, ny_ - 1), std::min(z, nz_ - 1));
+    }
 
     Rgb maxValue() const { return max_; }
     Rgb minValue() const { return min_; }

@@ -35,8 +35,12 @@ public:
     Rgb evalUnit(const Vec3& u) const {
         if (!(u.x >= 0 && u.x <= 1 && u.y >= 0 && u.y <= 1 && u.z >= 0 && u.z <= 1))
             return Rgb(0.0f);
-        return grid_->lookup(unitToIndex(u));
+        return nearest_ ? grid_->lookupNearest(unitToIndex(u)) : grid_->lookup(unitToIndex(u));
     }
+    // Nearest-voxel instead of trilinear reconstruction (the majorant grid's one-voxel
+    // slack bounds both).
+    void setNearest(bool nearest) { nearest_ = nearest; }
+    bool nearest() const { return nearest_; }
     // Continuous index coordinates (voxel centres at integers) of a unit-cube point.
     Vec3 unitToIndex(const Vec3& u) const { return u * indexScale_ + indexOffset_; }
 
@@ -56,6 +60,7 @@ private:
     Rgb constant_{0.0f};
     Transform unitToWorld_, worldToUnit_;
     SampleLayout layout_ = SampleLayout::NodeCentred;
+    bool nearest_ = false;
     Vec3 indexScale_{1.0f}, indexOffset_{0.0f};
 };
 

@@ -2,15 +2,19 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "media/blend_phase.h"
 #include "media/heterogeneous_medium.h"
 #include "media/homogeneous_medium.h"
 #include "media/medium.h"
 #include "media/phase_function.h"
+#include "media/rayleigh_phase.h"
+#include "media/tabulated_phase.h"
 #include "media/vdb_grid.h"
 #include "media/vol_grid.h"
 #include "media/volume_grid.h"
@@ -116,7 +120,17 @@ std::shared_ptr<const Medium> createHeterogeneous(const Properties& props) {
     (void)props.getVector({"orientation"}, Vec3(0.0f));  // 0.6 microflake media only
 
     HeterogeneousMediumDesc desc;
-    desc.density = density->place(toWorld, !legacy);
+    if (legacy) {
+        desc.density = density->place(toWorld, false);
+    } else {
+        // Mitsuba 3: the medium exists only inside the box of its sigma_t volume.
+        if (density->kind == VolumeGrid::Kind::Constant && !props.getVolume({"sigma_t", "sigmaT"}))
+            logInfo(formatLocation(props.location().file, props.location().line,
+                                   "heterogeneous medium: a constant sigma_t without a "
+                                   "<volume> fills only the unit cube [0, 1]^3, as in "
+                                   "Mitsuba 3 (a homogeneous medium fills its shape)"));
+        desc.density = density->placeBounded(toWorld);
+    }
     desc.albedo = albedo->place(toWorld, !legacy);
     desc.emission = emission->place(toWorld, !legacy);
     desc.scale = props.getFloat({"scale", "densityMultiplier"}, 1.0f);
@@ -157,6 +171,46 @@ std::shared_ptr<VolumeGrid> loadGridFile(const Properties& props, const std::str
     }
 }
 
+PhaseRef createTabulatedPhase(const Properties& props) {
+    // Mitsuba 3: `values` is one string of numbers separated by commas and/or spaces.
+    const std::string text = props.getString({"values"});
+    std::vector<double> values;
+    size_t pos = 0;
+    while (pos < text.size()) {
+        const size_t end = text.find_first_of(", \t\n\r", pos);
+        const std::string token = text.substr(pos, end == std::string::npos ? end : end - pos);
+        pos = end == std::string::npos ? text.size() : end + 1;
+        if (token.empty()) continue;
+        char* stop = nullptr;
+        const double v = std::strtod(token.c_str(), &stop);
+        if (stop != token.c_str() + token.size() || !std::isfinite(v) || v < 0)
+            props.failParam("values",
+                            "expected finite non-negative numbers separated by "
+                            "commas or spaces, got '" +
+                                token + "'");
+        values.push_back(v);
+    }
+    try {
+        return std::make_shared<TabulatedPhase>(std::move(values));
+    } catch (const std::invalid_argument& e) {
+        props.failParam("values", e.what());
+    }
+}
+
+PhaseRef createBlendPhase(const Properties& props) {
+    if (props.getVolume({"weight"}))
+        props.failParam("weight", "only a constant weight is supported, not a volume");
+    if (props.has({"weight"}) && !props.getTexture({"weight"}, Rgb(0.5f))->isConstant())
+        props.failParam("weight", "only a constant weight is supported, not a texture");
+    const float weight = props.getFloat({"weight"}, 0.5f);
+    if (!(weight >= 0.0f && weight <= 1.0f)) props.failParam("weight", "must lie in [0, 1]");
+    const std::vector<PhaseRef> phases = props.getPhases();
+    if (phases.size() != 2)
+        props.fail("blendphase needs exactly two nested phase functions, got " +
+                   std::to_string(phases.size()));
+    return std::make_shared<BlendPhase>(phases[0], phases[1], weight);
+}
+
 }  // namespace
 
 const std::vector<std::string>& knownMediumTypes() {
@@ -164,7 +218,8 @@ const std::vector<std::string>& knownMediumTypes() {
     return types;
 }
 const std::vector<std::string>& knownPhaseTypes() {
-    static const std::vector<std::string> types = {"isotropic", "hg"};
+    static const std::vector<std::string> types = {"isotropic", "hg", "rayleigh", "tabphase",
+                                                   "blendphase"};
     return types;
 }
 const std::vector<std::string>& knownVolumeTypes() {
@@ -189,6 +244,12 @@ std::shared_ptr<const PhaseFunction> createPhase(const Properties& props) {
         if (!(g > -1.0f && g < 1.0f)) props.failParam("g", "must lie strictly between -1 and 1");
         return std::make_shared<HenyeyGreenstein>(g);
     }
+    if (type == "rayleigh") return std::make_shared<RayleighPhase>();
+    if (type == "tabphase") return createTabulatedPhase(props);
+    if (type == "blendphase") return createBlendPhase(props);
+    if (type == "sggx")
+        props.fail("phase function 'sggx' (microflake media) is not supported (known: " +
+                   joinNames(knownPhaseTypes()) + ")");
     props.fail("unknown phase function type '" + type +
                "' (known: " + joinNames(knownPhaseTypes()) + ")");
 }
@@ -198,7 +259,10 @@ std::shared_ptr<const VolumeGrid> createVolume(const Properties& props) {
     if (type == "constvolume") {
         const Rgb value = props.getRgb({"value"}, Rgb(1.0f));
         checkNonNegative(props, "value", value);
-        return VolumeGrid::makeConstant(value);
+        auto v = VolumeGrid::makeConstant(value);
+        // Mitsuba 3: places the box of a heterogeneous medium's sigma_t (placeBounded).
+        v->toWorld = props.getTransform({"to_world", "toWorld"});
+        return v;
     }
     if (type == "gridvolume" || type == "vdb" || type == "vdbvolume") {
         const std::string path = props.resolvePath(props.getString({"filename"}));
@@ -206,9 +270,18 @@ std::shared_ptr<const VolumeGrid> createVolume(const Properties& props) {
         v->toWorld = props.getTransform({"to_world", "toWorld"});
         if (props.has({"use_grid_bbox"})) v->useGridBbox = props.getBool({"use_grid_bbox"}, false);
         (void)props.getBool({"sendData", "send_data"}, false);
-        (void)props.getString({"filter_type"}, "trilinear");
+        const std::string filter = props.getString({"filter_type"}, "trilinear");
+        if (filter != "trilinear" && filter != "nearest")
+            props.failParam("filter_type",
+                            "expected 'trilinear' or 'nearest', got '" + filter + "'");
+        v->nearest = filter == "nearest";
+        // RGB rendering: `raw` (no spectral upsampling) changes nothing; `accel` is a
+        // lookup-speed hint of Mitsuba 3's.
         (void)props.getBool({"raw"}, false);
-        (void)props.getString({"wrap_mode"}, "clamp");
+        (void)props.getBool({"accel"}, true);
+        const std::string wrap = props.getString({"wrap_mode"}, "clamp");
+        if (wrap != "clamp")
+            props.failParam("wrap_mode", "only 'clamp' is supported, got '" + wrap + "'");
         return v;
     }
     props.fail("unknown volume type '" + type + "' (known: " + joinNames(knownVolumeTypes()) + ")");

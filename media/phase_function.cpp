@@ -7,6 +7,7 @@
 #include "core/frame.h"
 #include "core/math.h"
 #include "core/warp.h"
+#include "media/phase_direction.h"
 
 namespace ears {
 
@@ -15,17 +16,6 @@ namespace {
 // Below this |g| HG is treated as isotropic: the inverse CDF divides by g and would lose
 // digits, and the difference from isotropic is O(g) < 1e-6 relative.
 constexpr float kIsotropicG = 1e-6f;
-
-// Builds wi from the scattering cosine mu around the travel direction -wo.
-Vec3 directionFromCosine(const Vec3& wo, double mu, float u2) {
-    const double sinTheta = std::sqrt(std::max(0.0, 1.0 - mu * mu));
-    const double phi = 2.0 * 3.14159265358979323846 * u2;
-    const Vec3 local(static_cast<float>(sinTheta * std::cos(phi)),
-                     static_cast<float>(sinTheta * std::sin(phi)), static_cast<float>(mu));
-    // Light leaves along wo after travelling along -wi: the angle between -wi and wo is
-    // theta, so wi lies at angle theta around -wo.
-    return normalize(Frame::fromNormal(-wo).toWorld(local));
-}
 
 }  // namespace
 
@@ -83,7 +73,7 @@ float HenyeyGreenstein::eval(const Vec3& wo, const Vec3& wi) const {
 PhaseSample HenyeyGreenstein::sample(const Vec3& wo, Vec2 u) const {
     const double mu = sampleCosine(g_, u.x);
     PhaseSample s;
-    s.wi = directionFromCosine(wo, mu, u.y);
+    s.wi = directionFromScatteringCosine(wo, mu, u.y);
     // The pdf comes from the sampled cosine itself, not from re-evaluating dot(wo, wi):
     // near a sharp peak the float round trip through a direction would perturb it.
     s.pdf = static_cast<float>(density(g_, mu));

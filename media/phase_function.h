@@ -7,9 +7,11 @@
 // angle theta satisfies cos(theta) = dot(-wi, wo). For Henyey-Greenstein, g > 0 (forward
 // scattering) means light tends to keep its direction: wi near -wo.
 //
-// Both phase functions here are sampled exactly, so pdf == value and sample weights are 1.
+// Isotropic and Henyey-Greenstein live here; Rayleigh, tabulated and blended phase
+// functions in their own files. All are sampled exactly, so pdf == value and weights are 1.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -35,6 +37,10 @@ public:
     virtual PhaseSample sample(const Vec3& wo, Vec2 u) const = 0;
     // Mean cosine of the scattering angle (0 for isotropic, g for Henyey-Greenstein).
     virtual float meanCosine() const = 0;
+    // How far from isotropic the function is, in [0, 1], for choosing the resolution of
+    // direction bins: |mean cosine| for one lobe; a mixture reports its most peaked lobe
+    // (a blend of g = 0.9 and g = -0.9 has mean cosine 0 but two sharp lobes).
+    virtual float anisotropy() const { return std::fabs(meanCosine()); }
     virtual std::string name() const = 0;
 };
 

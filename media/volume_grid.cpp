@@ -32,12 +32,25 @@ std::shared_ptr<VolumeGrid> VolumeGrid::makeVdb(std::shared_ptr<const DenseGrid>
 
 GridField VolumeGrid::place(const Transform& mediumToWorld, bool mitsuba3) const {
     if (kind == Kind::Constant || !data) return GridField::constant(constant);
-    if (kind == Kind::Vdb)
-        return GridField(data, mediumToWorld * toWorld * fileToLocal, SampleLayout::NodeCentred);
-    const bool useFileBox = useGridBbox.value_or(!mitsuba3);
-    const Transform unitToLocal = useFileBox ? fileToLocal : Transform();
-    return GridField(data, mediumToWorld * toWorld * unitToLocal,
-                     mitsuba3 ? SampleLayout::CellCentred : SampleLayout::NodeCentred);
+    GridField field;
+    if (kind == Kind::Vdb) {
+        field = GridField(data, mediumToWorld * toWorld * fileToLocal, SampleLayout::NodeCentred);
+    } else {
+        const bool useFileBox = useGridBbox.value_or(!mitsuba3);
+        const Transform unitToLocal = useFileBox ? fileToLocal : Transform();
+        field = GridField(data, mediumToWorld * toWorld * unitToLocal,
+                          mitsuba3 ? SampleLayout::CellCentred : SampleLayout::NodeCentred);
+    }
+    field.setNearest(nearest);
+    return field;
+}
+
+GridField VolumeGrid::placeBounded(const Transform& mediumToWorld) const {
+    if (kind != Kind::Constant || data) return place(mediumToWorld, true);
+    // One cell-centred voxel: its value everywhere inside the unit cube, 0 outside.
+    auto voxel = std::make_shared<const DenseGrid>(
+        1, 1, 1, 3, std::vector<float>{constant.r, constant.g, constant.b});
+    return GridField(voxel, mediumToWorld * toWorld, SampleLayout::CellCentred);
 }
 
 }  // namespace ears

@@ -6,7 +6,8 @@
 //   Mitsuba 0.5/0.6: the data fills the bounding box stored in the file; the volume's
 //     toWorld is applied on top; voxels are node-centred (first/last sample on the faces).
 //   Mitsuba 3: use_grid_bbox (default false) chooses between the unit cube and the file's
-//     box; to_world is applied on top; voxels are cell-centred.
+//     box; to_world is applied on top; voxels are cell-centred. A constvolume fills
+//     the unit cube placed by its to_world (see placeBounded).
 // OpenVDB grids use the file's index-to-world transform, then the volume's to_world.
 // In every case the medium's (or its shape's) to_world is applied last.
 #pragma once
@@ -31,6 +32,7 @@ struct VolumeGrid {
     Transform toWorld;                      // the <volume>'s own to_world / toWorld
     std::optional<bool> useGridBbox;        // .vol only; unset = the dialect's default
     std::string filename;                   // for messages
+    bool nearest = false;                   // filter_type="nearest" (default trilinear)
 
     static std::shared_ptr<VolumeGrid> makeConstant(const Rgb& value);
     // A .vol grid whose data fills `fileBounds` (the box stored in the file).
@@ -42,6 +44,10 @@ struct VolumeGrid {
     int channels() const { return data ? data->channels() : 3; }
     // A world-space field. `mitsuba3` selects the Mitsuba 3 defaults for .vol placement.
     GridField place(const Transform& mediumToWorld, bool mitsuba3) const;
+    // Like place(), but a constant is confined to its volume's box (its to_world applied
+    // to the unit cube) and zero outside: Mitsuba 3 bounds a heterogeneous medium by the
+    // box of its sigma_t volume, constant or not.
+    GridField placeBounded(const Transform& mediumToWorld) const;
 };
 
 }  // namespace ears

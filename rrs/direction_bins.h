@@ -24,8 +24,10 @@ inline constexpr float kOneBinMaxAbsG = 0.2f;
 inline constexpr float kFourBinsMaxAbsG = 0.3f;
 
 // Bins per axis of the cylindrical equal-area direction histogram (1, 2 or 4).
-inline int directionResolutionForPhase(float meanCosine) {
-    const float g = std::fabs(meanCosine);
+// `anisotropy` is PhaseFunction::anisotropy(): |g| for one lobe, the sharpest lobe's |g|
+// for a mixture.
+inline int directionResolutionForPhase(float anisotropy) {
+    const float g = std::fabs(anisotropy);
     if (g <= kOneBinMaxAbsG) return 1;
     if (g <= kFourBinsMaxAbsG) return 2;
     return 4;

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -49,6 +50,41 @@ std::map<std::string, std::string> parseDefines(const std::vector<std::string>& 
     return out;
 }
 
+// A number in [lo, hi] (NaN and infinities fail: CLI11's Range lets NaN through), with
+// the range said in words rather than CLI11's 309-digit bounds.
+CLI::Validator finiteIn(double lo, double hi, const std::string& words) {
+    return CLI::Validator(
+        [lo, hi, words](const std::string& v) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x) || x < lo || x > hi)
+                return "expected " + words + ", got '" + v + "'";
+            return std::string();
+        },
+        words);
+}
+
+// A whole number in [lo, hi], said in words.
+CLI::Validator integerIn(long long lo, long long hi, const std::string& words) {
+    return CLI::Validator(
+        [lo, hi, words](const std::string& v) {
+            size_t used = 0;
+            long long x = 0;
+            try {
+                x = std::stoll(v, &used);
+            } catch (...) {
+                used = 0;
+            }
+            if (v.empty() || used != v.size() || x < lo || x > hi)
+                return "expected " + words + ", got '" + v + "'";
+            return std::string();
+        },
+        words);
+}
+
+// Deepest path a user may ask for by number; -1 asks for unlimited depth.
+constexpr long long kMaxFiniteDepth = 1 << 16;
+
 // Options shared by every command that renders.
 struct CommonOptions {
     std::string sceneFile;
@@ -73,15 +109,23 @@ struct CommonOptions {
     void addTo(CLI::App* app) {
         app->add_option("scene", sceneFile, "Mitsuba XML scene file")
             ->required()
-            ->check(CLI::ExistingFile);
+            ->check(CLI::ExistingFile)
+            ->check(CLI::Validator(
+                [](const std::string& v) {
+                    std::error_code ec;
+                    return std::filesystem::is_regular_file(v, ec)
+                               ? std::string()
+                               : "'" + v + "' is not a regular file (a device or pipe?)";
+                },
+                "a scene file"));
         app->add_option("-D,--define", defines,
                         "Set a scene <default> value: -D name=value (repeatable)");
         app->add_option("--spp", spp, "Samples per pixel (default: the scene's sample_count)")
-            ->check(CLI::PositiveNumber);
+            ->check(integerIn(1, 1 << 30, "a whole number of samples from 1 to 2^30"));
         app->add_option(
                "--time", seconds,
                "Time budget in seconds (default: the scene's recursive_path budget, if any)")
-            ->check(CLI::PositiveNumber);
+            ->check(finiteIn(1e-9, 1e9, "a finite positive number of seconds"));
         app->add_option("--rrs", rrs,
                         "Russian roulette / splitting method: " + ears::rrsNamesHelp() +
                             "; a pair surface/medium (e.g. classic/ears-rrs) sets one per "
@@ -93,38 +137,34 @@ struct CommonOptions {
         app->add_option(
                "--rr-depth", rrDepth,
                "First depth of classic RR, also during pre-training (default: scene's, or 5)")
-            ->check(CLI::Range(1, 1 << 20));
+            ->check(integerIn(1, 1 << 20, "a depth from 1 to 2^20"));
         app->add_option("--max-depth", maxDepth,
                         "Maximum path depth, Mitsuba semantics (-1 unlimited, 1 = emitters only)")
             ->check(CLI::Validator(
                 [](const std::string& v) {
-                    try {
-                        const int d = std::stoi(v);
-                        return d == -1 || d >= 1 ? std::string()
-                                                 : std::string("expected -1 or a depth >= 1");
-                    } catch (...) {
-                        return std::string("expected an integer");
-                    }
+                    if (v == "-1") return std::string();
+                    return integerIn(1, kMaxFiniteDepth,
+                                     "-1 (unlimited) or a depth from 1 to 65536")(v);
                 },
-                "-1 or >= 1"));
+                "-1 or 1..65536"));
         app->add_option("--splitting-min", splittingMin,
                         "Smallest learned RRS factor (default 0.05)")
-            ->check(CLI::Range(1e-6, 1.0));
+            ->check(finiteIn(1e-6, 1.0, "a factor from 1e-6 to 1"));
         app->add_option("--splitting-max", splittingMax, "Largest learned RRS factor (default 20)")
-            ->check(CLI::Range(1.0, 1e6));
+            ->check(finiteIn(1.0, 1e6, "a factor from 1 to 1e6"));
         app->add_option(
                "--outlier-rejection", outlierRejection,
                "Camera samples with the largest error dropped per pass from V and C "
                "(default: 0.001 % of the pixels, i.e. 10 at 1 Mpx and 0 below 50,000 pixels)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(integerIn(0, 1 << 30, "a whole number of samples >= 0"));
         app->add_option("--memory-cap", memoryCapMiB,
                         "Statistics cache memory cap in MiB (default 24)")
-            ->check(CLI::PositiveNumber);
+            ->check(finiteIn(0.001, 1 << 20, "a finite number of MiB from 0.001 to 2^20"));
         app->add_option(
                "--cache-history", cacheHistory,
                "Weight of earlier iterations' statistics at each cache rebuild (default 1: "
                "keep all, as the authors; below 1 decays them geometrically)")
-            ->check(CLI::Range(0.0, 1.0));
+            ->check(finiteIn(0.0, 1.0, "a weight from 0 to 1"));
         app->add_option(
                "--split-variance", splitVariance,
                "Variance behind EARS-RRS' splitting factor: 'within' (among the continuations "
@@ -160,11 +200,27 @@ struct CommonOptions {
                         "as a self-check: 'nee' (light sampling) or 'bsdf' (BSDF and phase "
                         "sampling); each alone is unbiased, so the image must not change")
             ->check(CLI::IsMember({"mis", "nee", "bsdf"}));
-        app->add_option(
-            "--seed", seed,
-            "Random seed (default: the sampler's seed in the scene; the image depends only on it)");
+        app->add_option("--seed", seed,
+                        "Random seed (default: the sampler's seed in the scene; the image depends "
+                        "only on it)")
+            ->check(CLI::Validator(
+                [](const std::string& v) {
+                    // Unsigned 64-bit: digits only (stoull would wrap "-1" around).
+                    bool ok = !v.empty() && v.size() <= 20 &&
+                              v.find_first_not_of("0123456789") == std::string::npos;
+                    if (ok) {
+                        try {
+                            (void)std::stoull(v);
+                        } catch (...) {
+                            ok = false;
+                        }
+                    }
+                    return ok ? std::string()
+                              : "expected a whole number from 0 to 2^64 - 1, got '" + v + "'";
+                },
+                "0..2^64-1"));
         app->add_option("--threads", threads, "Worker threads (default: all cores)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(integerIn(0, 4096, "a thread count from 0 (all cores) to 4096"));
         app->add_option("--res", resolution,
                         "Override the film size, e.g. 512x512 (drops any crop window)");
         app->add_flag("-q,--quiet", quiet, "No progress bar and no info messages");
@@ -229,6 +285,10 @@ struct CommonOptions {
             if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || !in.eof())
                 throw ears::InputError("--res expects WIDTHxHEIGHT, e.g. 512x384, got '" +
                                        resolution + "'");
+            if ((long long)w * h > ears::kMaxFilmPixels)
+                throw ears::InputError("--res " + resolution + " is " +
+                                       std::to_string((long long)w * h) +
+                                       " pixels, more than the 2^28 (16384 x 16384) supported");
             load.filmWidth = w;
             load.filmHeight = h;
         }
@@ -301,6 +361,13 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
                    const std::string& output, bool factorMaps) {
     std::unique_ptr<ears::Scene> scene = common.load();
     const ears::Image reference = ears::readImage(referencePath);
+    // A NaN or infinite reference pixel would make every relMSE meaningless (it read 1e30).
+    size_t nonFinite = 0;
+    for (const ears::Rgb& p : reference.pixels()) nonFinite += p.isFinite() ? 0 : 1;
+    if (nonFinite > 0)
+        throw ears::InputError(referencePath + ": the reference has " + std::to_string(nonFinite) +
+                               " pixels with NaN or infinite values; errors against it are "
+                               "meaningless (render it again)");
     ears::ComparisonOptions options;
     std::stringstream list(methods);
     for (std::string m; std::getline(list, m, ',');)
@@ -467,6 +534,11 @@ int main(int argc, char** argv) {
     } catch (const ears::InputError& e) {
         std::cerr << "error: " << e.what() << std::endl;
         return 2;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "error: out of memory: the scene, its film or the statistics cache "
+                     "needs more memory than is available"
+                  << std::endl;
+        return 1;
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << std::endl;
         return 1;

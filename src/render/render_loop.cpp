@@ -9,6 +9,7 @@
 
 #include "core/rng.h"
 #include "rrs/image_statistics.h"
+#include "scene/pixel_filter.h"
 #include "scene/scene.h"
 
 namespace ears {
@@ -39,6 +40,7 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     const int tile = std::max(4, options.tileSize);
     const int tilesX = (width + tile - 1) / tile, tilesY = (height + tile - 1) / tile;
     const Camera& camera = scene.camera();
+    const PixelFilter filter(scene.film.filter);
 
     // The pixel estimate is fixed during the passes, so its relative scale is computed once.
     std::vector<Rgb> relativeScales;
@@ -100,8 +102,17 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                             Pcg32 rng(mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId),
                                       sampleIndex);
                             CameraSampleInput in;
+                            // Filter importance sampling: the offset comes from the filter
+                            // and the sample counts, weighted, for this pixel only.
                             const Vec2 u = rng.next2D();
-                            in.ray = camera.generateRay(Vec2(float(fx) + u.x, float(fy) + u.y));
+                            FilterSample fs;
+                            Vec2 filmPos(float(fx) + u.x, float(fy) + u.y);
+                            if (!filter.isBox()) {
+                                fs = filter.sample(u);
+                                filmPos = Vec2(float(fx) + 0.5f + fs.offset.x,
+                                               float(fy) + 0.5f + fs.offset.y);
+                            }
+                            in.ray = camera.generateRay(filmPos);
                             in.wantAuxiliary = options.auxiliary;
                             in.recordFactors = options.recordFactors;
                             const Rgb estimate = options.pixelEstimate
@@ -113,7 +124,8 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                                     : defaultScale;
                             if (options.pixelEstimate || options.statistics)
                                 in.relativeScale = scale;
-                            const CameraSampleResult s = integrator.sample(in, rng, local.counters);
+                            CameraSampleResult s = integrator.sample(in, rng, local.counters);
+                            s.radiance *= fs.weight;
                             film.addSample(x, y, s.radiance);
                             if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
                             if (options.recordFactors) film.addFactors(x, y, s.factors);

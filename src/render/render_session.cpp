@@ -232,6 +232,13 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         }
         result.stats["cost_model"] = cost;
         if (const StatisticsCache* cache = policy->statisticsCache()) {
+            // The pre-split grid is built whatever the cap; a cap below it cannot hold.
+            if (cache->memoryBytes() > cache->params().memoryCapBytes)
+                logWarning("the statistics cache takes " +
+                           std::to_string(cache->memoryBytes() >> 10) +
+                           " KiB, more than --memory-cap (" +
+                           std::to_string(cache->params().memoryCapBytes >> 10) +
+                           " KiB): its initial grid alone exceeds the cap, so it never split");
             result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
                                      {"memory_cap_bytes", cache->params().memoryCapBytes},
                                      {"nodes", cache->nodeCount()},
@@ -245,7 +252,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             for (const auto& medium : scene.media) {
                 const int r = ps.mediumDirectionResolution > 0
                                   ? ps.mediumDirectionResolution
-                                  : directionResolutionForPhase(medium->phase().meanCosine());
+                                  : directionResolutionForPhase(medium->phase().anisotropy());
                 bins.push_back({{"phase", medium->phase().name()},
                                 {"mean_cosine", medium->phase().meanCosine()},
                                 {"direction_bins", r * r}});

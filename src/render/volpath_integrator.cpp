@@ -151,7 +151,7 @@ private:
                         const int resolution =
                             settings_.mediumDirectionResolution > 0
                                 ? settings_.mediumDirectionResolution
-                                : directionResolutionForPhase(medium.phase().meanCosine());
+                                : directionResolutionForPhase(medium.phase().anisotropy());
                         const int64_t mediumSlot =
                             learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
                                                             resolution)

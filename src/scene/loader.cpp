@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -106,6 +107,12 @@ public:
             scene_->film.cropX = scene_->film.cropY = 0;
             scene_->film.cropWidth = scene_->film.cropHeight = 0;
         }
+        // A -D the scene never declares nor uses is most likely a typo: say so.
+        for (const auto& [name, value] : options_.defines)
+            if (!mentionedVariables_.count(name))
+                logWarning("-D " + name + "=" + value + ": " + source.name +
+                           " neither declares <default name=\"" + name + "\"> nor uses $" + name +
+                           "; the value is ignored");
         scene_->build();
         return std::move(scene_);
     }
@@ -114,6 +121,8 @@ private:
     std::unique_ptr<Scene> scene_;
     LoadOptions options_;
     std::map<std::string, std::string> variables_;
+    // Declared by <default> or used as $name; filled by the (const) substitution.
+    mutable std::set<std::string> mentionedVariables_;
     std::vector<std::string> searchPaths_;
     std::vector<std::string> includeStack_;
     std::map<std::string, Child> objects_;  // by id
@@ -153,6 +162,7 @@ private:
                 continue;
             }
             const auto it = variables_.find(name);
+            mentionedVariables_.insert(name);
             if (it == variables_.end())
                 failAt(src, node,
                        "undefined variable '$" + name + "' in attribute '" + attrName +
@@ -250,6 +260,7 @@ private:
             const std::string name = requiredAttr(src, node, "name");
             // Command-line defines and earlier defaults win.
             if (!variables_.count(name)) variables_[name] = attr(src, node, "value");
+            mentionedVariables_.insert(name);
         } else if (tag == "include") {
             readInclude(src, node);
         } else if (tag == "path") {
@@ -639,8 +650,8 @@ private:
                 readFilm(sub, scene_->film);
                 sub.warnUnused();
             } else if (sub.tag() == "rfilter") {
-                // The filter's own parameters are moot since box filtering is always used.
                 readReconstructionFilter(sub, scene_->film);
+                sub.warnUnused();
             } else if (sub.tag() == "sampler") {
                 readSampler(sub, scene_->sampler);
                 sub.warnUnused();
@@ -652,6 +663,14 @@ private:
 
 public:
     static Source loadSourceFile(const std::string& path) {
+        // Devices and pipes (/dev/zero, a FIFO) would be read forever; folders not at all.
+        std::error_code fileError;
+        if (fs::exists(path, fileError) && !fs::is_regular_file(path, fileError))
+            throw InputError(formatLocation(
+                path, 0,
+                fs::is_directory(path, fileError)
+                    ? "is a folder, expected a scene file"
+                    : "is not a regular file (a device or pipe?), expected a scene file"));
         std::ifstream in(path, std::ios::binary);
         if (!in) throw InputError(formatLocation(path, 0, "cannot open the scene file"));
         std::ostringstream text;

@@ -1,4 +1,5 @@
 #include "scene/properties.h"
+#include <algorithm>
 
 #include <cmath>
 #include <filesystem>
@@ -325,6 +326,17 @@ const Medium* Properties::getMedium(std::string_view name) const {
             return c.medium.get();
         }
     }
+    // A named reference to something else in a medium slot is a mistake, not an absence.
+    if (!name.empty())
+        for (const Child& c : impl_->children)
+            if (c.name == name && c.tag != "medium") {
+                // Built by appending (GCC 12 warns falsely on "'" + std::string chains).
+                std::string message = "'";
+                message.append(name).append("' must be a <medium>, but ");
+                message.append(c.id.empty() ? std::string("the nested object") : "'" + c.id + "'");
+                message.append(" is a <").append(c.tag).append(">");
+                fail(message);
+            }
     return nullptr;
 }
 
@@ -336,6 +348,21 @@ std::shared_ptr<const PhaseFunction> Properties::getPhase() const {
         }
     }
     return nullptr;
+}
+
+std::vector<std::shared_ptr<const PhaseFunction>> Properties::getPhases() const {
+    std::vector<const Child*> phases;
+    for (const Child& c : impl_->children) {
+        if (c.tag == "phase") {
+            c.used = true;
+            phases.push_back(&c);
+        }
+    }
+    std::stable_sort(phases.begin(), phases.end(),
+                     [](const Child* a, const Child* b) { return a->name < b->name; });
+    std::vector<std::shared_ptr<const PhaseFunction>> out;
+    for (const Child* c : phases) out.push_back(c->phase);
+    return out;
 }
 
 std::shared_ptr<const VolumeGrid> Properties::getVolume(Names names) const {

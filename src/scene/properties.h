@@ -73,6 +73,9 @@ public:
     // Named medium references: "interior", "exterior" (shapes) or the sensor's medium ("").
     const Medium* getMedium(std::string_view name) const;
     std::shared_ptr<const PhaseFunction> getPhase() const;
+    // All child phase functions in the alphanumeric order of their `name` attributes (how
+    // Mitsuba 3's blendphase assigns its two components); unnamed ones keep file order.
+    std::vector<std::shared_ptr<const PhaseFunction>> getPhases() const;
     // Volume data children (`<volume name="density" type="gridvolume">`), by name.
     std::shared_ptr<const VolumeGrid> getVolume(Names names) const;
 

@@ -3,13 +3,26 @@
 
 #include <string>
 
+#include "scene/pixel_filter.h"
+
 namespace ears {
+
+// Largest film this renderer accepts: 2^28 pixels (16384 x 16384). A film's buffers take
+// about 100 bytes per pixel, so this is ~27 GB already; beyond it allocation would fail
+// with a bare bad_alloc, or succeed and swap.
+inline constexpr long long kMaxFilmPixels = 1LL << 28;
 
 struct FilmSettings {
     int width = 768, height = 576;
     // Crop window in pixels of the full film; cropWidth == 0 means the full film.
     int cropX = 0, cropY = 0, cropWidth = 0, cropHeight = 0;
-    std::string filter = "box";  // what the file asked for; box filtering is always used
+    // The reconstruction filter; Mitsuba's default (0.6 and 3) when the file names none.
+    FilterSettings filter = defaultFilter();
+    static FilterSettings defaultFilter() {
+        FilterSettings f;
+        f.type = "gaussian";
+        return f;
+    }
     int regionWidth() const { return cropWidth > 0 ? cropWidth : width; }
     int regionHeight() const { return cropHeight > 0 ? cropHeight : height; }
 };

@@ -179,9 +179,13 @@ def reference_seconds(suite):
     return 0.0
 
 
-def ensure_reference(suite, scene, scene_path, ears, out, version, progress):
+def reference_path(suite, scene, scene_path, out, version):
     key = reference_key(suite, scene, scene_path, version)
-    path = os.path.join(out, "references", "%s_%s.exr" % (scene["name"], key))
+    return os.path.join(out, "references", "%s_%s.exr" % (scene["name"], key))
+
+
+def ensure_reference(suite, scene, scene_path, ears, out, version, progress):
+    path = reference_path(suite, scene, scene_path, out, version)
     if os.path.exists(path):
         return path
     os.makedirs(os.path.dirname(path), exist_ok=True)
@@ -313,6 +317,9 @@ def main(argv=None):
     ap.add_argument("--methods", help="comma-separated methods instead of the suite's")
     ap.add_argument("--seeds", help="comma-separated seeds instead of the suite's")
     ap.add_argument("--seconds", type=float, help="budget per render instead of the suite's")
+    ap.add_argument("--reference-factor", type=float,
+                    help="reference budget as this multiple of the render budget instead of "
+                         "the suite's reference")
     ap.add_argument("--dry-run", action="store_true", help="list the renders and stop")
     args = ap.parse_args(argv)
     try:
@@ -323,6 +330,10 @@ def main(argv=None):
             suite["seeds"] = [int(s) for s in args.seeds.split(",")]
         if args.seconds:
             suite["seconds"] = args.seconds
+        if args.reference_factor:
+            suite["reference"] = {k: v for k, v in suite["reference"].items()
+                                  if k not in ("seconds", "spp")}
+            suite["reference"]["factor"] = args.reference_factor
         if not os.access(args.ears, os.X_OK):
             raise SuiteError("no renderer at %s (build it: scripts/build.sh)" % args.ears)
         out = args.out or os.path.join(ROOT, "out", "bench", suite["name"])
@@ -349,7 +360,10 @@ def main(argv=None):
             return 0
         todo = sum(1 for s, _, m, seed in runs if not os.path.exists(os.path.join(
             out, "runs", s["name"], "%s_s%d.result.json" % (file_name(m[0]), seed))))
-        progress = Progress(todo * seconds + reference_seconds(suite) * len(scenes))
+        # Only references not yet cached count towards the time left.
+        missing_references = sum(1 for scene, path in scenes if not os.path.exists(
+            reference_path(suite, scene, path, out, version)))
+        progress = Progress(todo * seconds + reference_seconds(suite) * missing_references)
         print("suite %s: %d scenes, %d renders (%d to do) of %g s, renderer %s" % (
             suite["name"], len(scenes), len(runs), todo, seconds, version[:12]), flush=True)
         results = []

@@ -33,7 +33,8 @@ const char* kFog = R"(
     <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
   </sensor>
   <medium type="heterogeneous" id="m">
-    <volume name="sigma_t" type="constvolume"><rgb name="value" value="2"/></volume>
+    <volume name="sigma_t" type="constvolume"><rgb name="value" value="2"/>
+      <transform name="to_world"><scale x="2" y="2" z="2"/><translate x="-1" y="-1" z="-1"/></transform></volume>
     <rgb name="albedo" value="0.9"/>
   </medium>
   <shape type="sphere"><float name="radius" value="1"/><bsdf type="null"/><ref name="interior" id="m"/></shape>

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -215,6 +216,62 @@ TEST(CommandLine, BadSceneExitsWithTwoAndNamesTheFile) {
     EXPECT_NE(text.str().find("diffuse"), std::string::npos)
         << "the known types are listed: " << text.str();
     EXPECT_FALSE(fs::exists(dir / "x.exr"));
+    fs::remove_all(dir);
+}
+
+// Option values out of range, NaN, negative seeds, devices as scene files and huge films
+// are input errors (exit 2) with a message in words, before anything is rendered; a -D
+// that the scene never mentions is warned about (issue 12, item 10).
+TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
+    const fs::path dir = fs::temp_directory_path() / "ears_bad_options_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
+    const fs::path log = dir / "log.txt";
+    const auto run = [&](const std::string& args) {
+        return runShell(std::string(EARS_BINARY) + " " + args + " -o " + (dir / "x.exr").string() +
+                        " > " + log.string() + " 2>&1");
+    };
+    struct Case {
+        std::string args, expected;
+    };
+    const std::vector<Case> cases = {
+        {scene + " --time nan", "finite positive number of seconds"},
+        {scene + " --memory-cap nan", "MiB"},
+        {scene + " --splitting-max nan", "factor from 1 to 1e6"},
+        {scene + " --splitting-min inf", "factor from 1e-6 to 1"},
+        {scene + " --seed -1", "whole number from 0 to 2^64 - 1"},
+        {scene + " --seed 18446744073709551616", "whole number from 0 to 2^64 - 1"},
+        {scene + " --max-depth 99999999", "-1 (unlimited) or a depth from 1 to 65536"},
+        {scene + " --max-depth 0", "-1 (unlimited)"},
+        {scene + " --spp 0", "whole number of samples from 1 to 2^30"},
+        {scene + " --spp 2.5", "whole number of samples"},
+        {scene + " --res 100000x100000", "2^28"},
+        {"/dev/zero", "not a regular file"},
+        {dir.string(), "directory"},
+    };
+    for (const Case& c : cases) {
+        EXPECT_EQ(run(c.args), 2) << c.args << ": " << readText(log);
+        const std::string text = readText(log);
+        EXPECT_NE(text.find(c.expected), std::string::npos) << c.args << ": " << text;
+        EXPECT_LT(text.size(), 400u) << "a message, not a dump: " << text;
+        EXPECT_FALSE(fs::exists(dir / "x.exr")) << c.args;
+    }
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rrs --memory-cap 0.01"), 0)
+        << readText(log);
+    EXPECT_NE(readText(log).find("more than --memory-cap"), std::string::npos) << readText(log);
+    // A reference with a NaN pixel is refused rather than judged against (relMSE read 1e30).
+    Image nanReference(8, 8);
+    nanReference.at(3, 4) = Rgb(std::nanf(""), 0.5f, 0.5f);
+    writeExr((dir / "nan_ref.exr").string(), nanReference);
+    EXPECT_EQ(run("compare " + scene + " --res 8x8 --spp 1 --methods classic --reference " +
+                  (dir / "nan_ref.exr").string()),
+              2)
+        << readText(log);
+    EXPECT_NE(readText(log).find("1 pixels with NaN"), std::string::npos) << readText(log);
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 1 -D sppp=4"), 0) << readText(log);
+    EXPECT_NE(readText(log).find("-D sppp=4"), std::string::npos) << readText(log);
+    EXPECT_NE(readText(log).find("ignored"), std::string::npos) << readText(log);
     fs::remove_all(dir);
 }
 

@@ -236,7 +236,8 @@ TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
     <bsdf type="null"/><ref name="interior" id="smoke"/></shape>)");
     const std::string glow = boxScene("volpath", 8, R"(
   <medium type="heterogeneous" id="glow">
-    <volume name="sigma_t" type="constvolume"><rgb name="value" value="1.2"/></volume>
+    <volume name="sigma_t" type="constvolume"><rgb name="value" value="1.2"/>
+      <transform name="to_world"><scale x="2" y="2" z="2"/><translate x="-1" y="-1" z="-1"/></transform></volume>
     <rgb name="albedo" value="0.6"/>
     <volume name="radiance" type="constvolume"><rgb name="value" value="2, 1, 0.5"/></volume>
     <phase type="isotropic"/>

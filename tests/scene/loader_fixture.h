@@ -25,6 +25,7 @@ protected:
         std::filesystem::create_directories(dir_);
         setLogSink([this](const std::string& level, const std::string& message) {
             if (level == "warning") warnings_.push_back(message);
+            if (level == "info") infos_.push_back(message);
         });
     }
     void TearDown() override {
@@ -62,6 +63,11 @@ protected:
             if (w.find(part) != std::string::npos) return true;
         return false;
     }
+    bool infoed(const std::string& part) const {
+        for (const std::string& m : infos_)
+            if (m.find(part) != std::string::npos) return true;
+        return false;
+    }
     std::string allWarnings() const {
         std::string s;
         for (const std::string& w : warnings_) s += w + "\n";
@@ -70,6 +76,7 @@ protected:
 
     std::filesystem::path dir_;
     std::vector<std::string> warnings_;
+    std::vector<std::string> infos_;
 };
 
 // A one-triangle OBJ file and a camera, so that scenes are complete.

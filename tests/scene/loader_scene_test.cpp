@@ -140,7 +140,7 @@ TEST_F(LoaderTest, ReadsMitsuba05SceneSettingsAndObjects) {
     EXPECT_EQ(scene->film.cropY, 4);
     EXPECT_EQ(scene->film.cropWidth, 16);
     EXPECT_EQ(scene->film.cropHeight, 8);
-    EXPECT_EQ(scene->film.filter, "box");
+    EXPECT_EQ(scene->film.filter.type, "box");
 
     ASSERT_EQ(scene->shapes.size(), 5u);
     for (const ShapeRef& s : scene->shapes) EXPECT_NE(s->bsdf, nullptr) << s->name;
@@ -316,12 +316,42 @@ TEST_F(LoaderTest, UnsupportedFilterAndSamplerWarn) {
     const auto scene = load(R"(<scene version="0.5.0"><sensor type="thinlens">
         <float name="apertureRadius" value="0.1"/>
         <sampler type="ldsampler"><integer name="sampleCount" value="4"/></sampler>
-        <film type="hdrfilm"><rfilter type="gaussian"/></film></sensor>
+        <film type="hdrfilm"><rfilter type="hamming"/></film></sensor>
         <shape type="cube"/></scene>)");
-    EXPECT_EQ(scene->film.filter, "gaussian");
-    EXPECT_TRUE(warned("gaussian")) << allWarnings();
+    EXPECT_EQ(scene->film.filter.type, "gaussian");
+    EXPECT_TRUE(warned("hamming")) << allWarnings();
     EXPECT_TRUE(warned("ldsampler")) << allWarnings();
     EXPECT_TRUE(warned("pinhole")) << allWarnings();
+}
+
+TEST_F(LoaderTest, ReconstructionFiltersAndTheirParameters) {
+    auto filterOf = [&](const std::string& rfilter) {
+        return load(R"(<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm">)" +
+                    rfilter + R"(</film></sensor><shape type="cube"/></scene>)")
+            ->film.filter;
+    };
+    EXPECT_EQ(filterOf("").type, "gaussian");  // Mitsuba's default
+    const FilterSettings g =
+        filterOf(R"(<rfilter type="gaussian"><float name="stddev" value="0.3"/></rfilter>)");
+    EXPECT_EQ(g.type, "gaussian");
+    EXPECT_FLOAT_EQ(g.stddev, 0.3f);
+    EXPECT_FLOAT_EQ(
+        filterOf(R"(<rfilter type="tent"><float name="radius" value="1.5"/></rfilter>)").radius,
+        1.5f);
+    const FilterSettings m = filterOf(
+        R"(<rfilter type="mitchell"><float name="B" value="0.2"/><float name="C" value="0.4"/></rfilter>)");
+    EXPECT_FLOAT_EQ(m.b, 0.2f);
+    EXPECT_FLOAT_EQ(m.c, 0.4f);
+    EXPECT_EQ(
+        filterOf(R"(<rfilter type="lanczos"><integer name="lobes" value="2"/></rfilter>)").lobes,
+        2);
+    EXPECT_EQ(filterOf(R"(<rfilter type="catmullrom"/>)").type, "catmullrom");
+    EXPECT_FALSE(warned("rfilter")) << allWarnings();
+    const std::string e =
+        loadError(R"(<scene version="3.0.0"><sensor type="perspective"><film type="hdrfilm">
+        <rfilter type="gaussian"><float name="stddev" value="-1"/></rfilter></film></sensor></scene>)");
+    EXPECT_NE(e.find("stddev"), std::string::npos) << e;
+    EXPECT_NE(e.find("scene.xml:2"), std::string::npos) << e;
 }
 
 TEST_F(LoaderTest, UnusedParameterWarningNamesFileLineElementAndParameter) {

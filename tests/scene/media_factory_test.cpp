@@ -12,6 +12,8 @@
 #include "media/homogeneous_medium.h"
 #include "media/medium.h"
 #include "media/phase_function.h"
+#include "media/rayleigh_phase.h"
+#include "media/tabulated_phase.h"
 #include "media/vol_grid.h"
 #include "scene/scene.h"
 
@@ -141,6 +143,101 @@ TEST_F(MediaFactoryTest, ErrorsNameTheFile) {
     e = loadError(scene("0.5.0", R"(<medium type="homogeneous" id="m">
         <rgb name="sigmaS" value="-1"/></medium>)"));
     EXPECT_NE(e.find("sigma_s"), std::string::npos) << e;
+}
+
+TEST_F(MediaFactoryTest, Mitsuba3PhaseFunctionsRayleighTabulatedAndBlended) {
+    const auto s = load(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <phase type="blendphase"><float name="weight" value="0.25"/>
+          <phase name="phase_1" type="tabphase"><string name="values" value="0.5, 1 2,4"/></phase>
+          <phase name="phase_0" type="rayleigh"/>
+        </phase></medium>)"));
+    const PhaseFunction& p = onlyMedium(*s).phase();
+    EXPECT_EQ(p.name(), "blendphase");
+    // phase_0 (Rayleigh, mean cosine 0) has weight 0.75, phase_1 (the table) 0.25.
+    const TabulatedPhase table({0.5, 1, 2, 4});
+    EXPECT_NEAR(p.meanCosine(), 0.25f * table.meanCosine(), 1e-6f);
+    const Vec3 wo(0, 0, 1);
+    EXPECT_NEAR(p.eval(wo, -wo),
+                0.75f * RayleighPhase().eval(wo, -wo) + 0.25f * table.eval(wo, -wo), 1e-6f);
+    EXPECT_FALSE(warned("unused")) << allWarnings();
+
+    std::string e = loadError(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <phase type="tabphase"><string name="values" value="1, x, 2"/></phase></medium>)"));
+    EXPECT_NE(e.find("values"), std::string::npos) << e;
+    EXPECT_NE(e.find("'x'"), std::string::npos) << e;
+    e = loadError(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <phase type="tabphase"><string name="values" value="0, 0"/></phase></medium>)"));
+    EXPECT_NE(e.find("zero"), std::string::npos) << e;
+    e = loadError(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <phase type="blendphase"><phase type="rayleigh"/></phase></medium>)"));
+    EXPECT_NE(e.find("exactly two"), std::string::npos) << e;
+    e = loadError(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <phase type="blendphase"><float name="weight" value="2"/>
+        <phase type="rayleigh"/><phase type="isotropic"/></phase></medium>)"));
+    EXPECT_NE(e.find("weight"), std::string::npos) << e;
+    e = loadError(scene("3.0.0", R"(<medium type="homogeneous" id="m">
+        <phase type="sggx"/></medium>)"));
+    EXPECT_NE(e.find("not supported"), std::string::npos) << e;
+}
+
+TEST_F(MediaFactoryTest, AMediumSlotReferencingABsdfIsAnError) {
+    const std::string e = loadError(R"(<scene version="3.0.0"><sensor type="perspective"/>
+        <bsdf type="diffuse" id="paint"/>
+        <shape type="sphere"><ref id="paint" name="interior"/></shape></scene>)");
+    EXPECT_NE(e.find("'interior' must be a <medium>"), std::string::npos) << e;
+    EXPECT_NE(e.find("'paint' is a <bsdf>"), std::string::npos) << e;
+    EXPECT_NE(e.find("scene.xml:3"), std::string::npos) << e;
+}
+
+TEST_F(MediaFactoryTest, GridFilterTypeNearestAndWrapModes) {
+    // ramp.vol (0.5 dialect: node-centred over [0, 2]) holds x index + 1 along x.
+    auto grid = [&](const std::string& extra) {
+        return scene("0.5.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="density" type="gridvolume"><string name="filename" value="ramp.vol"/>)" +
+                                  extra + "</volume></medium>");
+    };
+    auto s = load(grid(""));
+    EXPECT_NEAR(onlyMedium(*s).at(Vec3(0.4f, 0.5f, 0.5f)).sigmaT().r, 1.4f, 1e-5f);
+    s = load(grid(R"(<string name="filter_type" value="nearest"/>)"));
+    EXPECT_NEAR(onlyMedium(*s).at(Vec3(0.4f, 0.5f, 0.5f)).sigmaT().r, 1.0f, 1e-6f);
+    EXPECT_NEAR(onlyMedium(*s).at(Vec3(0.6f, 0.5f, 0.5f)).sigmaT().r, 2.0f, 1e-6f);
+    EXPECT_NEAR(onlyMedium(*s).at(Vec3(1.9f, 0.5f, 0.5f)).sigmaT().r, 3.0f, 1e-6f);
+    EXPECT_FALSE(warned("unused")) << allWarnings();
+    std::string e = loadError(grid(R"(<string name="filter_type" value="cubic"/>)"));
+    EXPECT_NE(e.find("filter_type"), std::string::npos) << e;
+    e = loadError(grid(R"(<string name="wrap_mode" value="repeat"/>)"));
+    EXPECT_NE(e.find("wrap_mode"), std::string::npos) << e;
+    EXPECT_NE(e.find("clamp"), std::string::npos) << e;
+}
+
+TEST_F(MediaFactoryTest, Mitsuba3HeterogeneousMediumIsConfinedToTheBoxOfItsSigmaT) {
+    // A constvolume's to_world places the box [-1, 3] x [0, 1] x [0, 2]; outside it the
+    // medium is empty even though the shape bound to it extends further.
+    auto s = load(scene("3.0.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="sigma_t" type="constvolume"><float name="value" value="2"/>
+          <transform name="to_world"><scale x="4" y="1" z="2"/><translate x="-1"/></transform>
+        </volume><float name="albedo" value="0.5"/></medium>)"));
+    const Medium& boxed = onlyMedium(*s);
+    EXPECT_FLOAT_EQ(boxed.at(Vec3(2.5f, 0.5f, 1.5f)).sigmaT().r, 2.0f);
+    EXPECT_FLOAT_EQ(boxed.at(Vec3(-0.9f, 0.1f, 0.1f)).sigmaT().g, 2.0f);
+    EXPECT_FLOAT_EQ(boxed.at(Vec3(3.5f, 0.5f, 1.0f)).sigmaT().r, 0.0f);
+    EXPECT_FLOAT_EQ(boxed.at(Vec3(0.0f, 1.5f, 1.0f)).sigmaT().r, 0.0f);
+    EXPECT_NEAR(boxed.bounds().lo.x, -1.0f, 1e-5f);
+    EXPECT_NEAR(boxed.bounds().hi.z, 2.0f, 1e-5f);
+    EXPECT_FALSE(warned("unused")) << allWarnings();
+
+    // A plain float sigma_t is a constvolume without to_world: the unit cube, with a note.
+    s = load(scene("3.0.0", R"(<medium type="heterogeneous" id="m">
+        <float name="sigma_t" value="3"/></medium>)"));
+    EXPECT_FLOAT_EQ(onlyMedium(*s).at(Vec3(0.5f)).sigmaT().r, 3.0f);
+    EXPECT_FLOAT_EQ(onlyMedium(*s).at(Vec3(1.5f, 0.5f, 0.5f)).sigmaT().r, 0.0f);
+    EXPECT_TRUE(infoed("unit cube")) << allWarnings();
+
+    // Mitsuba 0.6's constant `density` has no box: it fills the shape.
+    s = load(scene("0.6.0", R"(<medium type="heterogeneous" id="m">
+        <volume name="density" type="constvolume"><float name="value" value="1.5"/></volume>
+        </medium>)"));
+    EXPECT_FLOAT_EQ(onlyMedium(*s).at(Vec3(7.0f, -3.0f, 2.0f)).sigmaT().r, 1.5f);
 }
 
 // Every medium of the shared validation scenes builds (the scenes' other parts are the

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/math.h"
 #include "scene/loader/value_text.h"
@@ -89,6 +90,9 @@ void readFilm(const Properties& film, FilmSettings& out) {
     out.cropWidth = film.getInt({"crop_width", "cropWidth"}, 0);
     out.cropHeight = film.getInt({"crop_height", "cropHeight"}, 0);
     if (out.width <= 0 || out.height <= 0) film.fail("expected a positive width and height");
+    if ((long long)out.width * out.height > kMaxFilmPixels)
+        film.fail("the film of " + std::to_string(out.width) + " x " + std::to_string(out.height) +
+                  " pixels is larger than the 2^28 (16384 x 16384) supported");
     if (out.cropX < 0 || out.cropY < 0 || out.cropWidth < 0 || out.cropHeight < 0 ||
         out.cropX + out.regionWidth() > out.width || out.cropY + out.regionHeight() > out.height)
         film.fail("the crop window does not fit inside the film");
@@ -102,9 +106,30 @@ void readFilm(const Properties& film, FilmSettings& out) {
 }
 
 void readReconstructionFilter(const Properties& rfilter, FilmSettings& out) {
-    out.filter = rfilter.pluginType();
-    if (out.filter != "box")
-        rfilter.warn("reconstruction filter '" + out.filter + "' is not supported; box is used");
+    FilterSettings f;
+    f.type = rfilter.pluginType();
+    const auto& known = PixelFilter::knownTypes();
+    if (std::find(known.begin(), known.end(), f.type) == known.end()) {
+        std::string names;
+        for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
+        rfilter.warn("reconstruction filter '" + f.type + "' is not supported (known: " + names +
+                     "); the default gaussian is used");
+        out.filter = FilmSettings::defaultFilter();
+        return;
+    }
+    if (f.type == "tent") f.radius = rfilter.getFloat({"radius"}, 1.0f);
+    if (f.type == "gaussian") f.stddev = rfilter.getFloat({"stddev"}, 0.5f);
+    if (f.type == "mitchell") {
+        f.b = rfilter.getFloat({"B", "b"}, 1.0f / 3.0f);
+        f.c = rfilter.getFloat({"C", "c"}, 1.0f / 3.0f);
+    }
+    if (f.type == "lanczos") f.lobes = rfilter.getInt({"lobes"}, 3);
+    try {
+        (void)PixelFilter(f);
+    } catch (const std::invalid_argument& e) {
+        rfilter.fail(e.what());
+    }
+    out.filter = f;
 }
 
 void readSampler(const Properties& sampler, SamplerSettings& out) {

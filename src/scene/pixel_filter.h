@@ -1,0 +1,65 @@
+// Reconstruction filters by filter importance sampling (Ernst et al. 2006; pbrt-v4's
+// FilterSampler): each camera sample of pixel (x, y) is placed at the pixel centre plus
+// an offset drawn from the filter and counts for that pixel only, with weight
+// f(offset) / (pdf(offset) * integral of f). The pixel value, the mean of weight * L, is
+// then an unbiased estimate of the filtered image, and every pixel's samples stay
+// independent, so per-pixel variance and EARS' per-pixel statistics remain valid.
+//
+// Filters are separable, f(x, y) = f(x) f(y), with Mitsuba 3's definitions: box (radius
+// 0.5), tent (radius 1), gaussian (stddev 0.5, cut at 4 stddev, minus its value there),
+// mitchell (B = C = 1/3, radius 2), catmullrom (B = 0, C = 1/2) and lanczos (3 lobes).
+// Each axis is sampled from a table of |f| (negative lobes by a negative weight); box is
+// sampled exactly with weight 1, as before filters existed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace ears {
+
+struct FilterSettings {
+    std::string type = "box";  // box | tent | gaussian | mitchell | catmullrom | lanczos
+    float radius = 0.5f;       // tent; derived from the others' parameters
+    float stddev = 0.5f;       // gaussian
+    float b = 1.0f / 3.0f, c = 1.0f / 3.0f;  // mitchell
+    int lobes = 3;                           // lanczos
+};
+
+struct FilterSample {
+    Vec2 offset;          // from the pixel centre, in pixels
+    float weight = 1.0f;  // f / (pdf * integral of f); negative in negative lobes
+};
+
+class PixelFilter {
+public:
+    // Throws std::invalid_argument on an unknown type or parameters out of range.
+    explicit PixelFilter(const FilterSettings& settings = {});
+
+    const std::string& type() const { return type_; }
+    float radius() const { return radius_; }
+    bool isBox() const { return box_; }
+    // The 1D filter f(x) (not normalised).
+    double eval(double x) const;
+    // Draws an offset from two uniform numbers in [0, 1).
+    FilterSample sample(Vec2 u) const;
+    // Density of one axis' offset (what sample() draws from), for tests.
+    double axisPdf(double x) const;
+
+    static const std::vector<std::string>& knownTypes();
+
+private:
+    // One axis: the offset and its weight.
+    void sampleAxis(float u, float& x, float& weight) const;
+
+    std::string type_;
+    FilterSettings settings_;
+    float radius_ = 0.5f;
+    bool box_ = true;
+    double integral_ = 1;          // of f over [-radius, radius]
+    std::vector<double> binMass_;  // sampling table: |f| per bin, normalised to sum 1
+    std::vector<double> cdf_;      // cdf_[i] = sum of binMass_ below bin i; back() == 1
+};
+
+}  // namespace ears
