@@ -320,6 +320,10 @@ def main(argv=None):
     ap.add_argument("--reference-factor", type=float,
                     help="reference budget as this multiple of the render budget instead of "
                          "the suite's reference")
+    ap.add_argument("--renderer-version",
+                    help="commit that keys the cached references instead of the last one that "
+                         "changed src/ or media/ (to summarise or extend a finished run after "
+                         "later commits; only when those commits do not change images)")
     ap.add_argument("--dry-run", action="store_true", help="list the renders and stop")
     args = ap.parse_args(argv)
     try:
@@ -334,11 +338,18 @@ def main(argv=None):
             suite["reference"] = {k: v for k, v in suite["reference"].items()
                                   if k not in ("seconds", "spp")}
             suite["reference"]["factor"] = args.reference_factor
+        overrides = [(flag, value) for flag, value in (
+            ("--scenes", args.scenes), ("--methods", args.methods), ("--seeds", args.seeds),
+            ("--seconds", args.seconds), ("--reference-factor", args.reference_factor)) if value]
+        if overrides:
+            # The suite's own description names its budgets; say what this run changed.
+            suite["description"] = suite.get("description", "") + " [this run: %s]" % " ".join(
+                "%s %s" % (flag, "%g" % v if isinstance(v, float) else v) for flag, v in overrides)
         if not os.access(args.ears, os.X_OK):
             raise SuiteError("no renderer at %s (build it: scripts/build.sh)" % args.ears)
         out = args.out or os.path.join(ROOT, "out", "bench", suite["name"])
         os.makedirs(out, exist_ok=True)
-        version = renderer_version()
+        version = args.renderer_version or renderer_version()
         wanted = set(args.scenes.split(",")) if args.scenes else None
         scenes = []
         for scene in suite["scenes"]:
