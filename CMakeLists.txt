@@ -45,16 +45,14 @@ file(GLOB EARS_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 ears_library(ears_core SOURCES ${EARS_CORE_SOURCES}
              DEPS OpenEXR::OpenEXR PkgConfig::STB TBB::tbb)
 
-# media/: algorithms only (media, phase functions, grids, tracking). Files ending in
-# _factory.cpp build media from scene-file properties and belong to the scene library.
+# media/: algorithms only (media, phase functions, grids, tracking); it depends on
+# src/core and nothing above. Building media from scene files is src/scene's
+# (scene/media_factory.cpp, beside the other factories).
 file(GLOB_RECURSE EARS_MEDIA_SOURCES CONFIGURE_DEPENDS media/*.cpp)
-set(EARS_MEDIA_FACTORY_SOURCES ${EARS_MEDIA_SOURCES})
-list(FILTER EARS_MEDIA_SOURCES EXCLUDE REGEX "_factory\\.cpp$")
-list(FILTER EARS_MEDIA_FACTORY_SOURCES INCLUDE REGEX "_factory\\.cpp$")
 ears_library(ears_media SOURCES ${EARS_MEDIA_SOURCES} DEPS ears_core OpenVDB::openvdb)
 
 file(GLOB_RECURSE EARS_SCENE_SOURCES CONFIGURE_DEPENDS src/scene/*.cpp)
-ears_library(ears_scene SOURCES ${EARS_SCENE_SOURCES} ${EARS_MEDIA_FACTORY_SOURCES}
+ears_library(ears_scene SOURCES ${EARS_SCENE_SOURCES}
              DEPS ears_core ears_media embree pugixml::pugixml tinyobjloader::tinyobjloader ZLIB::ZLIB)
 
 file(GLOB_RECURSE EARS_RRS_SOURCES CONFIGURE_DEPENDS rrs/*.cpp)

@@ -20,7 +20,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/log.h"
-#include "media/media_factory.h"
+#include "scene/media_factory.h"
 #include "scene/factories.h"
 #include "scene/loader/properties_impl.h"
 #include "scene/loader/settings_readers.h"

@@ -1,4 +1,4 @@
-#include "media/media_factory.h"
+#include "scene/media_factory.h"
 
 #include <cctype>
 #include <cmath>

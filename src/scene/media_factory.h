@@ -1,6 +1,6 @@
 // Builds media, phase functions and volume data from scene-file properties (Mitsuba
-// 0.5/0.6 camelCase and 3.x snake_case names). Compiled into ears_scene, not ears_media,
-// because it needs the loader's Properties. Parameters are listed in docs/media.md.
+// 0.5/0.6 camelCase and 3.x snake_case names), beside the other factories of src/scene:
+// media/ itself knows nothing of scene files. Parameters are listed in docs/media.md.
 #pragma once
 
 #include <memory>
