@@ -20,12 +20,12 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/log.h"
-#include "scene/media_factory.h"
 #include "scene/factories.h"
 #include "scene/loader/properties_impl.h"
 #include "scene/loader/settings_readers.h"
 #include "scene/loader/spectrum.h"
 #include "scene/loader/value_text.h"
+#include "scene/media_factory.h"
 
 namespace ears {
 
@@ -123,6 +123,8 @@ private:
     std::map<std::string, std::string> variables_;
     // Declared by <default> or used as $name; filled by the (const) substitution.
     mutable std::set<std::string> mentionedVariables_;
+    static constexpr int kMaxNesting = 64;  // element levels inside one object
+    int nesting_ = 0;
     std::vector<std::string> searchPaths_;
     std::vector<std::string> includeStack_;
     std::map<std::string, Child> objects_;  // by id
@@ -515,6 +517,17 @@ private:
     // settings elements (film, sampler, rfilter, integrator) are returned for the caller.
     std::vector<Properties> fillProperties(const Source& src, const pugi::xml_node& node,
                                            Properties& props) {
+        // Elements are read recursively: bound the depth so that a deeply nested file
+        // (thousands of mask or twosided levels) is an error, not a stack overflow.
+        if (nesting_ >= kMaxNesting)
+            failAt(src, node,
+                   "objects nested more than " + std::to_string(kMaxNesting) +
+                       " levels deep (a loop written out, or a generated file gone wrong?)");
+        ++nesting_;
+        struct LeaveLevel {
+            int& level;
+            ~LeaveLevel() { --level; }
+        } leave{nesting_};
         const Properties* const outer = parent_;
         parent_ = &props;
         std::vector<Properties> settings;

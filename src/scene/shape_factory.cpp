@@ -48,20 +48,45 @@ BsdfRef defaultBsdf(const Properties& shapeProps, bool isEmitter, bool isMediumB
     return createBsdf(p);
 }
 
+// Every reader's output is checked here once: NaN or infinite vertex data (binary PLY and
+// .serialized files carry raw floats) and indices past the vertex arrays would reach
+// Embree or the shading code as garbage.
+void checkMeshData(const MeshData& mesh, const std::string& path) {
+    auto bad = [&](const std::string& what, size_t i) {
+        throw InputError(path + ": " + what + " of vertex " + std::to_string(i) +
+                         " is not a finite number");
+    };
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!isFinite(mesh.positions[i])) bad("the position", i);
+    for (size_t i = 0; i < mesh.normals.size(); ++i)
+        if (!isFinite(mesh.normals[i])) bad("the normal", i);
+    for (size_t i = 0; i < mesh.uvs.size(); ++i)
+        if (!std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y)) bad("the uv", i);
+    for (size_t t = 0; t < mesh.indices.size(); ++t)
+        if (mesh.indices[t] >= mesh.positions.size())
+            throw InputError(path + ": triangle " + std::to_string(t / 3) + " refers to vertex " +
+                             std::to_string(mesh.indices[t]) + " of " +
+                             std::to_string(mesh.positions.size()));
+}
+
 MeshData readMeshFile(const Properties& props, const std::string& type, bool* fileFaceNormals) {
     const std::string path = props.resolvePath(props.getString({"filename"}));
     try {
+        MeshData mesh;
         if (type == "obj") {
-            MeshData mesh = readObjMesh(path);
+            mesh = readObjMesh(path);
             // Mitsuba flips OBJ texture coordinates by default (flip_tex_coords): OBJ puts
             // v = 0 at the image's bottom, Mitsuba's textures at its top.
             if (props.getBool({"flip_tex_coords", "flipTexCoords"}, true))
                 for (Vec2& uv : mesh.uvs) uv.y = 1.0f - uv.y;
-            return mesh;
+        } else if (type == "ply") {
+            mesh = readPlyMesh(path);
+        } else {
+            mesh = readSerializedMesh(path, props.getInt({"shape_index", "shapeIndex"}, 0),
+                                      fileFaceNormals);
         }
-        if (type == "ply") return readPlyMesh(path);
-        return readSerializedMesh(path, props.getInt({"shape_index", "shapeIndex"}, 0),
-                                  fileFaceNormals);
+        checkMeshData(mesh, path);
+        return mesh;
     } catch (const InputError& e) {
         props.fail(e.what());
     }

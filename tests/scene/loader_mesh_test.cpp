@@ -4,7 +4,9 @@
 #include <zlib.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "loader_fixture.h"
 #include "scene/loader/mesh_io.h"
@@ -200,6 +202,28 @@ TEST_F(LoaderTest, ObjSplitsVerticesAndTriangulates) {
 
 // Issue 12: out-of-range normal and uv indices were read unchecked (garbage normals, exit
 // 0), and malformed or non-finite coordinates parsed as 0 or NaN.
+// NaN and infinite vertex data in binary PLY files (raw floats) are errors naming the
+// file and the vertex, through the shape factory's check of every reader's output.
+TEST_F(LoaderTest, NonFinitePlyVerticesAreErrors) {
+    std::string ply = plyHeader("binary_little_endian");
+    for (int i = 0; i < 4; ++i) {
+        put(ply, i == 2 ? std::nanf("") : kQuad[i][0], false);
+        put(ply, kQuad[i][1], false);
+        put(ply, double(kQuad[i][2]), false);
+        for (int k = 3; k < 8; ++k)
+            put(ply, i == 3 && k == 6 ? std::numeric_limits<float>::infinity() : kQuad[i][k],
+                false);
+    }
+    put(ply, uint8_t(4), false);
+    for (int32_t i : {0, 1, 2, 3}) put(ply, i, false);
+    write("nan.ply", ply);
+    const std::string e = loadError(R"(<scene version="3.0.0"><shape type="ply">
+        <string name="filename" value="nan.ply"/></shape></scene>)");
+    EXPECT_NE(e.find("nan.ply"), std::string::npos) << e;
+    EXPECT_NE(e.find("position of vertex 2"), std::string::npos) << e;
+    EXPECT_NE(e.find("scene.xml:1"), std::string::npos) << e;
+}
+
 TEST_F(LoaderTest, ObjBadIndicesAndCoordinatesAreErrors) {
     const auto error = [&](const std::string& name, const std::string& text) {
         try {

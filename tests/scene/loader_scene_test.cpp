@@ -468,3 +468,32 @@ TEST_F(LoaderTest, Mitsuba3MediaWithNestedVolumesAndPhase) {
 }
 
 }  // namespace ears::test
+
+namespace ears::test {
+
+// Deep nesting is bounded with a message (5,000 nested masks overflowed the stack), and
+// nested twosided BSDFs load in linear time (depth 30 took 9.5 s, 35 never ended; issue 12).
+TEST_F(LoaderTest, DeepNestingIsAnErrorAndNestedTwoSidedLoadsFast) {
+    auto nested = [](const std::string& open, const std::string& close, int depth) {
+        std::string s;
+        for (int i = 0; i < depth; ++i) s += open;
+        s += R"(<bsdf type="diffuse"/>)";
+        for (int i = 0; i < depth; ++i) s += close;
+        return s;
+    };
+    const std::string masks =
+        nested(R"(<bsdf type="mask"><float name="opacity" value="0.5"/>)", "</bsdf>", 5000);
+    const std::string e =
+        loadError(R"(<scene version="3.0.0"><sensor type="perspective"/><shape type="sphere">)" +
+                  masks + "</shape></scene>");
+    EXPECT_NE(e.find("nested more than 64 levels"), std::string::npos) << e.substr(0, 300);
+    EXPECT_NE(e.find("scene.xml:1"), std::string::npos) << e.substr(0, 300);
+
+    const auto scene =
+        load(R"(<scene version="3.0.0"><sensor type="perspective"/><shape type="sphere">)" +
+             nested(R"(<bsdf type="twosided">)", "</bsdf>", 60) + "</shape></scene>");
+    ASSERT_EQ(scene->shapes.size(), 1u);
+    EXPECT_EQ(scene->shapes[0]->bsdf->lobes() & kLobeTransmission, 0u);
+}
+
+}  // namespace ears::test

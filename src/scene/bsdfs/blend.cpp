@@ -7,7 +7,11 @@
 namespace ears {
 
 BlendBsdf::BlendBsdf(TextureRef weight, BsdfRef first, BsdfRef second)
-    : weight_(std::move(weight)), first_(std::move(first)), second_(std::move(second)) {}
+    : weight_(std::move(weight)),
+      first_(std::move(first)),
+      second_(std::move(second)),
+      lobes_(first_->lobes() | second_->lobes()),
+      anisotropic_(first_->isAnisotropic() || second_->isAnisotropic()) {}
 
 float BlendBsdf::weightAt(const BsdfQuery& q) const {
     return clampValue(weight_->eval(q.uv).average(), 0.0f, 1.0f);

@@ -16,10 +16,8 @@ public:
     float pdf(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
     std::optional<BsdfSample> sample(const BsdfQuery& q, const Vec3& wo, float uLobe,
                                      Vec2 u) const override;
-    bool isAnisotropic() const override {
-        return first_->isAnisotropic() || second_->isAnisotropic();
-    }
-    uint32_t lobes() const override { return first_->lobes() | second_->lobes(); }
+    bool isAnisotropic() const override { return anisotropic_; }
+    uint32_t lobes() const override { return lobes_; }
     Rgb albedo(const BsdfQuery& q) const override;
 
 private:
@@ -27,6 +25,9 @@ private:
 
     TextureRef weight_;
     BsdfRef first_, second_;
+    // Computed once, so that nested blends cost linear, not exponential, time to query.
+    uint32_t lobes_ = 0;
+    bool anisotropic_ = false;
 };
 
 }  // namespace ears

@@ -9,7 +9,14 @@ Vec3 flipZ(const Vec3& w) { return {w.x, w.y, -w.z}; }
 }  // namespace
 
 TwoSidedBsdf::TwoSidedBsdf(BsdfRef front, BsdfRef back)
-    : front_(std::move(front)), back_(back ? std::move(back) : front_) {}
+    : front_(std::move(front)), back_(back ? std::move(back) : front_) {
+    lobes_ = front_->lobes();
+    anisotropic_ = front_->isAnisotropic();
+    if (back_ != front_) {
+        lobes_ |= back_->lobes();
+        anisotropic_ = anisotropic_ || back_->isAnisotropic();
+    }
+}
 
 Rgb TwoSidedBsdf::eval(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const {
     if (wo.z >= 0) return front_->eval(q, wo, wi);

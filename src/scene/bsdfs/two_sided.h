@@ -16,14 +16,17 @@ public:
     float pdf(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const override;
     std::optional<BsdfSample> sample(const BsdfQuery& q, const Vec3& wo, float uLobe,
                                      Vec2 u) const override;
-    bool isAnisotropic() const override {
-        return front_->isAnisotropic() || (back_ && back_->isAnisotropic());
-    }
-    uint32_t lobes() const override { return front_->lobes() | back_->lobes(); }
+    bool isAnisotropic() const override { return anisotropic_; }
+    uint32_t lobes() const override { return lobes_; }
     Rgb albedo(const BsdfQuery& q) const override { return front_->albedo(q); }
 
 private:
     BsdfRef front_, back_;
+    // Computed once: asking both children on every call doubles the work per nesting
+    // level (front and back are the same object when one BSDF is given), exponential in
+    // the depth of nested twosided BSDFs.
+    uint32_t lobes_ = 0;
+    bool anisotropic_ = false;
 };
 
 }  // namespace ears
