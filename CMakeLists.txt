@@ -12,6 +12,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EARS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EARS_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+# Sanitizers for the whole build, e.g. -DEARS_SANITIZE=address,undefined or thread
+# (scripts/sanitize.sh builds into build-<name> and runs the tests under them).
+set(EARS_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
+if(EARS_SANITIZE)
+  add_compile_options(-fsanitize=${EARS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${EARS_SANITIZE})
+endif()
 
 # --- dependencies (Debian 12 packages; see scripts/install-deps.sh) ---------------------
 find_package(embree 3 REQUIRED)
