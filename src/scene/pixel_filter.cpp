@@ -34,29 +34,37 @@ const std::vector<std::string>& PixelFilter::knownTypes() {
 
 PixelFilter::PixelFilter(const FilterSettings& s) : type_(s.type), settings_(s) {
     if (type_ == "box") {
+        shape_ = Shape::Box;
         radius_ = 0.5f;
     } else if (type_ == "tent") {
+        shape_ = Shape::Tent;
         if (!(s.radius > 0 && s.radius <= 16))
             throw std::invalid_argument("tent radius must lie in (0, 16]");
         radius_ = s.radius;
     } else if (type_ == "gaussian") {
+        shape_ = Shape::Gaussian;
         if (!(s.stddev > 0 && s.stddev <= 4))
             throw std::invalid_argument("gaussian stddev must lie in (0, 4]");
         radius_ = 4 * s.stddev;
     } else if (type_ == "mitchell" || type_ == "catmullrom") {
+        shape_ = Shape::Mitchell;
         if (type_ == "catmullrom") settings_.b = 0, settings_.c = 0.5f;
         if (!std::isfinite(settings_.b) || !std::isfinite(settings_.c))
             throw std::invalid_argument("mitchell B and C must be finite");
         radius_ = 2;
     } else if (type_ == "lanczos") {
+        shape_ = Shape::Lanczos;
         if (s.lobes < 1 || s.lobes > 16)
             throw std::invalid_argument("lanczos lobes must lie in [1, 16]");
         radius_ = float(s.lobes);
     } else {
         throw std::invalid_argument("unknown reconstruction filter '" + type_ + "'");
     }
-    box_ = type_ == "box";
-    if (box_) return;
+    if (shape_ == Shape::Gaussian) {
+        gaussianAlpha_ = -1.0 / (2.0 * double(s.stddev) * s.stddev);
+        gaussianBias_ = std::exp(gaussianAlpha_ * double(radius_) * radius_);
+    }
+    if (shape_ == Shape::Box) return;
     // Table of |f| per bin (midpoint quadrature) and the integral of f itself. Inside the
     // support no bin may have zero mass, or the offsets where f != 0 in it would never be
     // drawn: a floor of 1e-4 of the largest bin keeps the estimator unbiased.
@@ -89,14 +97,18 @@ PixelFilter::PixelFilter(const FilterSettings& s) : type_(s.type), settings_(s) 
 double PixelFilter::eval(double x) const {
     const double ax = std::fabs(x);
     if (ax > radius_) return 0;
-    if (type_ == "box") return 1;
-    if (type_ == "tent") return 1 - ax / radius_;
-    if (type_ == "gaussian") {
-        const double alpha = -1.0 / (2.0 * double(settings_.stddev) * settings_.stddev);
-        return std::max(0.0, std::exp(alpha * x * x) - std::exp(alpha * double(radius_) * radius_));
+    switch (shape_) {
+        case Shape::Box:
+            return 1;
+        case Shape::Tent:
+            return 1 - ax / radius_;
+        case Shape::Gaussian:
+            return std::max(0.0, std::exp(gaussianAlpha_ * x * x) - gaussianBias_);
+        case Shape::Mitchell:
+            return mitchell(x, settings_.b, settings_.c);
+        case Shape::Lanczos:
+            break;
     }
-    if (type_ == "mitchell" || type_ == "catmullrom") return mitchell(x, settings_.b, settings_.c);
-    // lanczos
     if (ax < 1e-7) return 1;
     const double x1 = kPiD * ax, x2 = x1 / radius_;
     return std::sin(x1) * std::sin(x2) / (x1 * x2);
@@ -104,7 +116,7 @@ double PixelFilter::eval(double x) const {
 
 double PixelFilter::axisPdf(double x) const {
     if (std::fabs(x) > radius_) return 0;
-    if (box_) return 1;
+    if (shape_ == Shape::Box) return 1;
     const double width = 2.0 * radius_ / kBins;
     const int i = std::clamp(int((x + radius_) / width), 0, kBins - 1);
     return binMass_[size_t(i)] / width;
@@ -125,7 +137,7 @@ void PixelFilter::sampleAxis(float u, float& x, float& weight) const {
 
 FilterSample PixelFilter::sample(Vec2 u) const {
     FilterSample s;
-    if (box_) {
+    if (shape_ == Shape::Box) {
         s.offset = Vec2(u.x - 0.5f, u.y - 0.5f);
         return s;
     }

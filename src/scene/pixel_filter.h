@@ -39,7 +39,7 @@ public:
 
     const std::string& type() const { return type_; }
     float radius() const { return radius_; }
-    bool isBox() const { return box_; }
+    bool isBox() const { return shape_ == Shape::Box; }
     // The 1D filter f(x) (not normalised).
     double eval(double x) const;
     // Draws an offset from two uniform numbers in [0, 1).
@@ -53,11 +53,14 @@ private:
     // One axis: the offset and its weight.
     void sampleAxis(float u, float& x, float& weight) const;
 
+    // The type resolved once: eval() runs twice per camera sample.
+    enum class Shape { Box, Tent, Gaussian, Mitchell, Lanczos };
     std::string type_;
+    Shape shape_ = Shape::Box;
     FilterSettings settings_;
     float radius_ = 0.5f;
-    bool box_ = true;
-    double integral_ = 1;          // of f over [-radius, radius]
+    double gaussianAlpha_ = 0, gaussianBias_ = 0;  // exp(alpha x^2) - bias
+    double integral_ = 1;                          // of f over [-radius, radius]
     std::vector<double> binMass_;  // sampling table: |f| per bin, normalised to sum 1
     std::vector<double> cdf_;      // cdf_[i] = sum of binMass_ below bin i; back() == 1
 };
