@@ -51,23 +51,4 @@ void clampSmallNegatives(std::vector<float>& data, const std::string& source) {
                ") to 0");
 }
 
-Rgb DenseGrid::lookup(const Vec3& index) const {
-    const int res[3] = {nx_, ny_, nz_};
-    int i0[3], i1[3];
-    float w[3];
-    for (int a = 0; a < 3; ++a) {
-        const float p = clampValue(index[a], 0.0f, float(res[a] - 1));
-        const float f = std::floor(p);
-        i0[a] = std::min(int(f), res[a] - 1);
-        i1[a] = std::min(i0[a] + 1, res[a] - 1);
-        w[a] = p - f;
-    }
-    const auto lerpRgb = [](const Rgb& a, const Rgb& b, float t) { return a * (1 - t) + b * t; };
-    const Rgb c00 = lerpRgb(voxel(i0[0], i0[1], i0[2]), voxel(i1[0], i0[1], i0[2]), w[0]);
-    const Rgb c10 = lerpRgb(voxel(i0[0], i1[1], i0[2]), voxel(i1[0], i1[1], i0[2]), w[0]);
-    const Rgb c01 = lerpRgb(voxel(i0[0], i0[1], i1[2]), voxel(i1[0], i0[1], i1[2]), w[0]);
-    const Rgb c11 = lerpRgb(voxel(i0[0], i1[1], i1[2]), voxel(i1[0], i1[1], i1[2]), w[0]);
-    return lerpRgb(lerpRgb(c00, c10, w[1]), lerpRgb(c01, c11, w[1]), w[2]);
-}
-
 }  // namespace ears

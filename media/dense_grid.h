@@ -34,8 +34,41 @@ public:
         return channels_ == 1 ? Rgb(data_[i]) : Rgb(data_[i], data_[i + 1], data_[i + 2]);
     }
     // Trilinear interpolation at continuous index coordinates (voxel centres at integers),
-    // clamped to the edge voxels.
-    Rgb lookup(const Vec3& index) const;
+    // clamped to the edge voxels. Inline, with a scalar path for one channel: the media
+    // call it at every tentative collision.
+    Rgb lookup(const Vec3& index) const {
+        const int res[3] = {nx_, ny_, nz_};
+        int i0[3], i1[3];
+        float w[3];
+        for (int a = 0; a < 3; ++a) {
+            const float p = clampValue(index[a], 0.0f, float(res[a] - 1));
+            const float f = std::floor(p);
+            i0[a] = std::min(int(f), res[a] - 1);
+            i1[a] = std::min(i0[a] + 1, res[a] - 1);
+            w[a] = p - f;
+        }
+        if (channels_ == 1) {
+            const float* d = data_.data();
+            const size_t y0 = size_t(i0[1]) * nx_, y1 = size_t(i1[1]) * nx_;
+            const size_t z0 = size_t(i0[2]) * nx_ * ny_, z1 = size_t(i1[2]) * nx_ * ny_;
+            // The same arithmetic as the RGB path, so one- and three-channel grids agree.
+            const auto lerp = [](float a, float b, float t) { return a * (1 - t) + b * t; };
+            const auto row = [&](size_t base) {
+                return lerp(d[base + i0[0]], d[base + i1[0]], w[0]);
+            };
+            const float c00 = row(z0 + y0), c10 = row(z0 + y1);
+            const float c01 = row(z1 + y0), c11 = row(z1 + y1);
+            return Rgb(lerp(lerp(c00, c10, w[1]), lerp(c01, c11, w[1]), w[2]));
+        }
+        const auto lerpRgb = [](const Rgb& a, const Rgb& b, float t) {
+            return a * (1 - t) + b * t;
+        };
+        const Rgb c00 = lerpRgb(voxel(i0[0], i0[1], i0[2]), voxel(i1[0], i0[1], i0[2]), w[0]);
+        const Rgb c10 = lerpRgb(voxel(i0[0], i1[1], i0[2]), voxel(i1[0], i1[1], i0[2]), w[0]);
+        const Rgb c01 = lerpRgb(voxel(i0[0], i0[1], i1[2]), voxel(i1[0], i0[1], i1[2]), w[0]);
+        const Rgb c11 = lerpRgb(voxel(i0[0], i1[1], i1[2]), voxel(i1[0], i1[1], i1[2]), w[0]);
+        return lerpRgb(lerpRgb(c00, c10, w[1]), lerpRgb(c01, c11, w[1]), w[2]);
+    }
     // The nearest voxel's value (Mitsuba's filter_type="nearest"), clamped to the edges.
     Rgb lookupNearest(const Vec3& index) const {
         const int x = int(std::floor(clampValue(index.x, 0.0f, float(nx_ - 1)) + 0.5f));

@@ -25,7 +25,17 @@ GridField::GridField(std::shared_ptr<const DenseGrid> grid, const Transform& uni
             indexScale_[a] = res[a];
             indexOffset_[a] = -0.5f;
         }
+        indexLo_[a] = indexOffset_[a];
+        indexHi_[a] = indexScale_[a] + indexOffset_[a];
     }
+    const auto& w = worldToUnit_.matrix().m;
+    affine_ = w[3][0] == 0 && w[3][1] == 0 && w[3][2] == 0 && w[3][3] == 1;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) {
+            worldToUnitF_[r][c] = float(w[r][c]);
+            worldToIndex_[r][c] =
+                float(w[r][c] * indexScale_[r] + (c == 3 ? indexOffset_[r] : 0.0));
+        }
 }
 
 Rgb GridField::maxValue() const {

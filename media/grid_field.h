@@ -27,9 +27,17 @@ public:
 
     bool isConstant() const { return !grid_; }
     // Value at a world point: 0 outside the placed unit cube (constant fields are infinite).
+    // An affine placement (every one a scene file can make) maps the point straight to
+    // index coordinates in float, a dozen flops; a projective one goes through the exact
+    // double-precision transform.
     Rgb eval(const Vec3& pWorld) const {
         if (!grid_) return constant_;
-        return evalUnit(worldToUnit_.applyPoint(pWorld));
+        if (!affine_) return evalUnit(worldToUnit_.applyPoint(pWorld));
+        const Vec3 i = worldToIndex(pWorld);
+        if (!(i.x >= indexLo_.x && i.x <= indexHi_.x && i.y >= indexLo_.y && i.y <= indexHi_.y &&
+              i.z >= indexLo_.z && i.z <= indexHi_.z))
+            return Rgb(0.0f);
+        return nearest_ ? grid_->lookupNearest(i) : grid_->lookup(i);
     }
     // Value at unit-cube coordinates of the grid.
     Rgb evalUnit(const Vec3& u) const {
@@ -43,6 +51,28 @@ public:
     bool nearest() const { return nearest_; }
     // Continuous index coordinates (voxel centres at integers) of a unit-cube point.
     Vec3 unitToIndex(const Vec3& u) const { return u * indexScale_ + indexOffset_; }
+    // World point / direction -> the grid's unit cube (float for affine placements).
+    Vec3 worldToUnitPoint(const Vec3& p) const {
+        if (!affine_) return worldToUnit_.applyPoint(p);
+        const auto& m = worldToUnitF_;
+        return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+                m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+                m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
+    }
+    Vec3 worldToUnitVector(const Vec3& d) const {
+        if (!affine_) return worldToUnit_.applyVector(d);
+        const auto& m = worldToUnitF_;
+        return {m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z,
+                m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z,
+                m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z};
+    }
+    // World point -> continuous index coordinates (affine placements only).
+    Vec3 worldToIndex(const Vec3& p) const {
+        const auto& m = worldToIndex_;
+        return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+                m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+                m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
+    }
 
     const DenseGrid* grid() const { return grid_.get(); }
     const std::shared_ptr<const DenseGrid>& gridRef() const { return grid_; }
@@ -62,6 +92,11 @@ private:
     SampleLayout layout_ = SampleLayout::NodeCentred;
     bool nearest_ = false;
     Vec3 indexScale_{1.0f}, indexOffset_{0.0f};
+    // The unit cube in index coordinates, and world -> index as one float 3x4 matrix.
+    Vec3 indexLo_{0.0f}, indexHi_{0.0f};
+    float worldToIndex_[3][4] = {};
+    float worldToUnitF_[3][4] = {};
+    bool affine_ = false;
 };
 
 }  // namespace ears

@@ -5,7 +5,7 @@
 namespace ears {
 
 HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
-    : Medium(desc.phase), desc_(std::move(desc)) {
+    : Medium(MediumKind::Grid, desc.phase), desc_(std::move(desc)) {
     if (!desc_.phase) throw std::invalid_argument("heterogeneous medium without phase function");
     if (!(desc_.scale >= 0.0f) || !std::isfinite(desc_.scale))
         throw std::invalid_argument("heterogeneous medium scale must be finite and >= 0");
@@ -22,26 +22,13 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     bounds_ = desc_.density.worldBounds();
 }
 
-MediumSample HeterogeneousMedium::at(const Vec3& p) const {
-    MediumSample s;
-    const Rgb sigmaT = desc_.density.eval(p) * desc_.scale;
-    if (sigmaT.isBlack()) return s;  // empty space: skip the albedo and emission lookups
-    Rgb a = desc_.albedo.eval(p);
-    for (int c = 0; c < 3; ++c) a[c] = clampValue(a[c], 0.0f, 1.0f);
-    s.sigmaS = sigmaT * a;
-    s.sigmaA = sigmaT - s.sigmaS;
-    for (int c = 0; c < 3; ++c) s.sigmaA[c] = std::max(s.sigmaA[c], 0.0f);
-    if (emissive_) s.Le = desc_.emission.eval(p) * desc_.emissionScale;
-    return s;
-}
-
 MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, float tMax) const {
     if (desc_.density.isConstant()) {
         const Rgb sigma = desc_.density.maxValue() * desc_.scale;
         return MajorantIterator::single(tMin, tMax, sigma, sigma);
     }
-    return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnit(), ray, tMin, tMax,
-                                 scaleRgb_);
+    return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnitPoint(ray.o),
+                                 desc_.density.worldToUnitVector(ray.d), tMin, tMax, scaleRgb_);
 }
 
 }  // namespace ears

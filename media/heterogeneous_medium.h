@@ -5,7 +5,10 @@
 // walks a MajorantGrid of the density; a constant density needs no grid at all.
 #pragma once
 
+#include <algorithm>
 #include <memory>
+
+#include "core/math.h"
 
 #include "media/grid_field.h"
 #include "media/majorant_grid.h"
@@ -31,7 +34,19 @@ public:
     std::string typeName() const override { return "heterogeneous"; }
     bool isHomogeneous() const override { return false; }
     bool isEmissive() const override { return emissive_; }
-    MediumSample at(const Vec3& p) const override;
+    // Inline: the tracking loops call it at every tentative collision (media/tracking.h).
+    MediumSample at(const Vec3& p) const override {
+        MediumSample s;
+        const Rgb sigmaT = desc_.density.eval(p) * desc_.scale;
+        if (sigmaT.isBlack()) return s;  // empty space: skip the albedo and emission lookups
+        Rgb a = desc_.albedo.eval(p);
+        for (int c = 0; c < 3; ++c) a[c] = clampValue(a[c], 0.0f, 1.0f);
+        s.sigmaS = sigmaT * a;
+        s.sigmaA = sigmaT - s.sigmaS;
+        for (int c = 0; c < 3; ++c) s.sigmaA[c] = std::max(s.sigmaA[c], 0.0f);
+        if (emissive_) s.Le = desc_.emission.eval(p) * desc_.emissionScale;
+        return s;
+    }
     MajorantIterator majorants(const Ray& ray, float tMin, float tMax) const override;
     Bounds3 bounds() const override { return bounds_; }
 

@@ -15,7 +15,7 @@ void checkCoefficient(const Rgb& v, const char* what) {
 
 HomogeneousMedium::HomogeneousMedium(const Rgb& sigmaA, const Rgb& sigmaS, PhaseRef phase,
                                      const Rgb& Le)
-    : Medium(std::move(phase)) {
+    : Medium(MediumKind::Homogeneous, std::move(phase)) {
     checkCoefficient(sigmaA, "sigma_a");
     checkCoefficient(sigmaS, "sigma_s");
     checkCoefficient(Le, "emitted radiance");

@@ -73,9 +73,13 @@ MajorantIterator MajorantIterator::single(float tMin, float tMax, const Rgb& sig
 
 MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Transform& worldToUnit,
                                        const Ray& ray, float tMin, float tMax, const Rgb& scale) {
+    return dda(grid, worldToUnit.applyPoint(ray.o), worldToUnit.applyVector(ray.d), tMin, tMax,
+               scale);
+}
+
+MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, const Vec3& d,
+                                       float tMin, float tMax, const Rgb& scale) {
     MajorantIterator it;
-    const Vec3 o = worldToUnit.applyPoint(ray.o);
-    const Vec3 d = worldToUnit.applyVector(ray.d);
     // Clip [tMin, tMax] to the unit cube (slab test). The direction is not normalized in
     // unit space, so t stays the world ray parameter.
     float t0 = tMin, t1 = tMax;
@@ -120,29 +124,6 @@ MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Transform
         it.nextT_[a] = std::max(it.nextT_[a], t0);
     }
     return it;
-}
-
-bool MajorantIterator::next(MajorantSegment& seg) {
-    if (!(tCur_ < tEnd_)) return false;
-    if (single_) {
-        seg = {tCur_, tEnd_, maj_, min_};
-        tCur_ = tEnd_;
-        return true;
-    }
-    if (!grid_) return false;
-    int axis = 0;
-    if (nextT_[1] < nextT_[axis]) axis = 1;
-    if (nextT_[2] < nextT_[axis]) axis = 2;
-    const float tExit = std::min(nextT_[axis], tEnd_);
-    seg.tMin = tCur_;
-    seg.tMax = tExit;
-    seg.sigmaMaj = grid_->maxAt(cell_[0], cell_[1], cell_[2]) * maj_;
-    seg.sigmaMin = grid_->minAt(cell_[0], cell_[1], cell_[2]) * maj_;
-    tCur_ = tExit;
-    cell_[axis] += step_[axis];
-    if (cell_[axis] == stop_[axis]) tCur_ = tEnd_;
-    nextT_[axis] += deltaT_[axis];
-    return true;
 }
 
 }  // namespace ears

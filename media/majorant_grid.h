@@ -11,6 +11,7 @@
 // visited by a 3D DDA.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "core/rgb.h"
@@ -56,9 +57,35 @@ public:
     // the world into the grid's unit cube, `scale` multiplies the stored bounds.
     static MajorantIterator dda(const MajorantGrid& grid, const Transform& worldToUnit,
                                 const Ray& ray, float tMin, float tMax, const Rgb& scale);
+    // The same with the ray already in the grid's unit cube: origin `o`, direction `d` (not
+    // normalised; t stays the world ray parameter).
+    static MajorantIterator dda(const MajorantGrid& grid, const Vec3& o, const Vec3& d, float tMin,
+                                float tMax, const Rgb& scale);
 
-    // Writes the next segment and returns true, or returns false at the end.
-    bool next(MajorantSegment& seg);
+    // Writes the next segment and returns true, or returns false at the end. Inline: the
+    // walks call it once per cell crossed.
+    bool next(MajorantSegment& seg) {
+        if (!(tCur_ < tEnd_)) return false;
+        if (single_) {
+            seg = {tCur_, tEnd_, maj_, min_};
+            tCur_ = tEnd_;
+            return true;
+        }
+        if (!grid_) return false;
+        int axis = 0;
+        if (nextT_[1] < nextT_[axis]) axis = 1;
+        if (nextT_[2] < nextT_[axis]) axis = 2;
+        const float tExit = std::min(nextT_[axis], tEnd_);
+        seg.tMin = tCur_;
+        seg.tMax = tExit;
+        seg.sigmaMaj = grid_->maxAt(cell_[0], cell_[1], cell_[2]) * maj_;
+        seg.sigmaMin = grid_->minAt(cell_[0], cell_[1], cell_[2]) * maj_;
+        tCur_ = tExit;
+        cell_[axis] += step_[axis];
+        if (cell_[axis] == stop_[axis]) tCur_ = tEnd_;
+        nextT_[axis] += deltaT_[axis];
+        return true;
+    }
 
 private:
     const MajorantGrid* grid_ = nullptr;

@@ -27,10 +27,16 @@ struct MediumSample {
     Rgb sigmaT() const { return sigmaA + sigmaS; }
 };
 
+// The concrete medium classes. Hot loops dispatch on this once per ray segment
+// (visitMedium, media/medium_dispatch.h) so that lookups inside them are direct calls.
+enum class MediumKind { Homogeneous, Grid };
+
+// A new medium class needs a MediumKind of its own and a case in visitMedium.
 class Medium {
 public:
-    explicit Medium(PhaseRef phase) : phase_(std::move(phase)) {}
     virtual ~Medium() = default;
+
+    MediumKind kind() const { return kind_; }
 
     virtual std::string typeName() const = 0;
     // Homogeneous media have a single closed-form majorant segment and never touch a grid.
@@ -51,7 +57,11 @@ public:
     Rgb sigmaS(const Vec3& p) const { return at(p).sigmaS; }
     Rgb Le(const Vec3& p) const { return isEmissive() ? at(p).Le : Rgb(0.0f); }
 
+protected:
+    Medium(MediumKind kind, PhaseRef phase) : kind_(kind), phase_(std::move(phase)) {}
+
 private:
+    MediumKind kind_;
     PhaseRef phase_;
 };
 

@@ -1,7 +1,14 @@
-// Free-flight sampling and transmittance estimation in media (all unbiased).
+// Free-flight sampling and transmittance estimation in media, as the volumetric
+// integrator uses them (all unbiased): the spectral-MIS null-scattering walk and its
+// bookkeeping. Simpler estimators that serve as independent references for these (closed-form
+// distances, delta, ratio and residual ratio tracking) live with the tests
+// (tests/media/reference_tracking.h).
 //
 // Every routine takes the medium, a world ray with a unit direction and the segment
 // [tMin, tMax] of it that lies in the medium, a random source and a TrackingWork counter.
+// The medium is a template parameter: called with a concrete final class (through
+// visitMedium, media/medium_dispatch.h) the density lookup of every tentative collision is
+// a direct, inlinable call; called with `const Medium&` it is a virtual one.
 // The random source is any object with `float nextFloat()` returning uniform [0, 1)
 // (ears::Pcg32, or an adapter around the integrator's sampler).
 //
@@ -51,182 +58,35 @@ struct TransmittanceRoulette {
 };
 
 // exp(-sigma * dt) per channel with 0 * inf treated as 0 (a channel with sigma = 0 over an
-// infinite segment transmits fully).
+// infinite segment transmits fully). A grey sigma (every grid with one density channel and
+// a scalar scale) takes one exponential instead of three: this runs at every tentative
+// collision.
 inline Rgb segmentTransmittance(const Rgb& sigma, float dt) {
+    if (sigma.r == sigma.g && sigma.r == sigma.b)
+        return Rgb(sigma.r > 0 ? std::exp(-sigma.r * dt) : 1.0f);
     Rgb r;
     for (int c = 0; c < 3; ++c) r[c] = sigma[c] > 0 ? std::exp(-sigma[c] * dt) : 1.0f;
     return r;
 }
 
+// tau += sigma * dt per channel, with 0 * inf treated as 0 (as segmentTransmittance).
+inline void addOpticalDepth(Rgb& tau, const Rgb& sigma, float dt) {
+    for (int c = 0; c < 3; ++c)
+        if (sigma[c] > 0) tau[c] += sigma[c] * dt;
+}
+
+// exp(-tau) per channel; one exponential when tau is grey.
+inline Rgb opticalDepthTransmittance(const Rgb& tau) {
+    if (tau.r == tau.g && tau.r == tau.b) return Rgb(std::exp(-tau.r));
+    return Rgb(std::exp(-tau.r), std::exp(-tau.g), std::exp(-tau.b));
+}
+
 // A distance with density sigma exp(-sigma t), from u in [0, 1). Infinite for sigma = 0.
+// log(1 - u) rather than log1p(-u): logf is several times faster than log1pf, and the
+// difference (the rounding of 1 - u for tiny u) moves a distance by under a float ulp of
+// itself. 1 - u >= 2^-24 for every u the samplers return, so the log is finite.
 inline float sampleExponential(float u, float sigma) {
-    return sigma > 0 ? -std::log1p(-u) / sigma : kInfinity;
-}
-
-// --- (1) homogeneous, closed form -----------------------------------------------------
-
-struct DistanceSample {
-    bool collided = false;  // true: an interaction at t; false: passed tMax
-    float t = 0;
-    // collided: sigma exp(-sigma (t - tMin)); passed: exp(-sigma (tMax - tMin)).
-    float pdf = 1;
-};
-
-// Samples the first interaction distance in a medium of constant extinction sigmaT.
-inline DistanceSample sampleHomogeneousDistance(float sigmaT, float tMin, float tMax, float u) {
-    DistanceSample s;
-    const float dt = sampleExponential(u, sigmaT);
-    if (tMin + dt < tMax) {
-        s.collided = true;
-        s.t = tMin + dt;
-        s.pdf = sigmaT * std::exp(-sigmaT * dt);
-    } else {
-        s.t = tMax;
-        s.pdf = sigmaT > 0 ? std::exp(-sigmaT * (tMax - tMin)) : 1.0f;
-    }
-    return s;
-}
-
-// --- (2) delta tracking ---------------------------------------------------------------
-
-struct FreeFlightSample {
-    bool collided = false;  // a real collision at t (else the ray left [tMin, tMax])
-    float t = 0;
-    Vec3 p;
-    MediumSample medium;  // coefficients at p when collided
-};
-
-// Delta (Woodcock) tracking in channel `channel`: samples a real collision with density
-// sigma_t,c(t) T_c(t), or passes with probability T_c(tMin, tMax). Tentative collisions
-// are drawn against the channel's majorant segment by segment and accepted with
-// probability sigma_t,c / sigma_maj,c; since sigma_maj bounds sigma_t, the accepted points
-// are exactly the first event of an inhomogeneous Poisson process of rate sigma_t,c.
-template <class Rng>
-FreeFlightSample deltaTrack(const Medium& medium, const Ray& ray, float tMin, float tMax,
-                            int channel, Rng& rng, TrackingWork& work) {
-    FreeFlightSample out;
-    MajorantIterator it = medium.majorants(ray, tMin, tMax);
-    MajorantSegment seg;
-    while (it.next(seg)) {
-        ++work.segments;
-        const float sigmaMaj = seg.sigmaMaj[channel];
-        if (!(sigmaMaj > 0)) continue;
-        // Distances accumulate in double so that steps below a float ulp of t (dense
-        // media far from the origin) still make progress.
-        double t = seg.tMin;
-        while (true) {
-            t += sampleExponential(rng.nextFloat(), sigmaMaj);
-            if (!(t < seg.tMax)) break;
-            if (!work.spend()) return out;
-            const Vec3 p = ray.at(float(t));
-            const MediumSample ms = medium.at(p);
-            if (rng.nextFloat() * sigmaMaj < ms.sigmaT()[channel]) {
-                ++work.realCollisions;
-                out.collided = true;
-                out.t = float(t);
-                out.p = p;
-                out.medium = ms;
-                return out;
-            }
-        }
-    }
-    return out;
-}
-
-// --- (3) ratio tracking and residual ratio tracking -----------------------------------
-
-namespace detail {
-template <class Rng>
-bool rouletteTransmittance(Rgb& T, const TransmittanceRoulette& rr, Rng& rng) {
-    const float m = T.maxValue();
-    if (!(m > 0)) return false;
-    if (m < rr.threshold) {
-        const float q = m / rr.threshold;
-        if (rng.nextFloat() >= q) {
-            T = Rgb(0.0f);
-            return false;
-        }
-        T /= q;
-    }
-    return true;
-}
-}  // namespace detail
-
-// Ratio tracking (Novak et al. 2014): tentative points from a Poisson process of rate
-// mu = max_c sigma_maj,c per segment; T *= 1 - sigma_t(x) / mu at each. Unbiased for every
-// channel because E[prod (1 - sigma_t/mu)] over a Poisson process of rate mu is
-// exp(-int sigma_t), and each factor lies in [0, 1] since mu bounds sigma_t.
-template <class Rng>
-Rgb ratioTrackingTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax,
-                               Rng& rng, TrackingWork& work, const TransmittanceRoulette& rr = {}) {
-    Rgb T(1.0f);
-    MajorantIterator it = medium.majorants(ray, tMin, tMax);
-    MajorantSegment seg;
-    while (it.next(seg)) {
-        ++work.segments;
-        const float mu = seg.sigmaMaj.maxValue();
-        if (!(mu > 0)) continue;
-        const float invMu = 1.0f / mu;
-        double t = seg.tMin;
-        while (true) {
-            t += sampleExponential(rng.nextFloat(), mu);
-            if (!(t < seg.tMax)) break;
-            if (!work.spend()) return Rgb(0.0f);
-            const Rgb sigmaT = medium.at(ray.at(float(t))).sigmaT();
-            for (int c = 0; c < 3; ++c) T[c] *= std::max(0.0f, 1.0f - sigmaT[c] * invMu);
-            if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-        }
-    }
-    return T;
-}
-
-// Residual ratio tracking (Novak et al. 2014) with the per-segment minimum as control:
-// sigma_t = sigma_c + sigma_r with sigma_c = sigmaMin constant on the segment, so
-// T = exp(-sigma_c dt) * E[prod (1 - sigma_r(x) / mu_r)] with mu_r = max_c (sigmaMaj -
-// sigmaMin). Homogeneous segments (sigmaMin == sigmaMaj) cost no lookup and have zero
-// variance.
-template <class Rng>
-Rgb residualRatioTrackingTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax,
-                                       Rng& rng, TrackingWork& work,
-                                       const TransmittanceRoulette& rr = {}) {
-    Rgb T(1.0f);
-    MajorantIterator it = medium.majorants(ray, tMin, tMax);
-    MajorantSegment seg;
-    while (it.next(seg)) {
-        ++work.segments;
-        const Rgb control = seg.sigmaMin;
-        T *= segmentTransmittance(control, seg.tMax - seg.tMin);
-        Rgb residualMaj = seg.sigmaMaj - control;
-        const float mu = residualMaj.maxValue();
-        if (!(mu > 0)) {
-            if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-            continue;
-        }
-        const float invMu = 1.0f / mu;
-        double t = seg.tMin;
-        while (true) {
-            t += sampleExponential(rng.nextFloat(), mu);
-            if (!(t < seg.tMax)) break;
-            if (!work.spend()) return Rgb(0.0f);
-            const Rgb residual = medium.at(ray.at(float(t))).sigmaT() - control;
-            for (int c = 0; c < 3; ++c) T[c] *= std::max(0.0f, 1.0f - residual[c] * invMu);
-            if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-        }
-        if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-    }
-    return T;
-}
-
-// The transmittance estimator an integrator should call: closed form for homogeneous
-// media, residual ratio tracking over the majorant grid otherwise.
-template <class Rng>
-Rgb estimateTransmittance(const Medium& medium, const Ray& ray, float tMin, float tMax, Rng& rng,
-                          TrackingWork& work, const TransmittanceRoulette& rr = {}) {
-    if (medium.isHomogeneous()) {
-        ++work.segments;
-        return segmentTransmittance(medium.at(ray.o).sigmaT(), tMax - tMin);
-    }
-    return residualRatioTrackingTransmittance(medium, ray, tMin, tMax, rng, work, rr);
+    return sigma > 0 ? -std::log(1.0f - u) / sigma : kInfinity;
 }
 
 // --- (4) spectral MIS null-scattering walk (Miller et al. 2019, pbrt-v4 SampleT_maj) ---
@@ -242,36 +102,48 @@ Rgb estimateTransmittance(const Medium& medium, const Ray& ray, float tMin, floa
 // transmittance from the last event to tMax (the walk escaped; its hero-channel
 // probability is the returned value's [hero] channel), or Rgb(1) when the callback
 // stopped the walk, or Rgb(0) with work.limitHit when the work bound was reached.
-template <class Rng, class Callback>
-Rgb sampleMajorantWalk(const Medium& medium, const Ray& ray, float tMin, float tMax, int hero,
+template <class MediumT, class Rng, class Callback>
+Rgb sampleMajorantWalk(const MediumT& medium, const Ray& ray, float tMin, float tMax, int hero,
                        Rng& rng, TrackingWork& work, Callback&& callback) {
-    Rgb Tmaj(1.0f);
+    // The hero channel's majorant optical depth to the next tentative collision is drawn
+    // once (an Exp(1) variable) and spent over the segments it spans. By the exponential's
+    // memorylessness this is the same Poisson process as drawing afresh in each segment (as
+    // pbrt-v4 does), but a segment the walk passes through costs a few multiply-adds instead
+    // of a log and an exp, and most segments of a fine majorant grid are passed through.
+    // tau: every channel's majorant optical depth since the previous event.
+    Rgb tau(0.0f);
+    double depthLeft = 0;  // hero optical depth still to go, once drawn
+    bool drawn = false;
     MajorantIterator it = medium.majorants(ray, tMin, tMax);
     MajorantSegment seg;
     while (it.next(seg)) {
         ++work.segments;
         const float sigmaHero = seg.sigmaMaj[hero];
-        if (!(sigmaHero > 0)) {
-            // No collisions for the hero channel; the others still attenuate.
-            Tmaj *= segmentTransmittance(seg.sigmaMaj, seg.tMax - seg.tMin);
-            continue;
-        }
+        // Distances accumulate in double so that steps below a float ulp of t (dense
+        // media far from the origin) still make progress.
         double t = seg.tMin;
-        while (true) {
-            const double tNext = t + sampleExponential(rng.nextFloat(), sigmaHero);
-            if (!(tNext < seg.tMax)) {
-                Tmaj *= segmentTransmittance(seg.sigmaMaj, float(seg.tMax - t));
+        while (sigmaHero > 0) {
+            if (!drawn) {
+                depthLeft = sampleExponential(rng.nextFloat(), 1.0f);
+                drawn = true;
+            }
+            const double dt = depthLeft / sigmaHero;
+            if (!(t + dt < seg.tMax)) {  // no collision in the rest of this segment
+                depthLeft = std::max(0.0, depthLeft - double(sigmaHero) * (seg.tMax - t));
                 break;
             }
-            Tmaj *= segmentTransmittance(seg.sigmaMaj, float(tNext - t));
-            t = tNext;
+            addOpticalDepth(tau, seg.sigmaMaj, float(dt));
+            t += dt;
+            drawn = false;
             if (!work.spend()) return Rgb(0.0f);
             const Vec3 p = ray.at(float(t));
-            if (!callback(p, medium.at(p), seg.sigmaMaj, Tmaj)) return Rgb(1.0f);
-            Tmaj = Rgb(1.0f);
+            if (!callback(p, medium.at(p), seg.sigmaMaj, opticalDepthTransmittance(tau)))
+                return Rgb(1.0f);
+            tau = Rgb(0.0f);
         }
+        addOpticalDepth(tau, seg.sigmaMaj, float(seg.tMax - t));
     }
-    return Tmaj;
+    return opticalDepthTransmittance(tau);
 }
 
 // Multiplicative factors of a shadow-ray transmittance estimate under spectral MIS:
@@ -286,8 +158,8 @@ struct SpectralTransmittance {
     Rgb Tray{1.0f}, rU{1.0f}, rL{1.0f};
 };
 
-template <class Rng>
-SpectralTransmittance spectralMisTransmittance(const Medium& medium, const Ray& ray, float tMin,
+template <class MediumT, class Rng>
+SpectralTransmittance spectralMisTransmittance(const MediumT& medium, const Ray& ray, float tMin,
                                                float tMax, int hero, Rng& rng, TrackingWork& work,
                                                const TransmittanceRoulette& rr = {}) {
     SpectralTransmittance st;
@@ -346,7 +218,7 @@ enum class MediumEvent { Absorb, Scatter, Null };
 // Emission picked up at a tentative collision: pbrt-v4 scores it at every one (absorb,
 // scatter or null alike), an unbiased estimate of the integral of T sigma_a Le along the
 // walk. Volume emission is not light-sampled, so no NEE weight applies. Returns the
-// radiance contribution to add to the path's estimate (call before chooseMediumEvent).
+// radiance contribution to add to the path's estimate (call before choosing the event).
 inline Rgb emissionAtCollision(const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tmaj,
                                int hero, const SpectralMisPath& path) {
     const float pdf = sigmaMaj[hero] * Tmaj[hero];
@@ -358,38 +230,12 @@ inline Rgb emissionAtCollision(const MediumSample& ms, const Rgb& sigmaMaj, cons
     return betap * ms.sigmaA * ms.Le / avg;
 }
 
-// Chooses absorption, real scattering or a null collision with the hero channel's
-// probabilities sigma_a/sigma_maj, sigma_s/sigma_maj and the rest, and updates the path
-// weights for Scatter and Null. (Absorb ends the path: nothing to update.) A choice whose
-// hero-channel pdf is zero is turned into Absorb, so weights never become NaN.
-inline MediumEvent chooseMediumEvent(const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tmaj,
-                                     int hero, float u, SpectralMisPath& path) {
-    const float maj = sigmaMaj[hero];
-    const float pAbsorb = ms.sigmaA[hero] / maj;
-    const float pScatter = ms.sigmaS[hero] / maj;
-    if (u < pAbsorb) return MediumEvent::Absorb;
-    if (u < pAbsorb + pScatter) {
-        const float pdf = Tmaj[hero] * ms.sigmaS[hero];
-        if (!(pdf > 0)) return MediumEvent::Absorb;
-        path.beta *= Tmaj * ms.sigmaS / pdf;
-        path.rU *= Tmaj * ms.sigmaS / pdf;
-        return MediumEvent::Scatter;
-    }
-    Rgb sigmaN = sigmaMaj - ms.sigmaT();
-    for (int c = 0; c < 3; ++c) sigmaN[c] = std::max(sigmaN[c], 0.0f);
-    const float pdf = Tmaj[hero] * sigmaN[hero];
-    if (!(pdf > 0)) return MediumEvent::Absorb;
-    path.beta *= Tmaj * sigmaN / pdf;
-    path.rU *= Tmaj * sigmaN / pdf;
-    path.rL *= Tmaj * sigmaMaj / pdf;
-    return MediumEvent::Null;
-}
-
 // Mitsuba 3's volpath choice: a real collision (hero probability sigma_t / sigma_maj)
 // always scatters and carries the single-scattering albedo in its weight, instead of ending
-// the path with probability sigma_a / sigma_maj. Same expectation as chooseMediumEvent; far
-// less variance for low or chromatic albedos (roulette decides later whether to go on).
-// Returns Absorb only when the weight is zero (no scattering at all) or a pdf vanishes.
+// the path with probability sigma_a / sigma_maj (pbrt-v4's absorb / scatter / null choice,
+// chooseMediumEvent in tests/media/reference_tracking.h). Same expectation; far less variance for
+// low or chromatic albedos (roulette decides later whether to go on). Returns Absorb only when the
+// weight is zero (no scattering at all) or a pdf vanishes.
 inline MediumEvent chooseCollisionAlbedoWeighted(const MediumSample& ms, const Rgb& sigmaMaj,
                                                  const Rgb& Tmaj, int hero, float u,
                                                  SpectralMisPath& path) {

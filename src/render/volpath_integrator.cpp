@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "media/medium.h"
+#include "media/medium_dispatch.h"
 #include "media/tracking.h"
 #include "render/integrator.h"
 #include "render/policy_specialisation.h"
@@ -125,26 +126,29 @@ private:
                 bool scattered = false, absorbed = false;
                 Vec3 scatterPoint;
                 MediumSample scatterCoefficients;
-                const Rgb Tmaj = sampleMajorantWalk(
-                    medium, ray, ray.tMin, tEnd, scope.hero, scope.rng, scope.work,
-                    [&](const Vec3& p, const MediumSample& ms, const Rgb& sigmaMaj, const Rgb& Tm) {
-                        if (emissive)
-                            L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
-                        // Real collisions always scatter, weighted by the albedo (as in
-                        // Mitsuba 3's volpath); roulette and splitting act at the vertex.
-                        const MediumEvent e = chooseCollisionAlbedoWeighted(
-                            ms, sigmaMaj, Tm, scope.hero, scope.rng.nextFloat(), st.weights);
-                        if (e == MediumEvent::Null) return true;
-                        ++scope.work.realCollisions;
-                        if (e == MediumEvent::Absorb) {
-                            absorbed = true;
-                        } else {
-                            scattered = true;
-                            scatterPoint = p;
-                            scatterCoefficients = ms;
-                        }
-                        return false;
-                    });
+                const auto onCollision = [&](const Vec3& p, const MediumSample& ms,
+                                             const Rgb& sigmaMaj, const Rgb& Tm) {
+                    if (emissive)
+                        L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
+                    // Real collisions always scatter, weighted by the albedo (as in
+                    // Mitsuba 3's volpath); roulette and splitting act at the vertex.
+                    const MediumEvent e = chooseCollisionAlbedoWeighted(
+                        ms, sigmaMaj, Tm, scope.hero, scope.rng.nextFloat(), st.weights);
+                    if (e == MediumEvent::Null) return true;
+                    ++scope.work.realCollisions;
+                    if (e == MediumEvent::Absorb) {
+                        absorbed = true;
+                    } else {
+                        scattered = true;
+                        scatterPoint = p;
+                        scatterCoefficients = ms;
+                    }
+                    return false;
+                };
+                const Rgb Tmaj = visitMedium(medium, [&](const auto& concrete) {
+                    return sampleMajorantWalk(concrete, ray, ray.tMin, tEnd, scope.hero, scope.rng,
+                                              scope.work, onCollision);
+                });
                 if (scope.work.limitHit || absorbed) return L;
                 if (scattered) {
                     if (st.depth + 1 < maxDepth_) {

@@ -1,6 +1,7 @@
 #include "render/volume_lighting.h"
 
 #include "media/medium.h"
+#include "media/medium_dispatch.h"
 #include "media/phase_function.h"
 #include "scene/medium_boundary.h"
 #include "scene/scene.h"
@@ -49,34 +50,49 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     }
     if (f.isBlack()) return {};
 
-    // March the shadow ray through boundaries: any non-null surface blocks it. Each
-    // segment after a crossing is re-aimed at the same end point (scene/shadow_ray.h).
     SpectralTransmittance T;
     const TransmittanceRoulette roulette{0.05f};
-    for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
-        SurfaceInteraction hit;
-        const bool blockedOrCrossed = scene_.intersect(ray, hit);
-        if (blockedOrCrossed && !hit.shape->bsdf->isNull()) {
-            // Surfaces with a pass-through lobe (thindielectric, mask) attenuate the shadow
-            // ray by their null transmission (Mitsuba 3's volpath); others block it.
-            const Rgb through =
-                hit.shape->bsdf->nullTransmission(BsdfQuery{hit.uv}, hit.shading.toLocal(hit.wo));
-            if (through.isBlack()) return {};
-            T.Tray *= through;
-        }
-        const float tEnd = blockedOrCrossed ? hit.t : ray.tMax;
+    const auto trackSegment = [&](const Medium& m, const Ray& r, float tEnd) {
+        const SpectralTransmittance seg = visitMedium(m, [&](const auto& concrete) {
+            return spectralMisTransmittance(concrete, r, 0.0f, tEnd, scope.hero, scope.rng,
+                                            scope.work, roulette);
+        });
+        T.Tray *= seg.Tray;
+        T.rU *= seg.rU;
+        T.rL *= seg.rL;
+    };
+    if (scene_.surfacesBlockShadowRays()) {
+        // No surface lets a shadow ray through, so none can change its medium either: one
+        // any-hit query decides visibility, and the segment lies in `medium` throughout.
+        // Tracking only runs for a visible light.
+        if (scene_.occluded(ray)) return {};
         if (medium) {
-            const SpectralTransmittance seg = spectralMisTransmittance(
-                *medium, ray, 0.0f, tEnd, scope.hero, scope.rng, scope.work, roulette);
-            T.Tray *= seg.Tray;
-            T.rU *= seg.rU;
-            T.rL *= seg.rL;
+            trackSegment(*medium, ray, ray.tMax);
             if (T.Tray.isBlack()) return {};
         }
-        if (!blockedOrCrossed) break;
-        medium = mediumAfterCrossing(hit, ray.d, medium);
-        ray = target.from(hit);
-        chargeRay(RayKind::Shadow, scope.rays, scope.counters);
+    } else {
+        // March the shadow ray through boundaries: any non-null surface blocks it. Each
+        // segment after a crossing is re-aimed at the same end point (scene/shadow_ray.h).
+        for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
+            SurfaceInteraction hit;
+            const bool blockedOrCrossed = scene_.intersect(ray, hit);
+            if (blockedOrCrossed && !hit.shape->bsdf->isNull()) {
+                // Surfaces with a pass-through lobe (thindielectric, mask) attenuate the
+                // shadow ray by their null transmission (Mitsuba 3's volpath); others block it.
+                const Rgb through = hit.shape->bsdf->nullTransmission(BsdfQuery{hit.uv},
+                                                                      hit.shading.toLocal(hit.wo));
+                if (through.isBlack()) return {};
+                T.Tray *= through;
+            }
+            if (medium) {
+                trackSegment(*medium, ray, blockedOrCrossed ? hit.t : ray.tMax);
+                if (T.Tray.isBlack()) return {};
+            }
+            if (!blockedOrCrossed) break;
+            medium = mediumAfterCrossing(hit, ray.d, medium);
+            ray = target.from(hit);
+            chargeRay(RayKind::Shadow, scope.rays, scope.counters);
+        }
     }
     const float lightPdf = es->pdf * pmf;
     const Rgb rL = weights.rU * T.rL * lightPdf;

@@ -92,6 +92,13 @@ PixelFilter::PixelFilter(const FilterSettings& s) : type_(s.type), settings_(s) 
         cdf_[i + 1] = cdf_[i] + binMass_[i];
     }
     cdf_.back() = 1.0;
+    guide_.assign(kBins + 1, 0);
+    int bin = 0;
+    for (int j = 0; j <= kBins; ++j) {
+        const double u = double(j) / kBins;
+        while (bin < kBins - 1 && cdf_[size_t(bin) + 1] <= u) ++bin;
+        guide_[size_t(j)] = bin;
+    }
 }
 
 double PixelFilter::eval(double x) const {
@@ -123,11 +130,11 @@ double PixelFilter::axisPdf(double x) const {
 }
 
 void PixelFilter::sampleAxis(float u, float& x, float& weight) const {
-    const size_t i =
-        std::clamp<size_t>(
-            size_t(std::upper_bound(cdf_.begin(), cdf_.end(), double(u)) - cdf_.begin()), 1,
-            size_t(kBins)) -
-        1;
+    // The bin i with cdf_[i] <= u < cdf_[i + 1]: guide_ gives the bin of the table point
+    // at or below u, and at most a few bins separate it from u's own.
+    const double ud = double(u);
+    size_t i = size_t(guide_[std::min(size_t(ud * kBins), size_t(kBins))]);
+    while (i + 1 < size_t(kBins) && cdf_[i + 1] <= ud) ++i;
     const double within = binMass_[i] > 0 ? (double(u) - cdf_[i]) / binMass_[i] : 0.5;
     const double width = 2.0 * radius_ / kBins;
     const double xd = -radius_ + width * (double(i) + std::clamp(within, 0.0, 1.0));

@@ -63,6 +63,9 @@ private:
     double integral_ = 1;                          // of f over [-radius, radius]
     std::vector<double> binMass_;  // sampling table: |f| per bin, normalised to sum 1
     std::vector<double> cdf_;      // cdf_[i] = sum of binMass_ below bin i; back() == 1
+    // guide_[j]: the bin holding u = j / kBins, so a lookup starts next to its bin instead
+    // of binary-searching the whole table (sampleAxis runs twice per camera sample).
+    std::vector<int> guide_;
 };
 
 }  // namespace ears

@@ -73,8 +73,12 @@ void Scene::build() {
     warnAboutOverlappingMedia();
 
     hasNullSurfaces_ = false;
-    for (const ShapeRef& shape : shapes)
-        if (shape->bsdf && shape->bsdf->isNull()) hasNullSurfaces_ = true;
+    surfacesBlockShadowRays_ = true;
+    for (const ShapeRef& shape : shapes) {
+        if (!shape->bsdf) continue;
+        if (shape->bsdf->isNull()) hasNullSurfaces_ = true;
+        if (shape->bsdf->lobes() & kLobeNull) surfacesBlockShadowRays_ = false;
+    }
 }
 
 void Scene::warnAboutOverlappingMedia() const {

@@ -64,6 +64,9 @@ public:
     size_t emitterCount() const { return lights_.size(); }
     // True if some surface has a `null` BSDF: shadow rays must then pass through them.
     bool hasNullSurfaces() const { return hasNullSurfaces_; }
+    // True if no surface has a pass-through lobe (null, mask, thindielectric): every hit
+    // then blocks a shadow ray, and an any-hit query is the whole visibility test.
+    bool surfacesBlockShadowRays() const { return surfacesBlockShadowRays_; }
 
 private:
     void warnAboutOverlappingMedia() const;
@@ -80,6 +83,7 @@ private:
     Bounds3 bounds_;
     Bounds3 mediaBounds_;
     bool hasNullSurfaces_ = false;
+    bool surfacesBlockShadowRays_ = true;
 };
 
 }  // namespace ears

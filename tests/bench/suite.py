@@ -222,8 +222,10 @@ def run_one(suite, scene, scene_path, spec, seed, seconds, reference, ears, out,
     cmd = [ears, "compare", scene_path, "--reference", reference, "--time", str(seconds),
            "--methods", method, "--baseline", method, "--seed", str(seed), "-o", stem] + \
         common_args(suite, scene) + extra
-    if suite.get("checkpoints"):
-        cmd += ["--checkpoints", ",".join("%g" % t for t in suite["checkpoints"])]
+    # A --seconds override below the suite's budget drops the checkpoints past it.
+    checkpoints = [t for t in suite.get("checkpoints", []) if t <= seconds]
+    if checkpoints:
+        cmd += ["--checkpoints", ",".join("%g" % t for t in checkpoints)]
     if suite.get("rrs_maps"):
         cmd += ["--rrs-maps"]
     start = time.time()

@@ -43,8 +43,9 @@ struct RampMedium {
     Rgb albedo{0.7f};
     std::shared_ptr<HeterogeneousMedium> medium;
 
+    // `majorantResolution`: cells per axis of the majorant grid (0: the adaptive default).
     RampMedium(float L_, float a_, float b_, const Rgb& scale_, const Rgb& albedo_, int res = 9,
-               PhaseRef phase = std::make_shared<IsotropicPhase>())
+               PhaseRef phase = std::make_shared<IsotropicPhase>(), int majorantResolution = 0)
         : L(L_), a(a_), b(b_), scale(scale_), albedo(albedo_) {
         std::vector<float> data;
         const bool chromatic = !(scale.r == scale.g && scale.g == scale.b);
@@ -64,6 +65,7 @@ struct RampMedium {
         desc.scale = chromatic ? 1.0f : scale.r;
         desc.albedo = GridField::constant(albedo);
         desc.phase = std::move(phase);
+        desc.majorantResolution = majorantResolution;
         medium = std::make_shared<HeterogeneousMedium>(std::move(desc));
     }
 

@@ -9,7 +9,7 @@
 #include "core/rng.h"
 #include "core/warp.h"
 #include "media/homogeneous_medium.h"
-#include "media/tracking.h"
+#include "media/reference_tracking.h"
 #include "media_test_util.h"
 
 namespace ears {

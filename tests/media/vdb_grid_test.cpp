@@ -13,7 +13,7 @@
 #include "core/rng.h"
 #include "core/warp.h"
 #include "media/heterogeneous_medium.h"
-#include "media/tracking.h"
+#include "media/reference_tracking.h"
 #include "media/vdb_grid.h"
 #include "media/volume_grid.h"
 #include "media_test_util.h"
