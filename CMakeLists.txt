@@ -15,6 +15,17 @@ option(EARS_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 # Sanitizers for the whole build, e.g. -DEARS_SANITIZE=address,undefined or thread
 # (scripts/sanitize.sh builds into build-<name> and runs the tests under them).
 set(EARS_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
+# libFuzzer builds (tests/fuzz, scripts/fuzz.sh): clang, every library instrumented for
+# coverage, AddressSanitizer and UBSan.
+option(EARS_FUZZ "Build the fuzz targets in tests/fuzz as libFuzzer binaries (clang)" OFF)
+if(EARS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EARS_FUZZ needs clang (e.g. CXX=clang++ cmake -DEARS_FUZZ=ON ...)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(EARS_SANITIZE)
   add_compile_options(-fsanitize=${EARS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${EARS_SANITIZE})

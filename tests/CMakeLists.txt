@@ -65,3 +65,6 @@ set_tests_properties(cycles.quick_twin_renders PROPERTIES
 if(EARS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Fuzz targets: libFuzzer binaries with -DEARS_FUZZ=ON, corpus replays in ctest otherwise.
+add_subdirectory(fuzz)
