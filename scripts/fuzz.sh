@@ -50,7 +50,10 @@ shared_seeds() {
   esac
 }
 
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0}"
+# Allocations above 2 GB return null (std::bad_alloc, which the readers turn into an input
+# error as a normal build does) where the sanitizer allows it. OpenVDB sizes its buffers
+# from the file, and ASan still aborts on those; docs/performance.md says what that means.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1:max_allocation_size_mb=2048}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 status=0
 for t in "${targets[@]}"; do

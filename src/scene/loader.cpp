@@ -328,7 +328,19 @@ private:
 
     // --- parameters -------------------------------------------------------------------
 
+    // Any numerical failure of a transform (a singular product, an overflow) becomes an
+    // input error at the <transform> element rather than a bare exception.
     Transform readTransform(const Source& src, const pugi::xml_node& node) const {
+        try {
+            return readTransformSteps(src, node);
+        } catch (const InputError&) {
+            throw;
+        } catch (const std::exception& e) {
+            failAt(src, node, std::string("invalid transform: ") + e.what());
+        }
+    }
+
+    Transform readTransformSteps(const Source& src, const pugi::xml_node& node) const {
         Transform t;
         for (pugi::xml_node op = node.first_child(); op; op = op.next_sibling()) {
             if (op.type() != pugi::node_element) continue;
@@ -337,13 +349,22 @@ private:
             if (tag == "translate") {
                 step = Transform::translate(vectorAttrs(src, op, "value", 0.0f));
             } else if (tag == "scale") {
+                Vec3 factors;
                 if (op.attribute("value")) {
                     const std::vector<double> v = listAttr(src, op, "value", {1, 3});
-                    step = v.size() == 1
-                               ? Transform::scale(Vec3(float(v[0])))
-                               : Transform::scale(Vec3(float(v[0]), float(v[1]), float(v[2])));
+                    factors = v.size() == 1 ? Vec3(float(v[0]))
+                                            : Vec3(float(v[0]), float(v[1]), float(v[2]));
                 } else {
-                    step = Transform::scale(vectorAttrs(src, op, "value", 1.0f));
+                    factors = vectorAttrs(src, op, "value", 1.0f);
+                }
+                // A zero factor (also one that rounds to zero in float) flattens everything
+                // it places and has no inverse.
+                if (factors.x == 0 || factors.y == 0 || factors.z == 0)
+                    failAt(src, op, "expected non-zero scale factors");
+                try {
+                    step = Transform::scale(factors);
+                } catch (const std::exception&) {
+                    failAt(src, op, "the scale is singular (factors too small to invert)");
                 }
             } else if (tag == "rotate") {
                 const Vec3 axis = vectorAttrs(src, op, "value", 0.0f);

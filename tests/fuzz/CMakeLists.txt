@@ -6,13 +6,17 @@
 #    corpus (corpus/<name>/) and every past crash input (crashes/<name>/) through it.
 set(_fuzz_targets xml_loader obj_reader ply_reader serialized_reader vol_reader vdb_reader
     image_reader)
+if(NOT EARS_FUZZ)
+  add_library(fuzz_replay OBJECT replay_main.cpp)
+  target_compile_options(fuzz_replay PRIVATE ${EARS_WARNINGS})
+endif()
 foreach(target ${_fuzz_targets})
   set(_exe fuzz_${target})
   if(EARS_FUZZ)
     add_executable(${_exe} ${target}_fuzz.cpp)
     target_link_options(${_exe} PRIVATE -fsanitize=fuzzer)
   else()
-    add_executable(${_exe} ${target}_fuzz.cpp replay_main.cpp)
+    add_executable(${_exe} ${target}_fuzz.cpp $<TARGET_OBJECTS:fuzz_replay>)
     set(_inputs)
     foreach(folder corpus crashes)
       if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${target})

@@ -21,9 +21,13 @@ namespace ears::fuzz {
 // A scratch path with the given extension (readers dispatch on it), one per process so
 // that parallel fuzzing jobs do not share files.
 inline std::string scratchPath(const std::string& extension) {
-    const std::filesystem::path dir =
-        std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
-    return (dir / ("ears-fuzz-" + std::to_string(getpid()) + extension)).string();
+    const std::filesystem::path dir = std::filesystem::is_directory("/dev/shm")
+                                          ? "/dev/shm"
+                                          : std::filesystem::temp_directory_path();
+    std::string name = "ears-fuzz-";
+    name += std::to_string(getpid());
+    name += extension;
+    return (dir / name).string();
 }
 
 inline std::string writeScratch(const uint8_t* data, size_t size, const std::string& extension) {

@@ -31,15 +31,14 @@ void writeReferencedFiles(const std::filesystem::path& dir) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::string dir = [] {
-        const std::filesystem::path d =
-            std::filesystem::path(ears::fuzz::scratchPath(".d"));
+        const std::filesystem::path d = std::filesystem::path(ears::fuzz::scratchPath(".d"));
         std::filesystem::create_directories(d);
         writeReferencedFiles(d);
         return d.string();
     }();
     const std::string xml(reinterpret_cast<const char*>(data), size);
     ears::LoadOptions options;
-    options.defines["fuzzdefine"] = "1";
+    options.defines.emplace("fuzzdefine", std::string(1, '1'));
     options.filmWidth = options.filmHeight = 8;  // large films cost time, not coverage
     ears::fuzz::acceptInputErrors(
         [&] { ears::loadSceneFromString(xml, dir, options, "fuzz.xml"); });

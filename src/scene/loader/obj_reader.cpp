@@ -71,28 +71,29 @@ MeshData readObjMesh(const std::string& path) {
                 auto it = vertexOf.find(key);
                 if (it == vertexOf.end()) {
                     if (idx.vertex_index < 0 ||
-                        size_t(3 * idx.vertex_index + 2) >= attrib.vertices.size())
+                        3 * size_t(idx.vertex_index) + 2 >= attrib.vertices.size())
                         throw InputError(path + ": face refers to a missing vertex");
                     const auto id = static_cast<uint32_t>(mesh.positions.size());
-                    const tinyobj::real_t* v = &attrib.vertices[size_t(3 * idx.vertex_index)];
+                    const tinyobj::real_t* v = &attrib.vertices[3 * size_t(idx.vertex_index)];
                     if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-                        throw InputError(path + ": vertex " + std::to_string(idx.vertex_index + 1) +
+                        throw InputError(path + ": vertex " +
+                                         std::to_string(int64_t(idx.vertex_index) + 1) +
                                          " is not finite");
                     mesh.positions.push_back({float(v[0]), float(v[1]), float(v[2])});
-                    if (ni >= 0 && size_t(3 * ni + 2) >= attrib.normals.size())
+                    if (ni >= 0 && 3 * size_t(ni) + 2 >= attrib.normals.size())
                         throw InputError(path + ": face refers to missing normal " +
-                                         std::to_string(ni + 1) + " (the file has " +
+                                         std::to_string(int64_t(ni) + 1) + " (the file has " +
                                          std::to_string(attrib.normals.size() / 3) + ")");
-                    if (ti >= 0 && size_t(2 * ti + 1) >= attrib.texcoords.size())
+                    if (ti >= 0 && 2 * size_t(ti) + 1 >= attrib.texcoords.size())
                         throw InputError(path + ": face refers to missing texture coordinate " +
-                                         std::to_string(ti + 1) + " (the file has " +
+                                         std::to_string(int64_t(ti) + 1) + " (the file has " +
                                          std::to_string(attrib.texcoords.size() / 2) + ")");
                     if (ni >= 0) {
-                        const tinyobj::real_t* nn = &attrib.normals[size_t(3 * ni)];
+                        const tinyobj::real_t* nn = &attrib.normals[3 * size_t(ni)];
                         mesh.normals.push_back({float(nn[0]), float(nn[1]), float(nn[2])});
                     }
                     if (ti >= 0) {
-                        const tinyobj::real_t* t = &attrib.texcoords[size_t(2 * ti)];
+                        const tinyobj::real_t* t = &attrib.texcoords[2 * size_t(ti)];
                         mesh.uvs.push_back({float(t[0]), float(t[1])});
                     }
                     it = vertexOf.emplace(key, id).first;

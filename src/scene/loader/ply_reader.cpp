@@ -207,6 +207,9 @@ MeshData readPlyMesh(const std::string& path) {
         const bool hasNormals = inx >= 0 && iny >= 0 && inz >= 0;
         const bool hasUvs = iu >= 0 && iv >= 0;
         values.resize(e.properties.size());
+        // An element without properties occupies no bytes however large its count: skip it
+        // rather than loop that many times over nothing.
+        if (e.properties.empty()) continue;
         for (size_t n = 0; n < e.count; ++n) {
             std::vector<uint32_t> polygon;
             for (size_t k = 0; k < e.properties.size(); ++k) {
@@ -216,12 +219,21 @@ MeshData readPlyMesh(const std::string& path) {
                     continue;
                 }
                 const double count = reader.read(p.countType);
-                if (count < 0) throw InputError(path + ": negative PLY list length");
+                // Also refuses NaN and counts no real list has (a corrupt length would
+                // otherwise make the loop below read for ever or overflow size_t).
+                if (!(count >= 0 && count < 4294967296.0))
+                    throw InputError(path + ": PLY list length " + std::to_string(count) +
+                                     " is out of range");
                 const bool isIndices =
                     isFace && (p.name == "vertex_indices" || p.name == "vertex_index");
                 for (size_t j = 0; j < size_t(count); ++j) {
                     const double idx = reader.read(p.type);
-                    if (isIndices) polygon.push_back(static_cast<uint32_t>(idx));
+                    if (isIndices) {
+                        if (!(idx >= 0 && idx < 4294967296.0))
+                            throw InputError(path + ": PLY vertex index " + std::to_string(idx) +
+                                             " is out of range");
+                        polygon.push_back(static_cast<uint32_t>(idx));
+                    }
                 }
             }
             if (isVertex) {

@@ -28,7 +28,7 @@ constexpr uint32_t kDoublePrecision = 0x2000;
 
 template <typename T>
 T loadAt(const std::vector<unsigned char>& bytes, size_t offset, const std::string& path) {
-    if (offset + sizeof(T) > bytes.size())
+    if (offset > bytes.size() || bytes.size() - offset < sizeof(T))
         throw InputError(path + ": serialized file is truncated");
     T v;
     std::memcpy(&v, bytes.data() + offset, sizeof(T));
@@ -37,6 +37,7 @@ T loadAt(const std::vector<unsigned char>& bytes, size_t offset, const std::stri
 
 std::vector<unsigned char> inflateFrom(const std::vector<unsigned char>& file, size_t offset,
                                        const std::string& path) {
+    if (offset > file.size()) throw InputError(path + ": serialized file is truncated");
     z_stream zs{};
     if (inflateInit(&zs) != Z_OK) throw InputError(path + ": cannot initialise zlib");
     zs.next_in = const_cast<Bytef*>(file.data() + offset);
