@@ -230,6 +230,21 @@ inline Rgb emissionAtCollision(const MediumSample& ms, const Rgb& sigmaMaj, cons
     return betap * ms.sigmaA * ms.Le / avg;
 }
 
+// The weights of a null collision (hero probability sigma_n / sigma_maj, sigma_n =
+// sigma_maj - sigma_t): beta and rU by Tmaj sigma_n / pdf, rL by Tmaj sigma_maj / pdf, where
+// pdf is the hero channel's Tmaj sigma_n. Absorb (zero weight) when that pdf vanishes.
+inline MediumEvent applyNullCollision(const Rgb& sigmaT, const Rgb& sigmaMaj, const Rgb& Tmaj,
+                                      int hero, SpectralMisPath& path) {
+    Rgb sigmaN = sigmaMaj - sigmaT;
+    for (int c = 0; c < 3; ++c) sigmaN[c] = std::max(sigmaN[c], 0.0f);
+    const float pdf = Tmaj[hero] * sigmaN[hero];
+    if (!(pdf > 0)) return MediumEvent::Absorb;
+    path.beta *= Tmaj * sigmaN / pdf;
+    path.rU *= Tmaj * sigmaN / pdf;
+    path.rL *= Tmaj * sigmaMaj / pdf;
+    return MediumEvent::Null;
+}
+
 // Mitsuba 3's volpath choice: a real collision (hero probability sigma_t / sigma_maj)
 // always scatters and carries the single-scattering albedo in its weight, instead of ending
 // the path with probability sigma_a / sigma_maj (pbrt-v4's absorb / scatter / null choice,
@@ -247,14 +262,7 @@ inline MediumEvent chooseCollisionAlbedoWeighted(const MediumSample& ms, const R
         path.rU *= Tmaj * sigmaT / pdf;
         return path.beta.isBlack() ? MediumEvent::Absorb : MediumEvent::Scatter;
     }
-    Rgb sigmaN = sigmaMaj - sigmaT;
-    for (int c = 0; c < 3; ++c) sigmaN[c] = std::max(sigmaN[c], 0.0f);
-    const float pdf = Tmaj[hero] * sigmaN[hero];
-    if (!(pdf > 0)) return MediumEvent::Absorb;
-    path.beta *= Tmaj * sigmaN / pdf;
-    path.rU *= Tmaj * sigmaN / pdf;
-    path.rL *= Tmaj * sigmaMaj / pdf;
-    return MediumEvent::Null;
+    return applyNullCollision(sigmaT, sigmaMaj, Tmaj, hero, path);
 }
 
 // After sampleMajorantWalk returned `Tmaj` because the walk passed tMax: divides by the

@@ -137,8 +137,8 @@ Rgb ratioTrackingTransmittance(const MediumT& medium, const Ray& ray, float tMin
 // sigmaMin). Homogeneous segments (sigmaMin == sigmaMaj) cost no lookup and have zero
 // variance.
 template <class MediumT, class Rng>
-Rgb residualRatioTrackingTransmittance(const MediumT& medium, const Ray& ray, float tMin, float tMax,
-                                       Rng& rng, TrackingWork& work,
+Rgb residualRatioTrackingTransmittance(const MediumT& medium, const Ray& ray, float tMin,
+                                       float tMax, Rng& rng, TrackingWork& work,
                                        const TransmittanceRoulette& rr = {}) {
     Rgb T(1.0f);
     MajorantIterator it = medium.majorants(ray, tMin, tMax);
@@ -197,14 +197,7 @@ inline MediumEvent chooseMediumEvent(const MediumSample& ms, const Rgb& sigmaMaj
         path.rU *= Tmaj * ms.sigmaS / pdf;
         return MediumEvent::Scatter;
     }
-    Rgb sigmaN = sigmaMaj - ms.sigmaT();
-    for (int c = 0; c < 3; ++c) sigmaN[c] = std::max(sigmaN[c], 0.0f);
-    const float pdf = Tmaj[hero] * sigmaN[hero];
-    if (!(pdf > 0)) return MediumEvent::Absorb;
-    path.beta *= Tmaj * sigmaN / pdf;
-    path.rU *= Tmaj * sigmaN / pdf;
-    path.rL *= Tmaj * sigmaMaj / pdf;
-    return MediumEvent::Null;
+    return applyNullCollision(ms.sigmaT(), sigmaMaj, Tmaj, hero, path);
 }
 
 }  // namespace ears
