@@ -57,19 +57,8 @@ struct TransmittanceRoulette {
     float threshold = 0.1f;  // 0 disables roulette
 };
 
-// exp(-sigma * dt) per channel with 0 * inf treated as 0 (a channel with sigma = 0 over an
-// infinite segment transmits fully). A grey sigma (every grid with one density channel and
-// a scalar scale) takes one exponential instead of three: this runs at every tentative
-// collision.
-inline Rgb segmentTransmittance(const Rgb& sigma, float dt) {
-    if (sigma.r == sigma.g && sigma.r == sigma.b)
-        return Rgb(sigma.r > 0 ? std::exp(-sigma.r * dt) : 1.0f);
-    Rgb r;
-    for (int c = 0; c < 3; ++c) r[c] = sigma[c] > 0 ? std::exp(-sigma[c] * dt) : 1.0f;
-    return r;
-}
-
-// tau += sigma * dt per channel, with 0 * inf treated as 0 (as segmentTransmittance).
+// tau += sigma * dt per channel, with 0 * inf treated as 0 (a channel with sigma = 0 over
+// an infinite segment transmits fully).
 inline void addOpticalDepth(Rgb& tau, const Rgb& sigma, float dt) {
     for (int c = 0; c < 3; ++c)
         if (sigma[c] > 0) tau[c] += sigma[c] * dt;

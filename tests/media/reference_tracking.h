@@ -14,6 +14,14 @@
 
 namespace ears {
 
+// exp(-sigma * dt) per channel with 0 * inf treated as 0 (a channel with sigma = 0 over an
+// infinite segment transmits fully).
+inline Rgb segmentTransmittance(const Rgb& sigma, float dt) {
+    Rgb r;
+    for (int c = 0; c < 3; ++c) r[c] = sigma[c] > 0 ? std::exp(-sigma[c] * dt) : 1.0f;
+    return r;
+}
+
 // --- (1) homogeneous, closed form -----------------------------------------------------
 
 struct DistanceSample {
