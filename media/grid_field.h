@@ -1,6 +1,7 @@
-// A scalar or RGB field in world space: a constant, or a DenseGrid placed in the world by
-// a transform of its unit cube. This is what a medium evaluates per point; the scene-file
-// level description (file bounds, use_grid_bbox, the volume's to_world) is VolumeGrid.
+// A scalar or RGB field in world space: a constant, or a DenseGrid or (single-channel)
+// SparseGrid placed in the world by a transform of its unit cube. This is what a medium evaluates
+// per point; the scene-file level description (file bounds, use_grid_bbox, the volume's to_world)
+// is VolumeGrid.
 #pragma once
 
 #include <memory>
@@ -9,6 +10,7 @@
 #include "core/transform.h"
 #include "core/vec.h"
 #include "media/dense_grid.h"
+#include "media/sparse_grid.h"
 
 namespace ears {
 
@@ -24,26 +26,28 @@ public:
     static GridField constant(const Rgb& value);
     GridField(std::shared_ptr<const DenseGrid> grid, const Transform& unitToWorld,
               SampleLayout layout);
+    GridField(std::shared_ptr<const SparseGrid> grid, const Transform& unitToWorld,
+              SampleLayout layout);
 
-    bool isConstant() const { return !grid_; }
+    bool isConstant() const { return !grid_ && !sparse_; }
     // Value at a world point: 0 outside the placed unit cube (constant fields are infinite).
     // An affine placement (every one a scene file can make) maps the point straight to
     // index coordinates in float, a dozen flops; a projective one goes through the exact
     // double-precision transform.
     Rgb eval(const Vec3& pWorld) const {
-        if (!grid_) return constant_;
+        if (isConstant()) return constant_;
         if (!affine_) return evalUnit(worldToUnit_.applyPoint(pWorld));
         const Vec3 i = worldToIndex(pWorld);
         if (!(i.x >= indexLo_.x && i.x <= indexHi_.x && i.y >= indexLo_.y && i.y <= indexHi_.y &&
               i.z >= indexLo_.z && i.z <= indexHi_.z))
             return Rgb(0.0f);
-        return nearest_ ? grid_->lookupNearest(i) : grid_->lookup(i);
+        return lookupIndex(i);
     }
     // Value at unit-cube coordinates of the grid.
     Rgb evalUnit(const Vec3& u) const {
         if (!(u.x >= 0 && u.x <= 1 && u.y >= 0 && u.y <= 1 && u.z >= 0 && u.z <= 1))
             return Rgb(0.0f);
-        return nearest_ ? grid_->lookupNearest(unitToIndex(u)) : grid_->lookup(unitToIndex(u));
+        return lookupIndex(unitToIndex(u));
     }
     // Nearest-voxel instead of trilinear reconstruction (the majorant grid's one-voxel
     // slack bounds both).
@@ -51,6 +55,14 @@ public:
     bool nearest() const { return nearest_; }
     // Continuous index coordinates (voxel centres at integers) of a unit-cube point.
     Vec3 unitToIndex(const Vec3& u) const { return u * indexScale_ + indexOffset_; }
+    // A world ray in index coordinates (t stays the world parameter).
+    void worldToIndexRay(const Vec3& o, const Vec3& d, Vec3& oIndex, Vec3& dIndex) const {
+        oIndex = unitToIndex(worldToUnitPoint(o));
+        dIndex = worldToUnitVector(d) * indexScale_;
+    }
+    // The placed unit cube in index coordinates.
+    const Vec3& indexLo() const { return indexLo_; }
+    const Vec3& indexHi() const { return indexHi_; }
     // World point / direction -> the grid's unit cube (float for affine placements).
     Vec3 worldToUnitPoint(const Vec3& p) const {
         if (!affine_) return worldToUnit_.applyPoint(p);
@@ -74,8 +86,11 @@ public:
                 m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
     }
 
+    // The dense grid, or null for constant and sparse fields.
     const DenseGrid* grid() const { return grid_.get(); }
     const std::shared_ptr<const DenseGrid>& gridRef() const { return grid_; }
+    // The sparse grid, or null.
+    const SparseGrid* sparse() const { return sparse_.get(); }
     const Transform& worldToUnit() const { return worldToUnit_; }
     const Transform& unitToWorld() const { return unitToWorld_; }
     SampleLayout layout() const { return layout_; }
@@ -86,7 +101,15 @@ public:
     Bounds3 worldBounds() const;
 
 private:
+    // Index coordinates of the unit cube: voxels lo .. hi per axis, as `layout_` places them.
+    void setPlacement(const int lo[3], const int hi[3]);
+    Rgb lookupIndex(const Vec3& i) const {
+        if (sparse_) return Rgb(nearest_ ? sparse_->lookupNearest(i) : sparse_->lookup(i));
+        return nearest_ ? grid_->lookupNearest(i) : grid_->lookup(i);
+    }
+
     std::shared_ptr<const DenseGrid> grid_;
+    std::shared_ptr<const SparseGrid> sparse_;
     Rgb constant_{0.0f};
     Transform unitToWorld_, worldToUnit_;
     SampleLayout layout_ = SampleLayout::NodeCentred;

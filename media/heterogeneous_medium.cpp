@@ -17,8 +17,13 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     scaleRgb_ = Rgb(desc_.scale);
     const Rgb e = desc_.emission.maxValue();
     emissive_ = desc_.emissionScale > 0 && (e.r > 0 || e.g > 0 || e.b > 0);
-    if (!desc_.density.isConstant())
+    if (const SparseGrid* sparse = desc_.density.sparse()) {
+        hierarchical_ = HierarchicalMajorants(*sparse);
+        brickLo_ = desc_.density.indexLo() * (1.0f / SparseGrid::kBrick);
+        brickHi_ = desc_.density.indexHi() * (1.0f / SparseGrid::kBrick);
+    } else if (!desc_.density.isConstant()) {
         majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
+    }
     bounds_ = desc_.density.worldBounds();
 }
 
@@ -26,6 +31,13 @@ MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, floa
     if (desc_.density.isConstant()) {
         const Rgb sigma = desc_.density.maxValue() * desc_.scale;
         return MajorantIterator::single(tMin, tMax, sigma, sigma);
+    }
+    if (desc_.density.sparse()) {
+        Vec3 o, d;
+        desc_.density.worldToIndexRay(ray.o, ray.d, o, d);
+        constexpr float toBricks = 1.0f / SparseGrid::kBrick;
+        return MajorantIterator::hierarchical(hierarchical_, o * toBricks, d * toBricks, brickLo_,
+                                              brickHi_, tMin, tMax, scaleRgb_);
     }
     return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnitPoint(ray.o),
                                  desc_.density.worldToUnitVector(ray.d), tMin, tMax, scaleRgb_);

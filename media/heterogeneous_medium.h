@@ -2,7 +2,8 @@
 // sigma_s = albedo(p) * sigma_t, sigma_a = sigma_t - sigma_s, optional emitted radiance
 // Le(p) = emissionScale * emission(p). All fields are already placed in world space (the
 // factory composes the volume's and the medium's/shape's to_world). Free-flight sampling
-// walks a MajorantGrid of the density; a constant density needs no grid at all.
+// walks a MajorantGrid of a dense density, the HierarchicalMajorants of a sparse one; a
+// constant density needs no grid at all.
 #pragma once
 
 #include <algorithm>
@@ -23,7 +24,7 @@ struct HeterogeneousMediumDesc {
     GridField emission;                                 // radiance; the zero field = not emissive
     float emissionScale = 1.0f;
     PhaseRef phase;
-    int majorantResolution = 0;  // cells per axis; 0 = adaptive
+    int majorantResolution = 0;  // cells per axis of a dense grid's majorants; 0 = adaptive
 };
 
 class HeterogeneousMedium final : public Medium {
@@ -51,11 +52,14 @@ public:
     Bounds3 bounds() const override { return bounds_; }
 
     const MajorantGrid& majorantGrid() const { return majorantGrid_; }
+    const HierarchicalMajorants& hierarchicalMajorants() const { return hierarchical_; }
     const HeterogeneousMediumDesc& desc() const { return desc_; }
 
 private:
     HeterogeneousMediumDesc desc_;
     MajorantGrid majorantGrid_;
+    HierarchicalMajorants hierarchical_;
+    Vec3 brickLo_, brickHi_;  // the density's index box in brick cells
     Rgb scaleRgb_;
     bool emissive_ = false;
     Bounds3 bounds_;

@@ -126,4 +126,84 @@ MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, 
     return it;
 }
 
+MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& majorants,
+                                                const Vec3& o, const Vec3& d, const Vec3& lo,
+                                                const Vec3& hi, float tMin, float tMax,
+                                                const Rgb& scale) {
+    MajorantIterator it;
+    float t0 = tMin, t1 = tMax;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0f) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return it;
+            continue;
+        }
+        const float inv = 1.0f / d[a];
+        float tNear = (lo[a] - o[a]) * inv, tFar = (hi[a] - o[a]) * inv;
+        if (tNear > tFar) std::swap(tNear, tFar);
+        t0 = std::max(t0, tNear);
+        t1 = std::min(t1, tFar);
+        if (!(t0 < t1)) return it;
+    }
+    it.hier_ = &majorants;
+    it.tCur_ = t0;
+    it.tEnd_ = t1;
+    it.maj_ = scale;
+    it.o_ = o;
+    it.d_ = d;
+    constexpr float kBlockCells = float(HierarchicalMajorants::kBlock);
+    const Vec3 p = o + d * t0;
+    for (int a = 0; a < 3; ++a) {
+        const int n = majorants.blocks(a);
+        const int cell = std::clamp(int(std::floor(p[a] / kBlockCells)), 0, n - 1);
+        it.cell_[a] = cell;
+        if (d[a] == 0.0f) {
+            it.nextT_[a] = kInfinity;
+            it.deltaT_[a] = kInfinity;
+            it.step_[a] = 0;
+            it.stop_[a] = -2;
+        } else if (d[a] > 0.0f) {
+            it.nextT_[a] = (float(cell + 1) * kBlockCells - o[a]) / d[a];
+            it.deltaT_[a] = kBlockCells / d[a];
+            it.step_[a] = 1;
+            it.stop_[a] = n;
+        } else {
+            it.nextT_[a] = (float(cell) * kBlockCells - o[a]) / d[a];
+            it.deltaT_[a] = -kBlockCells / d[a];
+            it.step_[a] = -1;
+            it.stop_[a] = -1;
+        }
+        it.nextT_[a] = std::max(it.nextT_[a], t0);
+    }
+    return it;
+}
+
+void MajorantIterator::enterBlock() {
+    int axis = 0;
+    if (nextT_[1] < nextT_[axis]) axis = 1;
+    if (nextT_[2] < nextT_[axis]) axis = 2;
+    blockExitT_ = std::min(nextT_[axis], tEnd_);
+    const Vec3 p = o_ + d_ * tCur_;
+    for (int a = 0; a < 3; ++a) {
+        const int first = cell_[a] * HierarchicalMajorants::kBlock;
+        const int last = std::min(first + HierarchicalMajorants::kBlock, hier_->bricks(a)) - 1;
+        const int b = std::clamp(int(std::floor(p[a])), first, last);
+        brick_[a] = b;
+        if (d_[a] == 0.0f) {
+            brickNextT_[a] = kInfinity;
+            brickDeltaT_[a] = kInfinity;
+            brickStop_[a] = -2;
+        } else if (d_[a] > 0.0f) {
+            brickNextT_[a] = (float(b + 1) - o_[a]) / d_[a];
+            brickDeltaT_[a] = 1.0f / d_[a];
+            brickStop_[a] = last + 1;
+        } else {
+            brickNextT_[a] = (float(b) - o_[a]) / d_[a];
+            brickDeltaT_[a] = -1.0f / d_[a];
+            brickStop_[a] = first - 1;
+        }
+        brickNextT_[a] = std::max(brickNextT_[a], tCur_);
+    }
+    inBlock_ = true;
+}
+
 }  // namespace ears

@@ -19,22 +19,22 @@ std::shared_ptr<VolumeGrid> VolumeGrid::makeVol(std::shared_ptr<const DenseGrid>
     return v;
 }
 
-std::shared_ptr<VolumeGrid> VolumeGrid::makeVdb(std::shared_ptr<const DenseGrid> data,
+std::shared_ptr<VolumeGrid> VolumeGrid::makeVdb(std::shared_ptr<const SparseGrid> data,
                                                 const Transform& unitToWorld,
                                                 std::string filename) {
     auto v = std::make_shared<VolumeGrid>();
     v->kind = Kind::Vdb;
-    v->data = std::move(data);
+    v->sparse = std::move(data);
     v->fileToLocal = unitToWorld;
     v->filename = std::move(filename);
     return v;
 }
 
 GridField VolumeGrid::place(const Transform& mediumToWorld, bool mitsuba3) const {
-    if (kind == Kind::Constant || !data) return GridField::constant(constant);
+    if (kind == Kind::Constant || (!data && !sparse)) return GridField::constant(constant);
     GridField field;
     if (kind == Kind::Vdb) {
-        field = GridField(data, mediumToWorld * toWorld * fileToLocal, SampleLayout::NodeCentred);
+        field = GridField(sparse, mediumToWorld * toWorld * fileToLocal, SampleLayout::NodeCentred);
     } else {
         const bool useFileBox = useGridBbox.value_or(!mitsuba3);
         const Transform unitToLocal = useFileBox ? fileToLocal : Transform();
@@ -46,7 +46,7 @@ GridField VolumeGrid::place(const Transform& mediumToWorld, bool mitsuba3) const
 }
 
 GridField VolumeGrid::placeBounded(const Transform& mediumToWorld) const {
-    if (kind != Kind::Constant || data) return place(mediumToWorld, true);
+    if (kind != Kind::Constant) return place(mediumToWorld, true);
     // One cell-centred voxel: its value everywhere inside the unit cube, 0 outside.
     auto voxel = std::make_shared<const DenseGrid>(
         1, 1, 1, 3, std::vector<float>{constant.r, constant.g, constant.b});

@@ -26,22 +26,23 @@ namespace ears {
 struct VolumeGrid {
     enum class Kind { Constant, Vol, Vdb };
     Kind kind = Kind::Constant;
-    Rgb constant{0.0f};                     // Kind::Constant
-    std::shared_ptr<const DenseGrid> data;  // Kind::Vol, Kind::Vdb
-    Transform fileToLocal;                  // unit cube of the data -> the file's coordinates
-    Transform toWorld;                      // the <volume>'s own to_world / toWorld
-    std::optional<bool> useGridBbox;        // .vol only; unset = the dialect's default
-    std::string filename;                   // for messages
-    bool nearest = false;                   // filter_type="nearest" (default trilinear)
+    Rgb constant{0.0f};                        // Kind::Constant
+    std::shared_ptr<const DenseGrid> data;     // Kind::Vol
+    std::shared_ptr<const SparseGrid> sparse;  // Kind::Vdb
+    Transform fileToLocal;                     // unit cube of the data -> the file's coordinates
+    Transform toWorld;                         // the <volume>'s own to_world / toWorld
+    std::optional<bool> useGridBbox;           // .vol only; unset = the dialect's default
+    std::string filename;                      // for messages
+    bool nearest = false;                      // filter_type="nearest" (default trilinear)
 
     static std::shared_ptr<VolumeGrid> makeConstant(const Rgb& value);
     // A .vol grid whose data fills `fileBounds` (the box stored in the file).
     static std::shared_ptr<VolumeGrid> makeVol(std::shared_ptr<const DenseGrid> data,
                                                const Bounds3& fileBounds, std::string filename);
     // An OpenVDB grid (node-centred) with the unit-cube-to-VDB-world transform.
-    static std::shared_ptr<VolumeGrid> makeVdb(std::shared_ptr<const DenseGrid> data,
+    static std::shared_ptr<VolumeGrid> makeVdb(std::shared_ptr<const SparseGrid> data,
                                                const Transform& unitToWorld, std::string filename);
-    int channels() const { return data ? data->channels() : 3; }
+    int channels() const { return data ? data->channels() : (sparse ? 1 : 3); }
     // A world-space field. `mitsuba3` selects the Mitsuba 3 defaults for .vol placement.
     GridField place(const Transform& mediumToWorld, bool mitsuba3) const;
     // Like place(), but a constant is confined to its volume's box (its to_world applied

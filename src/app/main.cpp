@@ -5,10 +5,12 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <new>
@@ -292,7 +294,13 @@ struct CommonOptions {
             load.filmWidth = w;
             load.filmHeight = h;
         }
-        return ears::loadScene(sceneFile, load);
+        const auto start = std::chrono::steady_clock::now();
+        std::unique_ptr<ears::Scene> scene = ears::loadScene(sceneFile, load);
+        std::ostringstream took;
+        took << std::fixed << std::setprecision(2)
+             << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ears::logInfo("loaded " + sceneFile + " in " + took.str() + " s");
+        return scene;
     }
 };
 
@@ -466,8 +474,13 @@ int main(int argc, char** argv) {
     generateCloud->add_option("output", cloudPath, "Output .vdb file")->required();
     generateCloud
         ->add_option("--resolution", cloud.resolution, "Voxels along the longest axis (default 96)")
-        ->check(CLI::Range(8, 1024));
+        ->check(CLI::Range(8, 8192));
     generateCloud->add_option("--seed", cloud.seed, "Noise seed (default 7)");
+    generateCloud
+        ->add_option("--clouds", cloud.clouds,
+                     "A sparse cloudscape of this many smaller clouds (default 1: the single "
+                     "cloud of scenes/cloud.xml)")
+        ->check(CLI::Range(1, 256));
 
     // `ears scene.xml ...` means `ears render scene.xml ...`.
     std::vector<std::string> args(argv + 1, argv + argc);
@@ -484,14 +497,24 @@ int main(int argc, char** argv) {
     }
     if (*generateCloud) {
         try {
-            const ears::DenseGrid grid = ears::makeCloudDensity(cloud);
-            // The cloud spans x in [-2, 2], y in [0, 2], z in [-1.4, 1.4] (world units).
-            const float voxel = 4.0f / float(grid.nx());
-            ears::writeVdbGrid(
-                cloudPath, grid, voxel,
-                ears::Vec3(-2.0f + 0.5f * voxel, 0.5f * voxel, -1.4f + 0.5f * voxel));
-            std::cout << "Wrote " << cloudPath << " (" << grid.nx() << "x" << grid.ny() << "x"
-                      << grid.nz() << " voxels)" << std::endl;
+            // Brick by brick, so that a cloud far too large to hold densely (2048 voxels
+            // across is 3 * 10^9 voxels in its box) is written in memory that follows its
+            // active voxels. The cloud spans x in [-2, 2], y in [0, 2], z in [-1.4, 1.4].
+            const auto start = std::chrono::steady_clock::now();
+            int res[3];
+            ears::cloudResolution(cloud, res);
+            const float voxel = 4.0f / float(res[0]);
+            const size_t active = ears::writeVdbBricks(
+                cloudPath, res, voxel,
+                ears::Vec3(-2.0f + 0.5f * voxel, 0.5f * voxel, -1.4f + 0.5f * voxel),
+                [&](const ears::SparseGrid::BrickCoord& b, float* values) {
+                    return ears::makeCloudBrick(cloud, b.x, b.y, b.z, values);
+                });
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::cout << "Wrote " << cloudPath << " (" << res[0] << "x" << res[1] << "x" << res[2]
+                      << " voxels, " << active << " active, " << std::fixed << std::setprecision(1)
+                      << seconds << " s)" << std::endl;
             return 0;
         } catch (const std::exception& e) {
             std::cerr << "error: " << e.what() << std::endl;

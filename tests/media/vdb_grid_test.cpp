@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -138,6 +140,59 @@ TEST(VdbGrid, WriteRoundTrip) {
                 ASSERT_NEAR(f.eval(Vec3(-1 + 0.25f * x, 0.25f * y, 2 + 0.25f * z)).r,
                             grid.voxel(x, y, z).r, 1e-4f)
                     << x << " " << y << " " << z;
+}
+
+void expectVdbErrorListing(const std::string& path, const std::string& grid,
+                           const std::vector<std::string>& names) {
+    try {
+        loadVdbGrid(path, grid);
+        ADD_FAILURE() << "no error for " << path << " grid " << grid;
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path), std::string::npos) << msg;
+        EXPECT_NE(msg.find("'" + grid + "'"), std::string::npos) << msg;
+        for (const std::string& name : names) EXPECT_NE(msg.find(name), std::string::npos) << msg;
+    }
+}
+
+TEST(VdbGrid, GridsOfOneFileArePickedByName) {
+    openvdb::initialize();
+    const std::string path = tempPath("two.vdb");
+    openvdb::GridPtrVec grids;
+    for (const auto& [name, value] : {std::pair{"density", 2.0f}, std::pair{"temperature", 7.0f}}) {
+        auto grid = openvdb::FloatGrid::create(0.0f);
+        grid->setName(name);
+        auto acc = grid->getAccessor();
+        for (int i = 0; i < 4; ++i) acc.setValue(openvdb::Coord(i, 0, 0), value);
+        grids.push_back(grid);
+    }
+    openvdb::io::File(path).write(grids);
+    const VdbGrid density = loadVdbGrid(path, "density");
+    const VdbGrid temperature = loadVdbGrid(path, "temperature");
+    EXPECT_EQ(density.grid->maxValue(), 2.0f);
+    EXPECT_EQ(temperature.grid->maxValue(), 7.0f);
+    expectVdbErrorListing(path, "albedo", {"density", "temperature"});
+    std::remove(path.c_str());
+}
+
+// Two voxels 4000 voxels apart on every axis: a dense box would hold 6 * 10^10 voxels.
+TEST(VdbGrid, MemoryFollowsTheActiveVoxelsNotTheirBox) {
+    openvdb::initialize();
+    const std::string path = tempPath("far.vdb");
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName("density");
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(0.01));
+    grid->getAccessor().setValue(openvdb::Coord(-7, 0, 3), 1.5f);
+    grid->getAccessor().setValue(openvdb::Coord(3993, 4000, 4003), 2.5f);
+    openvdb::io::File(path).write({grid});
+    const VdbGrid g = loadVdbGrid(path);
+    std::remove(path.c_str());
+    EXPECT_EQ(g.activeVoxels, 2u);
+    EXPECT_LT(g.grid->memoryBytes(), size_t(8) << 20);
+    const GridField f = VolumeGrid::makeVdb(g.grid, g.unitToWorld, path)->place(Transform(), false);
+    EXPECT_FLOAT_EQ(f.eval(Vec3(-0.07f, 0.0f, 0.03f)).r, 1.5f);
+    EXPECT_FLOAT_EQ(f.eval(Vec3(39.93f, 40.0f, 40.03f)).r, 2.5f);
+    EXPECT_FLOAT_EQ(f.eval(Vec3(20.0f, 20.0f, 20.0f)).r, 0.0f);
 }
 
 void expectVdbError(const std::string& path, const std::string& grid, const std::string& needle) {

@@ -1,0 +1,227 @@
+// The sparse brick grid gives the dense grid's values bit for bit; its hierarchical
+// majorants bound every lookup along every ray (brute force), cover the ray with contiguous
+// segments, are no looser than the one-voxel slack says, and cross empty space in one
+// segment per run of empty blocks. Transmittance through a sparse medium is unbiased.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/warp.h"
+#include "media/heterogeneous_medium.h"
+#include "media/hierarchical_majorants.h"
+#include "media/reference_tracking.h"
+#include "media/sparse_grid.h"
+#include "media_test_util.h"
+
+namespace ears {
+namespace {
+
+// Blobs of random values over zero background, placed so that bricks are partly filled,
+// whole bricks and blocks are empty, and data touches brick faces and the grid's edges.
+DenseGrid blobGrid(Pcg32& rng, int nx, int ny, int nz) {
+    std::vector<float> data(size_t(nx) * ny * nz, 0.0f);
+    const Vec3 centres[] = {Vec3(0.2f, 0.3f, 0.25f), Vec3(0.75f, 0.6f, 0.5f), Vec3(1, 1, 0)};
+    for (int z = 0; z < nz; ++z)
+        for (int y = 0; y < ny; ++y)
+            for (int x = 0; x < nx; ++x) {
+                const Vec3 u(float(x) / nx, float(y) / ny, float(z) / nz);
+                for (const Vec3& c : centres)
+                    if (length(u - c) < 0.18f && rng.nextFloat() < 0.8f)
+                        data[(size_t(z) * ny + y) * nx + x] = 0.1f + 5.0f * rng.nextFloat();
+            }
+    return DenseGrid(nx, ny, nz, 1, std::move(data));
+}
+
+TEST(SparseGrid, MatchesTheDenseGridBitForBit) {
+    Pcg32 rng(3, 1);
+    const DenseGrid dense = blobGrid(rng, 37, 29, 45);
+    const SparseGrid sparse = SparseGrid::fromDense(dense);
+    size_t nonZero = 0;
+    for (int z = 0; z < 45; ++z)
+        for (int y = 0; y < 29; ++y)
+            for (int x = 0; x < 37; ++x) {
+                ASSERT_EQ(sparse.voxel(x, y, z), dense.voxel(x, y, z).r)
+                    << x << " " << y << " " << z;
+                nonZero += dense.voxel(x, y, z).r != 0.0f;
+            }
+    EXPECT_EQ(sparse.nonZeroVoxels(), nonZero);
+    EXPECT_EQ(sparse.maxValue(), dense.maxValue().r);
+    for (int i = 0; i < 200000; ++i) {
+        // Continuous points beyond the edges too (both clamp), and on brick faces.
+        Vec3 p(rng.nextFloat() * 39 - 1, rng.nextFloat() * 31 - 1, rng.nextFloat() * 47 - 1);
+        if (i % 4 == 0) p[i % 3] = float(8 * (i % 5));
+        ASSERT_EQ(sparse.lookup(p), dense.lookup(p).r) << p.x << " " << p.y << " " << p.z;
+        ASSERT_EQ(sparse.lookupNearest(p), dense.lookupNearest(p).r);
+    }
+}
+
+TEST(SparseGrid, MemoryFollowsTheOccupiedBricks) {
+    // One 10^3 blob in a 1000^3 box: dense storage would take 4 GB.
+    std::vector<SparseGrid::BrickCoord> bricks;
+    for (int z = 60; z < 62; ++z)
+        for (int y = 60; y < 62; ++y)
+            for (int x = 60; x < 62; ++x) bricks.push_back({x, y, z});
+    const SparseGrid grid(1000, 1000, 1000, bricks, [](const SparseGrid::BrickCoord& b, float* v) {
+        for (int i = 0; i < 512; ++i) v[i] = float(b.x + i % 8);
+    });
+    EXPECT_EQ(grid.nonZeroVoxels(), 8u * 512u);
+    EXPECT_LT(grid.memoryBytes(), size_t(1) << 20);
+    EXPECT_EQ(grid.voxel(60 * 8 + 3, 60 * 8, 61 * 8), 63.0f);
+    EXPECT_EQ(grid.voxel(10, 10, 10), 0.0f);
+    const HierarchicalMajorants majorants(grid);
+    EXPECT_LT(majorants.memoryBytes(), size_t(1) << 20);
+    EXPECT_EQ(majorants.blockMax(0, 0, 0), 0.0f);
+    EXPECT_EQ(majorants.blockMax(3, 3, 3), 61.0f + 7.0f);
+}
+
+// Brick bounds are exactly the extrema over the voxels [8b - 1, 8b + 9] (the trilinear
+// support plus one voxel of slack), and block bounds the extrema of their bricks.
+TEST(HierarchicalMajorants, BoundsAreTheSlackRegionsExtrema) {
+    Pcg32 rng(5, 2);
+    const DenseGrid dense = blobGrid(rng, 150, 40, 70);
+    const SparseGrid sparse = SparseGrid::fromDense(dense);
+    const HierarchicalMajorants m(sparse);
+    const int res[3] = {150, 40, 70};
+    for (int bz = 0; bz < m.bricks(2); ++bz)
+        for (int by = 0; by < m.bricks(1); ++by)
+            for (int bx = 0; bx < m.bricks(0); ++bx) {
+                const int b[3] = {bx, by, bz};
+                int lo[3], hi[3];
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = std::max(8 * b[a] - 1, 0);
+                    hi[a] = std::min(8 * b[a] + 9, res[a] - 1);
+                }
+                float mx = 0, mn = kInfinity;
+                for (int z = lo[2]; z <= hi[2]; ++z)
+                    for (int y = lo[1]; y <= hi[1]; ++y)
+                        for (int x = lo[0]; x <= hi[0]; ++x) {
+                            mx = std::max(mx, dense.voxel(x, y, z).r);
+                            mn = std::min(mn, dense.voxel(x, y, z).r);
+                        }
+                ASSERT_EQ(m.brickMax(bx, by, bz), mx) << bx << " " << by << " " << bz;
+                ASSERT_EQ(m.brickMin(bx, by, bz), mn) << bx << " " << by << " " << bz;
+                ASSERT_LE(m.brickMax(bx, by, bz), m.blockMax(bx / 16, by / 16, bz / 16));
+                ASSERT_GE(m.brickMin(bx, by, bz), m.blockMin(bx / 16, by / 16, bz / 16));
+            }
+}
+
+HeterogeneousMedium sparseMedium(const std::shared_ptr<const SparseGrid>& grid,
+                                 const Transform& unitToWorld, float scale) {
+    HeterogeneousMediumDesc desc;
+    desc.density = GridField(grid, unitToWorld, SampleLayout::NodeCentred);
+    desc.scale = scale;
+    desc.albedo = GridField::constant(Rgb(0.6f));
+    desc.phase = std::make_shared<IsotropicPhase>();
+    return HeterogeneousMedium(std::move(desc));
+}
+
+TEST(HierarchicalMajorants, BoundEveryLookupAndCoverTheRay) {
+    Pcg32 rng(9, 4);
+    const auto grid =
+        std::make_shared<const SparseGrid>(SparseGrid::fromDense(blobGrid(rng, 300, 90, 140)));
+    // A rotated, non-uniformly scaled placement.
+    const Transform place = Transform::translate(Vec3(0.5f, -1, 2)) *
+                            Transform::rotate(Vec3(1, 2, 3), 30.0f) *
+                            Transform::scale(Vec3(3, 1, 1.5f));
+    const HeterogeneousMedium medium = sparseMedium(grid, place, 2.0f);
+    const Bounds3 box = medium.bounds();
+    int zeroSegments = 0;
+    for (int r = 0; r < 4000; ++r) {
+        const Vec3 o = box.lo + (box.hi - box.lo) * Vec3(rng.nextFloat() * 1.4f - 0.2f,
+                                                         rng.nextFloat() * 1.4f - 0.2f,
+                                                         rng.nextFloat() * 1.4f - 0.2f);
+        Vec3 d = squareToUniformSphere(rng.next2D());
+        if (r % 10 == 0) d = Vec3(0, 0, 0), d[r % 3] = (r % 20 == 0) ? 1.0f : -1.0f;
+        const Ray ray{o, d};
+        const float tMax = 3.0f * length(box.extent());
+        MajorantIterator it = medium.majorants(ray, 0.0f, tMax);
+        MajorantSegment seg;
+        float prevEnd = -1, first = -1;
+        while (it.next(seg)) {
+            ASSERT_LE(seg.tMin, seg.tMax);
+            if (prevEnd >= 0) {
+                ASSERT_EQ(seg.tMin, prevEnd) << "segments not contiguous";
+            }
+            if (first < 0) first = seg.tMin;
+            prevEnd = seg.tMax;
+            zeroSegments += seg.sigmaMaj.isBlack();
+            for (int k = 0; k < 6; ++k) {
+                const float t =
+                    seg.tMin + (seg.tMax - seg.tMin) * (k < 2 ? float(k) : rng.nextFloat());
+                const float s = medium.at(ray.at(t)).sigmaT().r;
+                ASSERT_LE(s, seg.sigmaMaj.r * (1 + 1e-5f) + 1e-6f) << "ray " << r << " t " << t;
+                ASSERT_GE(s, seg.sigmaMin.r * (1 - 1e-5f) - 1e-6f) << "ray " << r << " t " << t;
+            }
+        }
+        // Every non-zero lookup on the ray lies inside the covered interval.
+        for (int k = 0; k < 64; ++k) {
+            const float t = tMax * (k + rng.nextFloat()) / 64;
+            if (medium.at(ray.at(t)).sigmaT().r > 0) {
+                ASSERT_GE(t, first) << "ray " << r;
+                ASSERT_LE(t, prevEnd) << "ray " << r;
+            }
+        }
+    }
+    EXPECT_GT(zeroSegments, 0);
+}
+
+TEST(HierarchicalMajorants, EmptyBlocksCostOneSegmentPerRun) {
+    // Data in one brick at the corner of a 2048 x 512 x 512 box (16 x 4 x 4 blocks).
+    const auto grid = std::make_shared<const SparseGrid>(
+        2048, 512, 512, std::vector<SparseGrid::BrickCoord>{{0, 0, 0}},
+        [](const SparseGrid::BrickCoord&, float* v) { std::fill(v, v + 512, 1.0f); });
+    const HeterogeneousMedium medium =
+        sparseMedium(grid, Transform::scale(Vec3(2047, 511, 511)), 1);
+    // Along x at the far side of the box: 16 empty blocks, one segment.
+    const auto count = [&](const Ray& ray) {
+        MajorantIterator it = medium.majorants(ray, 0.0f, 1e5f);
+        MajorantSegment seg;
+        int n = 0;
+        while (it.next(seg)) ++n;
+        return n;
+    };
+    EXPECT_EQ(count(Ray{Vec3(-1, 300, 300), Vec3(1, 0, 0)}), 1);
+    EXPECT_EQ(count(Ray{Vec3(-1, 300, 300), normalize(Vec3(1, 0.1f, -0.05f))}), 1);
+    // Through the occupied corner: the corner block's brick cells, then one empty run.
+    const int corner = count(Ray{Vec3(-1, 4, 4), Vec3(1, 0, 0)});
+    EXPECT_GE(corner, 3);
+    EXPECT_LE(corner, 16 + 1);
+}
+
+TEST(SparseGrid, TransmittanceEstimatorsAreUnbiasedThroughASparseMedium) {
+    Pcg32 rng(21, 6);
+    const auto grid =
+        std::make_shared<const SparseGrid>(SparseGrid::fromDense(blobGrid(rng, 80, 60, 70)));
+    const HeterogeneousMedium medium = sparseMedium(
+        grid, Transform::translate(Vec3(-1, -1, -1)) * Transform::scale(Vec3(2)), 0.4f);
+    for (int r = 0; r < 3; ++r) {
+        const Vec3 d = squareToUniformSphere(rng.next2D());
+        // Through the second blob, centred at world (0.5, 0.2, 0).
+        const Ray ray{Vec3(0.5f + 0.05f * r, 0.2f, -0.05f * r) - d * 2.0f, d};
+        const float tMax = 4.0f;
+        const int steps = 40000;
+        double tau = 0;
+        for (int i = 0; i < steps; ++i)
+            tau += medium.at(ray.at((i + 0.5f) * tMax / steps)).sigmaT().r;
+        tau *= double(tMax) / steps;
+        ASSERT_GT(tau, 0.1);
+        const double truth = std::exp(-tau);
+        std::vector<double> ratio, residual, delta;
+        TrackingWork work;
+        for (int i = 0; i < 20000; ++i) {
+            ratio.push_back(ratioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
+            residual.push_back(
+                residualRatioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
+            delta.push_back(deltaTrack(medium, ray, 0, tMax, 0, rng, work).collided ? 0.0 : 1.0);
+        }
+        test::expectUnbiased(ratio, truth, "ratio tracking");
+        test::expectUnbiased(residual, truth, "residual ratio tracking");
+        test::expectUnbiased(delta, truth, "delta tracking");
+        EXPECT_FALSE(work.limitHit);
+    }
+}
+
+}  // namespace
+}  // namespace ears
