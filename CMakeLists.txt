@@ -12,6 +12,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EARS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EARS_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+# CI builds with warnings as errors (.ci/run); a user's newer compiler should not fail.
+option(EARS_WERROR "Treat compiler warnings as errors" OFF)
 # Sanitizers for the whole build, e.g. -DEARS_SANITIZE=address,undefined or thread
 # (scripts/sanitize.sh builds into build-<name> and runs the tests under them).
 set(EARS_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
@@ -42,12 +44,23 @@ find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-# OpenVDB ships only a find-module; it lives in its own cmake folder.
-file(GLOB _openvdb_module_dirs /usr/lib/*/cmake/OpenVDB /usr/lib/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
-list(APPEND CMAKE_MODULE_PATH ${_openvdb_module_dirs})
+# OpenVDB ships only a find-module (FindOpenVDB.cmake) in its own cmake folder under the
+# library directory; search the usual prefixes (or -DOpenVDB_MODULE_DIR=...) for it.
+find_path(OpenVDB_MODULE_DIR FindOpenVDB.cmake
+          PATH_SUFFIXES lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB lib/cmake/OpenVDB
+                        lib64/cmake/OpenVDB
+          DOC "Folder holding OpenVDB's FindOpenVDB.cmake")
+if(NOT OpenVDB_MODULE_DIR)
+  message(FATAL_ERROR "FindOpenVDB.cmake not found: install libopenvdb-dev "
+                      "(scripts/install-deps.sh) or pass -DOpenVDB_MODULE_DIR=<folder>")
+endif()
+list(APPEND CMAKE_MODULE_PATH ${OpenVDB_MODULE_DIR})
 find_package(OpenVDB REQUIRED)
 
 set(EARS_WARNINGS -Wall -Wextra)
+if(EARS_WERROR)
+  list(APPEND EARS_WARNINGS -Werror)
+endif()
 
 # Every room is a static library; sources are picked up by folder so that adding a file
 # needs no edit here.
@@ -84,6 +97,15 @@ file(GLOB EARS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(ears ${EARS_APP_SOURCES})
 target_compile_options(ears PRIVATE ${EARS_WARNINGS})
 target_link_libraries(ears PRIVATE ears_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# `cmake --install build [--prefix DIR]`: the renderer (its libraries are static), the
+# project's scenes (without generated grids) and the documentation.
+include(GNUInstallDirs)
+install(TARGETS ears RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ears/scenes
+        PATTERN "*.vdb" EXCLUDE)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(EARS_BUILD_TESTS)
   enable_testing()

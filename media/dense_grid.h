@@ -36,7 +36,7 @@ public:
     // Trilinear interpolation at continuous index coordinates (voxel centres at integers),
     // clamped to the edge voxels. Inline, with a scalar path for one channel: the media
     // call it at every tentative collision.
-    Rgb lookup(const Vec3& index) const {
+    EARS_ALWAYS_INLINE Rgb lookup(const Vec3& index) const {
         const int res[3] = {nx_, ny_, nz_};
         int i0[3], i1[3];
         float w[3];

@@ -34,7 +34,7 @@ public:
     // An affine placement (every one a scene file can make) maps the point straight to
     // index coordinates in float, a dozen flops; a projective one goes through the exact
     // double-precision transform.
-    Rgb eval(const Vec3& pWorld) const {
+    EARS_ALWAYS_INLINE Rgb eval(const Vec3& pWorld) const {
         if (isConstant()) return constant_;
         if (!affine_) return evalUnit(worldToUnit_.applyPoint(pWorld));
         const Vec3 i = worldToIndex(pWorld);
@@ -103,7 +103,7 @@ public:
 private:
     // Index coordinates of the unit cube: voxels lo .. hi per axis, as `layout_` places them.
     void setPlacement(const int lo[3], const int hi[3]);
-    Rgb lookupIndex(const Vec3& i) const {
+    EARS_ALWAYS_INLINE Rgb lookupIndex(const Vec3& i) const {
         if (sparse_) return Rgb(nearest_ ? sparse_->lookupNearest(i) : sparse_->lookup(i));
         return nearest_ ? grid_->lookupNearest(i) : grid_->lookup(i);
     }

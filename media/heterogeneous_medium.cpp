@@ -19,8 +19,9 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     emissive_ = desc_.emissionScale > 0 && (e.r > 0 || e.g > 0 || e.b > 0);
     if (const SparseGrid* sparse = desc_.density.sparse()) {
         hierarchical_ = HierarchicalMajorants(*sparse);
-        brickLo_ = desc_.density.indexLo() * (1.0f / SparseGrid::kBrick);
-        brickHi_ = desc_.density.indexHi() * (1.0f / SparseGrid::kBrick);
+        const float toCells = 1.0f / float(hierarchical_.cellVoxels());
+        cellLo_ = desc_.density.indexLo() * toCells;
+        cellHi_ = desc_.density.indexHi() * toCells;
     } else if (!desc_.density.isConstant()) {
         majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
     }
@@ -35,9 +36,9 @@ MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, floa
     if (desc_.density.sparse()) {
         Vec3 o, d;
         desc_.density.worldToIndexRay(ray.o, ray.d, o, d);
-        constexpr float toBricks = 1.0f / SparseGrid::kBrick;
-        return MajorantIterator::hierarchical(hierarchical_, o * toBricks, d * toBricks, brickLo_,
-                                              brickHi_, tMin, tMax, scaleRgb_);
+        const float toCells = 1.0f / float(hierarchical_.cellVoxels());
+        return MajorantIterator::hierarchical(hierarchical_, o * toCells, d * toCells, cellLo_,
+                                              cellHi_, tMin, tMax, scaleRgb_);
     }
     return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnitPoint(ray.o),
                                  desc_.density.worldToUnitVector(ray.d), tMin, tMax, scaleRgb_);

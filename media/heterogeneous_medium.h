@@ -36,7 +36,7 @@ public:
     bool isHomogeneous() const override { return false; }
     bool isEmissive() const override { return emissive_; }
     // Inline: the tracking loops call it at every tentative collision (media/tracking.h).
-    MediumSample at(const Vec3& p) const override {
+    EARS_ALWAYS_INLINE MediumSample at(const Vec3& p) const override {
         MediumSample s;
         const Rgb sigmaT = desc_.density.eval(p) * desc_.scale;
         if (sigmaT.isBlack()) return s;  // empty space: skip the albedo and emission lookups
@@ -59,7 +59,7 @@ private:
     HeterogeneousMediumDesc desc_;
     MajorantGrid majorantGrid_;
     HierarchicalMajorants hierarchical_;
-    Vec3 brickLo_, brickHi_;  // the density's index box in brick cells
+    Vec3 cellLo_, cellHi_;  // the density's index box in majorant cells
     Rgb scaleRgb_;
     bool emissive_ = false;
     Bounds3 bounds_;

@@ -148,9 +148,12 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
     it.tCur_ = t0;
     it.tEnd_ = t1;
     it.maj_ = scale;
-    it.o_ = o;
-    it.d_ = d;
-    constexpr float kBlockCells = float(HierarchicalMajorants::kBlock);
+    for (int a = 0; a < 3; ++a) {
+        it.o_[a] = o[a];
+        it.d_[a] = d[a];
+        it.invD_[a] = d[a] == 0.0f ? 0.0f : 1.0f / d[a];
+    }
+    const float kBlockCells = float(majorants.blockCells());
     const Vec3 p = o + d * t0;
     for (int a = 0; a < 3; ++a) {
         const int n = majorants.blocks(a);
@@ -174,7 +177,22 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
         }
         it.nextT_[a] = std::max(it.nextT_[a], t0);
     }
+    // Most rays start in a non-empty block: set up its cell walk now rather than on the
+    // first next().
+    if (majorants.blockMax(it.cell_[0], it.cell_[1], it.cell_[2]) > 0.0f) it.enterBlock();
     return it;
+}
+
+bool MajorantIterator::enterNextBlock(MajorantSegment& seg) {
+    const float t0 = tCur_;
+    while (tCur_ < tEnd_ && !(hier_->blockMax(cell_[0], cell_[1], cell_[2]) > 0.0f))
+        advanceBlock();
+    if (tCur_ > t0 || !(tCur_ < tEnd_)) {
+        seg = {t0, std::min(tCur_, tEnd_), Rgb(0.0f), Rgb(0.0f)};
+        return false;
+    }
+    enterBlock();
+    return true;
 }
 
 void MajorantIterator::enterBlock() {
@@ -182,26 +200,26 @@ void MajorantIterator::enterBlock() {
     if (nextT_[1] < nextT_[axis]) axis = 1;
     if (nextT_[2] < nextT_[axis]) axis = 2;
     blockExitT_ = std::min(nextT_[axis], tEnd_);
-    const Vec3 p = o_ + d_ * tCur_;
     for (int a = 0; a < 3; ++a) {
-        const int first = cell_[a] * HierarchicalMajorants::kBlock;
-        const int last = std::min(first + HierarchicalMajorants::kBlock, hier_->bricks(a)) - 1;
-        const int b = std::clamp(int(std::floor(p[a])), first, last);
-        brick_[a] = b;
+        const float p = o_[a] + d_[a] * tCur_;
+        const int first = cell_[a] * hier_->blockCells();
+        const int last = std::min(first + hier_->blockCells(), hier_->cells(a)) - 1;
+        const int b = std::clamp(int(std::floor(p)), first, last);
+        inner_[a] = b;
         if (d_[a] == 0.0f) {
-            brickNextT_[a] = kInfinity;
-            brickDeltaT_[a] = kInfinity;
-            brickStop_[a] = -2;
+            innerNextT_[a] = kInfinity;
+            innerDeltaT_[a] = kInfinity;
+            innerStop_[a] = -2;
         } else if (d_[a] > 0.0f) {
-            brickNextT_[a] = (float(b + 1) - o_[a]) / d_[a];
-            brickDeltaT_[a] = 1.0f / d_[a];
-            brickStop_[a] = last + 1;
+            innerNextT_[a] = (float(b + 1) - o_[a]) * invD_[a];
+            innerDeltaT_[a] = invD_[a];
+            innerStop_[a] = last + 1;
         } else {
-            brickNextT_[a] = (float(b) - o_[a]) / d_[a];
-            brickDeltaT_[a] = -1.0f / d_[a];
-            brickStop_[a] = first - 1;
+            innerNextT_[a] = (float(b) - o_[a]) * invD_[a];
+            innerDeltaT_[a] = -invD_[a];
+            innerStop_[a] = first - 1;
         }
-        brickNextT_[a] = std::max(brickNextT_[a], tCur_);
+        innerNextT_[a] = std::max(innerNextT_[a], tCur_);
     }
     inBlock_ = true;
 }

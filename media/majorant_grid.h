@@ -8,9 +8,9 @@
 // MajorantIterator: a small value type (no allocation, no virtual calls) that yields the
 // segments [tMin, tMax) of a world ray over which the majorant is constant: either one
 // closed-form segment (homogeneous and constant media), the cells of a MajorantGrid
-// visited by a 3D DDA, or the blocks and brick cells of a sparse grid's
+// visited by a 3D DDA, or the blocks and cells of a sparse grid's
 // HierarchicalMajorants (a DDA over blocks, and inside each non-empty block one over its
-// brick cells; consecutive empty blocks come out as a single segment of majorant 0).
+// cells; consecutive empty blocks come out as a single segment of majorant 0).
 #pragma once
 
 #include <algorithm>
@@ -65,23 +65,49 @@ public:
     static MajorantIterator dda(const MajorantGrid& grid, const Vec3& o, const Vec3& d, float tMin,
                                 float tMax, const Rgb& scale);
 
-    // The brick cells of a sparse grid's majorants crossed within [tMin, tMax] by a ray in
-    // brick-cell coordinates (index coordinates / 8): origin `o`, direction `d` (t stays the
-    // world ray parameter), clipped to the box [lo, hi] of the same coordinates.
+    // The cells of a sparse grid's majorants crossed within [tMin, tMax] by a ray in cell
+    // coordinates (index coordinates / majorants.cellVoxels()): origin `o`, direction `d`
+    // (t stays the world ray parameter), clipped to the box [lo, hi] of the same coordinates.
     static MajorantIterator hierarchical(const HierarchicalMajorants& majorants, const Vec3& o,
                                          const Vec3& d, const Vec3& lo, const Vec3& hi, float tMin,
                                          float tMax, const Rgb& scale);
 
     // Writes the next segment and returns true, or returns false at the end. Inline: the
     // walks call it once per cell crossed.
-    bool next(MajorantSegment& seg) {
+    EARS_ALWAYS_INLINE bool next(MajorantSegment& seg) {
         if (!(tCur_ < tEnd_)) return false;
         if (single_) {
             seg = {tCur_, tEnd_, maj_, min_};
             tCur_ = tEnd_;
             return true;
         }
-        if (hier_) return nextHierarchical(seg);
+        if (hier_) {
+            // Crossing into the next non-empty block (or over a run of empty ones, which
+            // is a segment of its own) is out of line; the step inside a block is not.
+            if (!inBlock_ && !enterNextBlock(seg)) return true;
+            int axis = 0;
+            if (innerNextT_[1] < innerNextT_[axis]) axis = 1;
+            if (innerNextT_[2] < innerNextT_[axis]) axis = 2;
+            float tExit = std::min(innerNextT_[axis], blockExitT_);
+            // The last cell along an axis ends where the block does (no gap by rounding).
+            const bool leaving =
+                !(tExit < blockExitT_) || inner_[axis] + step_[axis] == innerStop_[axis];
+            if (leaving) tExit = blockExitT_;
+            seg.tMin = tCur_;
+            seg.tMax = tExit;
+            const float* bounds = hier_->cellBounds(inner_[0], inner_[1], inner_[2]);
+            seg.sigmaMaj = maj_ * bounds[0];
+            seg.sigmaMin = maj_ * bounds[1];
+            if (leaving) {
+                inBlock_ = false;
+                advanceBlock();
+            } else {
+                tCur_ = tExit;
+                inner_[axis] += step_[axis];
+                innerNextT_[axis] += innerDeltaT_[axis];
+            }
+            return true;
+        }
         if (!grid_) return false;
         int axis = 0;
         if (nextT_[1] < nextT_[axis]) axis = 1;
@@ -109,41 +135,12 @@ private:
         if (cell_[axis] == stop_[axis]) tCur_ = tEnd_;
         nextT_[axis] += deltaT_[axis];
     }
-    // Starts the brick-cell DDA inside the current (non-empty) block at tCur_.
+    // Starts the cell DDA inside the current (non-empty) block at tCur_.
     void enterBlock();
-    bool nextHierarchical(MajorantSegment& seg) {
-        if (!inBlock_) {
-            const float t0 = tCur_;
-            while (tCur_ < tEnd_ && !(hier_->blockMax(cell_[0], cell_[1], cell_[2]) > 0.0f))
-                advanceBlock();
-            if (tCur_ > t0 || !(tCur_ < tEnd_)) {
-                seg = {t0, std::min(tCur_, tEnd_), Rgb(0.0f), Rgb(0.0f)};
-                return true;
-            }
-            enterBlock();
-        }
-        int axis = 0;
-        if (brickNextT_[1] < brickNextT_[axis]) axis = 1;
-        if (brickNextT_[2] < brickNextT_[axis]) axis = 2;
-        float tExit = std::min(brickNextT_[axis], blockExitT_);
-        // The last brick cell along an axis ends where the block does (no gap by rounding).
-        const bool leaving =
-            !(tExit < blockExitT_) || brick_[axis] + step_[axis] == brickStop_[axis];
-        if (leaving) tExit = blockExitT_;
-        seg.tMin = tCur_;
-        seg.tMax = tExit;
-        seg.sigmaMaj = maj_ * hier_->brickMax(brick_[0], brick_[1], brick_[2]);
-        seg.sigmaMin = maj_ * hier_->brickMin(brick_[0], brick_[1], brick_[2]);
-        if (leaving) {
-            inBlock_ = false;
-            advanceBlock();
-        } else {
-            tCur_ = tExit;
-            brick_[axis] += step_[axis];
-            brickNextT_[axis] += brickDeltaT_[axis];
-        }
-        return true;
-    }
+    // Skips empty blocks from tCur_ and enters the next non-empty one. Returns false when
+    // it passed a run of empty blocks (then written to `seg`, majorant 0) or reached the
+    // end; true when a block was entered and its first cell is next.
+    bool enterNextBlock(MajorantSegment& seg);
 
     const MajorantGrid* grid_ = nullptr;
     const HierarchicalMajorants* hier_ = nullptr;
@@ -152,13 +149,15 @@ private:
     Rgb maj_, min_;  // single segment bounds, or the grid scale
     int cell_[3] = {0, 0, 0}, step_[3] = {0, 0, 0}, stop_[3] = {0, 0, 0};
     float nextT_[3] = {0, 0, 0}, deltaT_[3] = {0, 0, 0};
-    // Hierarchical walks: the ray in brick-cell coordinates, and the DDA over the brick
-    // cells of the current block (cell_ ... deltaT_ then walk the blocks).
-    Vec3 o_{0.0f}, d_{0.0f};
+    // Hierarchical walks: the ray in cell coordinates, and the DDA over the cells of the
+    // current block (cell_ ... deltaT_ then walk the blocks). Set by hierarchical() and
+    // enterBlock() before any use, and deliberately not initialised otherwise: every
+    // single-segment and dense walk would pay for zeroing them.
     bool inBlock_ = false;
-    float blockExitT_ = 0;
-    int brick_[3] = {0, 0, 0}, brickStop_[3] = {0, 0, 0};
-    float brickNextT_[3] = {0, 0, 0}, brickDeltaT_[3] = {0, 0, 0};
+    float o_[3], d_[3], invD_[3];
+    float blockExitT_;
+    int inner_[3], innerStop_[3];
+    float innerNextT_[3], innerDeltaT_[3];
 };
 
 }  // namespace ears

@@ -80,7 +80,7 @@ public:
     }
     // Trilinear interpolation at continuous index coordinates, clamped to the edge voxels;
     // the same arithmetic as DenseGrid::lookup, so both give the same value bit for bit.
-    float lookup(const Vec3& index) const {
+    EARS_ALWAYS_INLINE float lookup(const Vec3& index) const {
         int i0[3];
         float w[3];
         for (int a = 0; a < 3; ++a) {

@@ -8,6 +8,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <mutex>
 #include <sstream>
@@ -24,10 +26,90 @@ void initializeOpenVdb() {
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
+// Checks the structure OpenVDB trusts before it reads a file: the header, the file
+// metadata and every grid descriptor, with each grid's byte range inside the file.
+// OpenVDB seeks to and reads from these offsets unchecked: on a truncated file it reads
+// uninitialised memory, prints junk or loads an empty grid. Throws InputError naming the
+// file and what is wrong. Files older than format version 220 (OpenVDB 2, 2013) are left
+// to OpenVDB.
+void validateVdbFile(const std::string& path) {
+    std::error_code ec;
+    const uint64_t size = std::filesystem::file_size(path, ec);
+    if (ec) return;  // missing or unreadable: OpenVDB's open gives the message
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return;
+    uint64_t pos = 0;
+    const auto fail = [&](const std::string& what) {
+        throw InputError(path + ": not a valid OpenVDB file (" + what + " at byte " +
+                         std::to_string(pos) + " of " + std::to_string(size) +
+                         "; truncated or corrupt?)");
+    };
+    const auto read = [&](void* dst, uint64_t n, const char* what) {
+        if (n > size - pos) fail(std::string("the file ends inside ") + what);
+        in.read(static_cast<char*>(dst), std::streamsize(n));
+        if (!in) fail(std::string("cannot read ") + what);
+        pos += n;
+    };
+    const auto skip = [&](uint64_t n, const char* what) {
+        if (n > size - pos) fail(std::string("the file ends inside ") + what);
+        pos += n;
+        in.seekg(std::streamoff(pos));
+    };
+    const auto readU32 = [&](const char* what) {
+        uint32_t v = 0;
+        read(&v, 4, what);
+        return v;
+    };
+    const auto readI64 = [&](const char* what) {
+        int64_t v = 0;
+        read(&v, 8, what);
+        return v;
+    };
+    const auto readString = [&](const char* what) {
+        const uint32_t n = readU32(what);
+        std::string s(std::min<uint64_t>(n, size - pos), '\0');
+        if (n > size - pos) fail(std::string("the file ends inside ") + what);
+        read(s.data(), n, what);
+        return s;
+    };
+    int64_t magic = 0;
+    read(&magic, 8, "the header");
+    if (magic != int64_t(0x56444220)) fail("no OpenVDB magic number");
+    const uint32_t version = readU32("the header");
+    if (version < 220) return;
+    skip(8, "the header");  // library major and minor version
+    char hasOffsets = 0;
+    read(&hasOffsets, 1, "the header");
+    skip(36, "the header");  // the file's UUID
+    if (!hasOffsets) return;  // streamed files carry no grid offsets to check
+    const uint32_t metadataCount = readU32("the file metadata");
+    for (uint32_t i = 0; i < metadataCount; ++i) {
+        readString("a metadata name");
+        readString("a metadata type");
+        skip(readU32("a metadata value"), "a metadata value");
+    }
+    const uint32_t gridCount = readU32("the grid count");
+    for (uint32_t i = 0; i < gridCount; ++i) {
+        const std::string name = readString("a grid descriptor");
+        readString("a grid descriptor");  // type
+        readString("a grid descriptor");  // instance parent
+        const int64_t gridPos = readI64("a grid descriptor");
+        const int64_t blockPos = readI64("a grid descriptor");
+        const int64_t endPos = readI64("a grid descriptor");
+        if (gridPos < int64_t(pos) || blockPos < gridPos || endPos < blockPos)
+            fail("grid '" + name + "' has inconsistent offsets");
+        if (uint64_t(endPos) > size)
+            fail("grid '" + name + "' ends at byte " + std::to_string(endPos));
+        pos = uint64_t(endPos);
+        in.seekg(std::streamoff(pos));
+    }
+}
+
 }  // namespace
 
 VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     initializeOpenVdb();
+    validateVdbFile(path);
     openvdb::GridBase::Ptr base;
     try {
         openvdb::io::File file(path);

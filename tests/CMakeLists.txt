@@ -62,6 +62,12 @@ set_tests_properties(cycles.quick_twin_renders PROPERTIES
                      SKIP_RETURN_CODE 77 LABELS cycles TIMEOUT 900
                      ENVIRONMENT EARS_BINARY=${PROJECT_BINARY_DIR}/ears)
 
+# `cmake --install` into a temporary prefix gives a renderer that renders an installed
+# scene (issue 12, build hygiene).
+add_test(NAME install.usable
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.usable PROPERTIES LABELS install TIMEOUT 300)
+
 if(EARS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

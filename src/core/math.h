@@ -1,6 +1,10 @@
 // Scalar helpers and constants shared by every room of the renderer.
 #pragma once
 
+// Forces inlining of the small functions of the innermost loops (a grid lookup, one majorant
+// step) where GCC's size heuristics would otherwise emit a call per tentative collision.
+#define EARS_ALWAYS_INLINE inline __attribute__((always_inline))
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -6,7 +6,7 @@
 // (coherent, as tracking does). Single-threaded; the variants alternate, best of --repeat.
 // Also times the majorant walk (segments of random rays) with the dense MajorantGrid and
 // the sparse grid's HierarchicalMajorants. Usage:
-//   grid_lookup_bench [--resolution 256] [--lookups 20000000] [--repeat 3]
+//   grid_lookup_bench [--resolution 256] [--clouds 1] [--lookups 20000000] [--repeat 3]
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 
@@ -51,15 +51,17 @@ HeterogeneousMedium mediumOf(GridField field) {
 
 int main(int argc, char** argv) {
     CLI::App app{"Grid lookups per second: dense, sparse bricks, OpenVDB accessor"};
-    int resolution = 256, repeat = 3;
+    int resolution = 256, repeat = 3, clouds = 1;
     double lookups = 2e7;
     app.add_option("--resolution", resolution, "Cloud voxels along x (as generate-cloud)");
     app.add_option("--lookups", lookups, "Lookups per variant and pattern");
     app.add_option("--repeat", repeat, "Rounds (best kept)");
+    app.add_option("--clouds", clouds, "1: the single cloud; more: a sparse cloudscape");
     CLI11_PARSE(app, argc, argv);
 
     CloudParams params;
     params.resolution = resolution;
+    params.clouds = clouds;
     const auto dense = std::make_shared<const DenseGrid>(makeCloudDensity(params));
     const auto sparse = std::make_shared<const SparseGrid>(SparseGrid::fromDense(*dense));
     openvdb::initialize();
@@ -160,10 +162,11 @@ int main(int argc, char** argv) {
         }
     std::printf(
         "majorant walk: dense grid (%dx%dx%d cells) %.2f M rays/s, %.1f segments/ray, "
-        "%.3f empty length/ray; hierarchical %.2f M rays/s, %.1f segments/ray, %.3f "
-        "empty length/ray\n",
+        "%.3f empty length/ray; hierarchical (%d-voxel cells) %.2f M rays/s, %.1f "
+        "segments/ray, %.3f empty length/ray\n",
         denseMedium.majorantGrid().res(0), denseMedium.majorantGrid().res(1),
         denseMedium.majorantGrid().res(2), walkBest[0] / 1e6, segments[0], zeroLength[0],
-        walkBest[1] / 1e6, segments[1], zeroLength[1]);
+        sparseMedium.hierarchicalMajorants().cellVoxels(), walkBest[1] / 1e6, segments[1],
+        zeroLength[1]);
     return 0;
 }

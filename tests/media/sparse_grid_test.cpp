@@ -76,35 +76,42 @@ TEST(SparseGrid, MemoryFollowsTheOccupiedBricks) {
     EXPECT_EQ(majorants.blockMax(3, 3, 3), 61.0f + 7.0f);
 }
 
-// Brick bounds are exactly the extrema over the voxels [8b - 1, 8b + 9] (the trilinear
-// support plus one voxel of slack), and block bounds the extrema of their bricks.
+// Cell bounds are exactly the extrema over the voxels [s c - 1, s c + s + 1] (the
+// trilinear support plus one voxel of slack) for cells of s = 4 and 8 voxels, and block
+// bounds the extrema of their cells.
 TEST(HierarchicalMajorants, BoundsAreTheSlackRegionsExtrema) {
     Pcg32 rng(5, 2);
     const DenseGrid dense = blobGrid(rng, 150, 40, 70);
     const SparseGrid sparse = SparseGrid::fromDense(dense);
-    const HierarchicalMajorants m(sparse);
     const int res[3] = {150, 40, 70};
-    for (int bz = 0; bz < m.bricks(2); ++bz)
-        for (int by = 0; by < m.bricks(1); ++by)
-            for (int bx = 0; bx < m.bricks(0); ++bx) {
-                const int b[3] = {bx, by, bz};
-                int lo[3], hi[3];
-                for (int a = 0; a < 3; ++a) {
-                    lo[a] = std::max(8 * b[a] - 1, 0);
-                    hi[a] = std::min(8 * b[a] + 9, res[a] - 1);
+    for (const int cellLog2 : {2, 3}) {
+        const HierarchicalMajorants m(sparse, cellLog2);
+        const int s = m.cellVoxels(), perBlock = m.blockCells();
+        ASSERT_EQ(s * perBlock, 128);
+        for (int cz = 0; cz < m.cells(2); ++cz)
+            for (int cy = 0; cy < m.cells(1); ++cy)
+                for (int cx = 0; cx < m.cells(0); ++cx) {
+                    const int c[3] = {cx, cy, cz};
+                    int lo[3], hi[3];
+                    for (int a = 0; a < 3; ++a) {
+                        lo[a] = std::max(s * c[a] - 1, 0);
+                        hi[a] = std::min(s * c[a] + s + 1, res[a] - 1);
+                    }
+                    float mx = 0, mn = kInfinity;
+                    for (int z = lo[2]; z <= hi[2]; ++z)
+                        for (int y = lo[1]; y <= hi[1]; ++y)
+                            for (int x = lo[0]; x <= hi[0]; ++x) {
+                                mx = std::max(mx, dense.voxel(x, y, z).r);
+                                mn = std::min(mn, dense.voxel(x, y, z).r);
+                            }
+                    ASSERT_EQ(m.cellMax(cx, cy, cz), mx) << s << ": " << cx << " " << cy << " " << cz;
+                    ASSERT_EQ(m.cellMin(cx, cy, cz), mn) << s << ": " << cx << " " << cy << " " << cz;
+                    ASSERT_LE(m.cellMax(cx, cy, cz), m.blockMax(cx / perBlock, cy / perBlock, cz / perBlock));
+                    ASSERT_GE(m.cellMin(cx, cy, cz), m.blockMin(cx / perBlock, cy / perBlock, cz / perBlock));
                 }
-                float mx = 0, mn = kInfinity;
-                for (int z = lo[2]; z <= hi[2]; ++z)
-                    for (int y = lo[1]; y <= hi[1]; ++y)
-                        for (int x = lo[0]; x <= hi[0]; ++x) {
-                            mx = std::max(mx, dense.voxel(x, y, z).r);
-                            mn = std::min(mn, dense.voxel(x, y, z).r);
-                        }
-                ASSERT_EQ(m.brickMax(bx, by, bz), mx) << bx << " " << by << " " << bz;
-                ASSERT_EQ(m.brickMin(bx, by, bz), mn) << bx << " " << by << " " << bz;
-                ASSERT_LE(m.brickMax(bx, by, bz), m.blockMax(bx / 16, by / 16, bz / 16));
-                ASSERT_GE(m.brickMin(bx, by, bz), m.blockMin(bx / 16, by / 16, bz / 16));
-            }
+    }
+    // Small grids get the finer cells.
+    EXPECT_EQ(HierarchicalMajorants(sparse).cellVoxels(), 4);
 }
 
 HeterogeneousMedium sparseMedium(const std::shared_ptr<const SparseGrid>& grid,
@@ -184,10 +191,10 @@ TEST(HierarchicalMajorants, EmptyBlocksCostOneSegmentPerRun) {
     };
     EXPECT_EQ(count(Ray{Vec3(-1, 300, 300), Vec3(1, 0, 0)}), 1);
     EXPECT_EQ(count(Ray{Vec3(-1, 300, 300), normalize(Vec3(1, 0.1f, -0.05f))}), 1);
-    // Through the occupied corner: the corner block's brick cells, then one empty run.
+    // Through the occupied corner: the corner block's cells, then one empty run.
     const int corner = count(Ray{Vec3(-1, 4, 4), Vec3(1, 0, 0)});
     EXPECT_GE(corner, 3);
-    EXPECT_LE(corner, 16 + 1);
+    EXPECT_LE(corner, medium.hierarchicalMajorants().blockCells() + 1);
 }
 
 TEST(SparseGrid, TransmittanceEstimatorsAreUnbiasedThroughASparseMedium) {

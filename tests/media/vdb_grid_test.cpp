@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -142,6 +144,17 @@ TEST(VdbGrid, WriteRoundTrip) {
                     << x << " " << y << " " << z;
 }
 
+void expectVdbError(const std::string& path, const std::string& grid, const std::string& needle) {
+    try {
+        loadVdbGrid(path, grid);
+        ADD_FAILURE() << "no error for " << path << " grid " << grid;
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path), std::string::npos) << msg;
+        EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    }
+}
+
 void expectVdbErrorListing(const std::string& path, const std::string& grid,
                            const std::vector<std::string>& names) {
     try {
@@ -153,6 +166,24 @@ void expectVdbErrorListing(const std::string& path, const std::string& grid,
         EXPECT_NE(msg.find("'" + grid + "'"), std::string::npos) << msg;
         for (const std::string& name : names) EXPECT_NE(msg.find(name), std::string::npos) << msg;
     }
+}
+
+// Every truncation of a valid file, in the header, the descriptors or the grid data, is an
+// error naming the file, before OpenVDB reads past the end.
+TEST(VdbGrid, TruncatedFilesAreRefusedBeforeOpenVdbReadsThem) {
+    const std::string full = tempPath("full.vdb");
+    writeSphere(full, "density", 2.0f);
+    std::ifstream in(full, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::remove(full.c_str());
+    ASSERT_GT(bytes.size(), 1000u);
+    const std::string cut = tempPath("cut.vdb");
+    for (const size_t length : {size_t(0), size_t(7), size_t(30), size_t(60), size_t(70),
+                                size_t(100), size_t(130), bytes.size() / 2, bytes.size() - 1}) {
+        std::ofstream(cut, std::ios::binary).write(bytes.data(), std::streamsize(length));
+        expectVdbError(cut, "density", "not a valid OpenVDB file");
+    }
+    std::remove(cut.c_str());
 }
 
 TEST(VdbGrid, GridsOfOneFileArePickedByName) {
@@ -195,17 +226,6 @@ TEST(VdbGrid, MemoryFollowsTheActiveVoxelsNotTheirBox) {
     EXPECT_FLOAT_EQ(f.eval(Vec3(20.0f, 20.0f, 20.0f)).r, 0.0f);
 }
 
-void expectVdbError(const std::string& path, const std::string& grid, const std::string& needle) {
-    try {
-        loadVdbGrid(path, grid);
-        ADD_FAILURE() << "no error for " << path << " grid " << grid;
-    } catch (const InputError& e) {
-        const std::string msg = e.what();
-        EXPECT_NE(msg.find(path), std::string::npos) << msg;
-        EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-    }
-}
-
 TEST(VdbGrid, BadInputGivesClearErrors) {
     expectVdbError("/nonexistent/dir/cloud.vdb", "density", "cannot read");
     const std::string named = tempPath("named.vdb");
@@ -234,7 +254,7 @@ TEST(VdbGrid, BadInputGivesClearErrors) {
         std::fputs("not a vdb file", f);
         std::fclose(f);
     }
-    expectVdbError(garbage, "density", "cannot read");
+    expectVdbError(garbage, "density", "not a valid OpenVDB file");
     std::remove(garbage.c_str());
 }
 
