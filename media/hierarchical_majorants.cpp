@@ -12,7 +12,8 @@ namespace ears {
 HierarchicalMajorants::HierarchicalMajorants(const SparseGrid& grid, int cellVoxelsLog2) {
     constexpr int kBrick = SparseGrid::kBrick;
     const int res[3] = {grid.res(0), grid.res(1), grid.res(2)};
-    for (int a = 0; a < 3; ++a) blocks_[a] = (res[a] + (1 << kBlockVoxelsLog2) - 1) >> kBlockVoxelsLog2;
+    for (int a = 0; a < 3; ++a)
+        blocks_[a] = (res[a] + (1 << kBlockVoxelsLog2) - 1) >> kBlockVoxelsLog2;
     const size_t blockCount = size_t(blocks_[0]) * blocks_[1] * blocks_[2];
 
     // Whether any stored brick holds a voxel of the box [lo, hi] (voxels, inclusive).
@@ -70,54 +71,55 @@ HierarchicalMajorants::HierarchicalMajorants(const SparseGrid& grid, int cellVox
 
     tbb::parallel_for(tbb::blocked_range<size_t>(0, occupied.size(), 1),
                       [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-            const size_t b = occupied[i];
-            const int block[3] = {int(b % size_t(blocks_[0])),
+                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                              const size_t b = occupied[i];
+                              const int block[3] = {
+                                  int(b % size_t(blocks_[0])),
                                   int(b / size_t(blocks_[0]) % size_t(blocks_[1])),
                                   int(b / (size_t(blocks_[0]) * blocks_[1]))};
-            int cLo[3], cHi[3];
-            for (int a = 0; a < 3; ++a) {
-                cLo[a] = block[a] << blockLog2_;
-                cHi[a] = std::min(cLo[a] + (1 << blockLog2_), cells_[a]);
-            }
-            float bMax = 0, bMin = std::numeric_limits<float>::infinity();
-            for (int cz = cLo[2]; cz < cHi[2]; ++cz)
-                for (int cy = cLo[1]; cy < cHi[1]; ++cy)
-                    for (int cx = cLo[0]; cx < cHi[0]; ++cx) {
-                        const int c[3] = {cx, cy, cz};
-                        int lo[3], hi[3];
-                        for (int a = 0; a < 3; ++a) {
-                            lo[a] = c[a] * cellVoxelCount - 1;
-                            hi[a] = c[a] * cellVoxelCount + cellVoxelCount + 1;
-                        }
-                        float mx = 0, mn = 0;
-                        if (storedBrickIn(lo, hi)) {
-                            for (int a = 0; a < 3; ++a) {
-                                lo[a] = std::max(lo[a], 0);
-                                hi[a] = std::min(hi[a], res[a] - 1);
-                            }
-                            mx = -std::numeric_limits<float>::infinity();
-                            mn = std::numeric_limits<float>::infinity();
-                            for (int z = lo[2]; z <= hi[2]; ++z)
-                                for (int y = lo[1]; y <= hi[1]; ++y)
-                                    for (int x = lo[0]; x <= hi[0]; ++x) {
-                                        const float v = grid.voxel(x, y, z);
-                                        mx = std::max(mx, v);
-                                        mn = std::min(mn, v);
-                                    }
-                            mx = std::max(mx, 0.0f);
-                            mn = std::max(mn, 0.0f);
-                        }
-                        float* values = values_.data() + cellOffset(cx, cy, cz);
-                        values[0] = mx;
-                        values[1] = mn;
-                        bMax = std::max(bMax, mx);
-                        bMin = std::min(bMin, mn);
-                    }
-            blockMax_[b] = bMax;
-            blockMin_[b] = bMin;
-        }
-    });
+                              int cLo[3], cHi[3];
+                              for (int a = 0; a < 3; ++a) {
+                                  cLo[a] = block[a] << blockLog2_;
+                                  cHi[a] = std::min(cLo[a] + (1 << blockLog2_), cells_[a]);
+                              }
+                              float bMax = 0, bMin = std::numeric_limits<float>::infinity();
+                              for (int cz = cLo[2]; cz < cHi[2]; ++cz)
+                                  for (int cy = cLo[1]; cy < cHi[1]; ++cy)
+                                      for (int cx = cLo[0]; cx < cHi[0]; ++cx) {
+                                          const int c[3] = {cx, cy, cz};
+                                          int lo[3], hi[3];
+                                          for (int a = 0; a < 3; ++a) {
+                                              lo[a] = c[a] * cellVoxelCount - 1;
+                                              hi[a] = c[a] * cellVoxelCount + cellVoxelCount + 1;
+                                          }
+                                          float mx = 0, mn = 0;
+                                          if (storedBrickIn(lo, hi)) {
+                                              for (int a = 0; a < 3; ++a) {
+                                                  lo[a] = std::max(lo[a], 0);
+                                                  hi[a] = std::min(hi[a], res[a] - 1);
+                                              }
+                                              mx = -std::numeric_limits<float>::infinity();
+                                              mn = std::numeric_limits<float>::infinity();
+                                              for (int z = lo[2]; z <= hi[2]; ++z)
+                                                  for (int y = lo[1]; y <= hi[1]; ++y)
+                                                      for (int x = lo[0]; x <= hi[0]; ++x) {
+                                                          const float v = grid.voxel(x, y, z);
+                                                          mx = std::max(mx, v);
+                                                          mn = std::min(mn, v);
+                                                      }
+                                              mx = std::max(mx, 0.0f);
+                                              mn = std::max(mn, 0.0f);
+                                          }
+                                          float* values = values_.data() + cellOffset(cx, cy, cz);
+                                          values[0] = mx;
+                                          values[1] = mn;
+                                          bMax = std::max(bMax, mx);
+                                          bMin = std::min(bMin, mn);
+                                      }
+                              blockMax_[b] = bMax;
+                              blockMin_[b] = bMin;
+                          }
+                      });
 }
 
 }  // namespace ears

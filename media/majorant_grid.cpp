@@ -185,8 +185,7 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
 
 bool MajorantIterator::enterNextBlock(MajorantSegment& seg) {
     const float t0 = tCur_;
-    while (tCur_ < tEnd_ && !(hier_->blockMax(cell_[0], cell_[1], cell_[2]) > 0.0f))
-        advanceBlock();
+    while (tCur_ < tEnd_ && !(hier_->blockMax(cell_[0], cell_[1], cell_[2]) > 0.0f)) advanceBlock();
     if (tCur_ > t0 || !(tCur_ < tEnd_)) {
         seg = {t0, std::min(tCur_, tEnd_), Rgb(0.0f), Rgb(0.0f)};
         return false;

@@ -80,7 +80,7 @@ void validateVdbFile(const std::string& path) {
     skip(8, "the header");  // library major and minor version
     char hasOffsets = 0;
     read(&hasOffsets, 1, "the header");
-    skip(36, "the header");  // the file's UUID
+    skip(36, "the header");   // the file's UUID
     if (!hasOffsets) return;  // streamed files carry no grid offsets to check
     const uint32_t metadataCount = readU32("the file metadata");
     for (uint32_t i = 0; i < metadataCount; ++i) {
