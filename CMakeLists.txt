@@ -57,7 +57,14 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${OpenVDB_MODULE_DIR})
 find_package(OpenVDB REQUIRED)
 
-set(EARS_WARNINGS -Wall -Wextra)
+# GCC's -Wconversion (implicit conversions that may change a value, without the sign
+# conversions of -Wsign-conversion) is clean; clang's -Wconversion also includes
+# -Wsign-conversion, which the code does not follow (size_t/int indices), so clang builds
+# (fuzzing) leave it out.
+set(EARS_WARNINGS -Wall -Wextra -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND EARS_WARNINGS -Wconversion)
+endif()
 if(EARS_WERROR)
   list(APPEND EARS_WARNINGS -Werror)
 endif()

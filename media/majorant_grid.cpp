@@ -27,8 +27,8 @@ MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
                 int lo[3], hi[3];
                 for (int a = 0; a < 3; ++a) {
                     Vec3 u0(0.0f), u1(0.0f);
-                    u0[a] = float(cell[a]) / res_[a];
-                    u1[a] = float(cell[a] + 1) / res_[a];
+                    u0[a] = float(cell[a]) / float(res_[a]);
+                    u1[a] = float(cell[a] + 1) / float(res_[a]);
                     const float i0 = field.unitToIndex(u0)[a];
                     const float i1 = field.unitToIndex(u1)[a];
                     // One voxel of slack on each side guards against float rounding in
@@ -57,7 +57,7 @@ MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
 
 void MajorantGrid::cellOf(const Vec3& u, int cell[3]) const {
     for (int a = 0; a < 3; ++a)
-        cell[a] = std::clamp(int(std::floor(u[a] * res_[a])), 0, res_[a] - 1);
+        cell[a] = std::clamp(int(std::floor(u[a] * float(res_[a]))), 0, res_[a] - 1);
 }
 
 MajorantIterator MajorantIterator::single(float tMin, float tMax, const Rgb& sigmaMaj,
@@ -110,13 +110,13 @@ MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, 
             it.step_[a] = 0;
             it.stop_[a] = -2;
         } else if (d[a] > 0.0f) {
-            it.nextT_[a] = (float(cell[a] + 1) / n - o[a]) / d[a];
-            it.deltaT_[a] = 1.0f / (n * d[a]);
+            it.nextT_[a] = (float(cell[a] + 1) / float(n) - o[a]) / d[a];
+            it.deltaT_[a] = 1.0f / (float(n) * d[a]);
             it.step_[a] = 1;
             it.stop_[a] = n;
         } else {
-            it.nextT_[a] = (float(cell[a]) / n - o[a]) / d[a];
-            it.deltaT_[a] = -1.0f / (n * d[a]);
+            it.nextT_[a] = (float(cell[a]) / float(n) - o[a]) / d[a];
+            it.deltaT_[a] = -1.0f / (float(n) * d[a]);
             it.step_[a] = -1;
             it.stop_[a] = -1;
         }

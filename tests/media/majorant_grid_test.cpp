@@ -24,7 +24,7 @@ std::shared_ptr<const DenseGrid> randomGrid(Pcg32& rng, int nx, int ny, int nz, 
                     // is empty so that some majorant cells must be exactly zero.
                     const float u = rng.nextFloat();
                     const bool empty = u < 0.7f || x >= nx / 2;
-                    data.push_back(empty ? 0.0f : 10.0f * rng.nextFloat() * (c + 1));
+                    data.push_back(empty ? 0.0f : 10.0f * rng.nextFloat() * float(c + 1));
                 }
     return std::make_shared<DenseGrid>(nx, ny, nz, channels, std::move(data));
 }

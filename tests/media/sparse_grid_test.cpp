@@ -26,7 +26,7 @@ DenseGrid blobGrid(Pcg32& rng, int nx, int ny, int nz) {
     for (int z = 0; z < nz; ++z)
         for (int y = 0; y < ny; ++y)
             for (int x = 0; x < nx; ++x) {
-                const Vec3 u(float(x) / nx, float(y) / ny, float(z) / nz);
+                const Vec3 u(float(x) / float(nx), float(y) / float(ny), float(z) / float(nz));
                 for (const Vec3& c : centres)
                     if (length(u - c) < 0.18f && rng.nextFloat() < 0.8f)
                         data[(size_t(z) * ny + y) * nx + x] = 0.1f + 5.0f * rng.nextFloat();
@@ -164,7 +164,7 @@ TEST(HierarchicalMajorants, BoundEveryLookupAndCoverTheRay) {
         }
         // Every non-zero lookup on the ray lies inside the covered interval.
         for (int k = 0; k < 64; ++k) {
-            const float t = tMax * (k + rng.nextFloat()) / 64;
+            const float t = tMax * (float(k) + rng.nextFloat()) / 64;
             if (medium.at(ray.at(t)).sigmaT().r > 0) {
                 ASSERT_GE(t, first) << "ray " << r;
                 ASSERT_LE(t, prevEnd) << "ray " << r;
@@ -206,12 +206,12 @@ TEST(SparseGrid, TransmittanceEstimatorsAreUnbiasedThroughASparseMedium) {
     for (int r = 0; r < 3; ++r) {
         const Vec3 d = squareToUniformSphere(rng.next2D());
         // Through the second blob, centred at world (0.5, 0.2, 0).
-        const Ray ray{Vec3(0.5f + 0.05f * r, 0.2f, -0.05f * r) - d * 2.0f, d};
+        const Ray ray{Vec3(0.5f + 0.05f * float(r), 0.2f, -0.05f * float(r)) - d * 2.0f, d};
         const float tMax = 4.0f;
         const int steps = 40000;
         double tau = 0;
         for (int i = 0; i < steps; ++i)
-            tau += medium.at(ray.at((i + 0.5f) * tMax / steps)).sigmaT().r;
+            tau += medium.at(ray.at((float(i) + 0.5f) * tMax / float(steps))).sigmaT().r;
         tau *= double(tMax) / steps;
         ASSERT_GT(tau, 0.1);
         const double truth = std::exp(-tau);

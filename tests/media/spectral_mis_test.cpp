@@ -184,7 +184,7 @@ TEST(SpectralMis, TentativeCollisionsFollowTheMajorantAcrossSegments) {
                 tau += s.sigmaMaj[hero] * std::max(0.0, std::min<double>(t, s.tMax) - s.tMin);
             return tau;
         };
-        for (int b = 0; b <= kBins; ++b) edgeDepth[size_t(b)] = depthAt(tMax * b / kBins);
+        for (int b = 0; b <= kBins; ++b) edgeDepth[size_t(b)] = depthAt(tMax * float(b) / float(kBins));
         Pcg32 rng(40 + hero, 3);
         TrackingWork work;
         constexpr int kWalks = 200000;

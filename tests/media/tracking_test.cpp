@@ -27,7 +27,7 @@ void expectDistanceDistribution(const std::vector<float>& collisions, size_t esc
     for (float t : collisions) observed[std::clamp(int(t / tMax * bins), 0, bins - 1)] += 1;
     observed[bins] = double(escaped);
     for (int k = 0; k < bins; ++k)
-        expected[k] = n * (cdf(tMax * (k + 1) / bins) - cdf(tMax * double(k) / bins));
+        expected[k] = n * (cdf(tMax * double(k + 1) / bins) - cdf(tMax * double(k) / bins));
     expected[bins] = n * (1 - cdf(tMax));
     const test::ChiSquareResult r = test::chiSquareTest(observed, expected);
     EXPECT_GT(r.pValue, 1e-5) << what << ": " << r.message;

@@ -95,14 +95,14 @@ TEST(VdbGrid, TransmittanceEstimatorsAreUnbiasedThroughTheSphere) {
     for (int r = 0; r < 3; ++r) {
         // Rays through the sphere at different impact parameters.
         const Vec3 d = squareToUniformSphere(rng.next2D());
-        const Vec3 offset = normalize(cross(d, Vec3(0.3f, 0.5f, 0.8f))) * (0.15f * r);
+        const Vec3 offset = normalize(cross(d, Vec3(0.3f, 0.5f, 0.8f))) * (0.15f * float(r));
         const Ray ray{kCentre + offset - d * 1.0f, d};
         const float tMax = 2.0f;
         // Reference optical depth by fine midpoint quadrature of the medium's own lookups.
         const int steps = 40000;
         double tau = 0;
         for (int i = 0; i < steps; ++i)
-            tau += medium.at(ray.at((i + 0.5f) * tMax / steps)).sigmaT().r;
+            tau += medium.at(ray.at((float(i) + 0.5f) * tMax / float(steps))).sigmaT().r;
         tau *= double(tMax) / steps;
         // ... which is the analytic chord length times the density, up to the filter's
         // blur of the boundary over about a voxel.
@@ -119,7 +119,7 @@ TEST(VdbGrid, TransmittanceEstimatorsAreUnbiasedThroughTheSphere) {
                 spectralMisTransmittance(medium, ray, 0, tMax, i % 3, rng, work);
             spectral.push_back(st.Tray.isBlack() ? 0.0 : st.Tray.r / st.rL.average());
         }
-        const std::string what = "impact " + std::to_string(0.15f * r);
+        const std::string what = "impact " + std::to_string(0.15f * float(r));
         test::expectUnbiased(ratio, truth, "ratio tracking " + what);
         test::expectUnbiased(residual, truth, "residual ratio tracking " + what);
         test::expectUnbiased(spectral, truth, "spectral MIS " + what);
@@ -139,7 +139,7 @@ TEST(VdbGrid, WriteRoundTrip) {
     for (int z = 0; z < 4; ++z)
         for (int y = 0; y < 5; ++y)
             for (int x = 0; x < 6; ++x)
-                ASSERT_NEAR(f.eval(Vec3(-1 + 0.25f * x, 0.25f * y, 2 + 0.25f * z)).r,
+                ASSERT_NEAR(f.eval(Vec3(-1 + 0.25f * float(x), 0.25f * float(y), 2 + 0.25f * float(z))).r,
                             grid.voxel(x, y, z).r, 1e-4f)
                     << x << " " << y << " " << z;
 }

@@ -107,9 +107,9 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             const SessionResult r = runRenderSession(scene, options, nullptr);
             splitVertices += double(r.run.counters.splitVertices());
             killedVertices += double(r.run.counters.killedVertices());
-            for (int k = 0; k < 2; ++k) {
-                kinds.split[k] += double(r.run.counters.kinds[size_t(k)].split);
-                kinds.killed[k] += double(r.run.counters.kinds[size_t(k)].killed);
+            for (int kind = 0; kind < 2; ++kind) {
+                kinds.split[kind] += double(r.run.counters.kinds[size_t(kind)].split);
+                kinds.killed[kind] += double(r.run.counters.kinds[size_t(kind)].killed);
             }
             const auto& px = r.images.color.pixels();
             for (size_t i = 0; i < px.size(); ++i)

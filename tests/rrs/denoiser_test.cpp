@@ -26,7 +26,7 @@ Scene makeScene(float relativeNoise, uint64_t seed) {
             const bool floor = y >= 60;
             const Vec3 n = floor ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
             const float shading =
-                (floor ? 1.5f : 0.6f) * (0.6f + 0.4f * std::sin(x * 0.05f + y * 0.03f));
+                (floor ? 1.5f : 0.6f) * (0.6f + 0.4f * std::sin(float(x) * 0.05f + float(y) * 0.03f));
             const Rgb t = a * shading;
             s.truth.at(x, y) = t;
             s.albedo.at(x, y) = a;

@@ -89,8 +89,8 @@ TEST(ImageStatistics, OutlierRejectionDropsExactlyTheKLargestPerPass) {
     const IterationEstimate e = stats.endIteration();
     EXPECT_EQ(e.samples, count);
     EXPECT_EQ(e.rejected, 3u * k);
-    EXPECT_NEAR(e.variance, errorSum / count, 1e-12 * errorSum / count);
-    EXPECT_NEAR(e.cost, costSum / count, 1e-12 * costSum / count);
+    EXPECT_NEAR(e.variance, errorSum / double(count), 1e-12 * errorSum / double(count));
+    EXPECT_NEAR(e.cost, costSum / double(count), 1e-12 * costSum / double(count));
     EXPECT_NEAR(e.imageFactor, std::sqrt(e.cost / e.variance), 1e-12);
     EXPECT_DOUBLE_EQ(stats.imageFactor(), e.imageFactor);
 }

@@ -270,7 +270,7 @@ void expectFiniteClampedFactors(RrsPolicy& policy, const RrsParams& params) {
     std::vector<Vec3> points;
     for (float v : values)
         for (double c : costs) {
-            const Vec3 p((cell % 8 + 0.5f) / 8, (cell / 8 + 0.5f) / 8, 0.5f / 8);
+            const Vec3 p((float(cell % 8) + 0.5f) / 8, (float(cell / 8) + 0.5f) / 8, 0.5f / 8);
             points.push_back(p);
             for (int i = 0; i < 20; ++i)
                 policy.record(vertex(p, 2, Rgb(1.0f)), Rgb(v), Rgb(v * v), c, 1);

@@ -40,7 +40,7 @@ std::vector<Sample> makeStream(size_t count, uint64_t seed) {
         for (int c = 0; c < 3; ++c) {
             float sum = 0, sumSq = 0;
             for (int j = 0; j < s.n; ++j) {
-                const float v = std::exp(3.0f * rng.nextFloat() - 2.0f) * (c + 1);
+                const float v = std::exp(3.0f * rng.nextFloat() - 2.0f) * float(c + 1);
                 sum += v;
                 sumSq += v * v;
             }
@@ -415,7 +415,7 @@ TEST(StatisticsCache, MemoryCapStopsSplitting) {
     // Ten leaves above the threshold, leaf i with 60 + 10 i samples.
     std::vector<Vec3> points;
     for (int i = 0; i < 10; ++i) {
-        points.push_back(kBounds.lo + cell * Vec3(0.5f + i % 8, 0.5f + i / 8, 0.5f));
+        points.push_back(kBounds.lo + cell * Vec3(0.5f + float(i % 8), 0.5f + float(i / 8), 0.5f));
         fill(cache, points.back(), Vec3(1, 0, 0), 60 + 10 * i);
     }
     cache.rebuild();

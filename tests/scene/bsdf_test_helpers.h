@@ -125,8 +125,8 @@ inline ChiSquareResult chiSquareDirections(const Bsdf& bsdf, const Vec3& wo, uin
         const float theta = safeAcos(w.z);
         float phi = std::atan2(w.y, w.x);
         if (phi < 0) phi += kTwoPi;
-        const int it = std::min(nt - 1, static_cast<int>(theta / kPi * nt));
-        const int ip = std::min(np - 1, static_cast<int>(phi / kTwoPi * np));
+        const int it = std::min(nt - 1, static_cast<int>(theta / kPi * float(nt)));
+        const int ip = std::min(np - 1, static_cast<int>(phi / kTwoPi * float(np)));
         observed[it * np + ip] += 1;
     }
     // Adaptive 3x3 Gauss-Legendre cubature of pdf * sin(theta) over each cell, in double.

@@ -128,7 +128,7 @@ double visibleNormalExpectation(const MicrofacetDistribution& distr, const Vec3&
     double sum = 0;
     for (int i = 0; i < kRes; ++i) {
         for (int j = 0; j < kRes; ++j) {
-            const Vec2 u((i + 0.5f) / kRes, (j + 0.5f) / kRes);
+            const Vec2 u((float(i) + 0.5f) / float(kRes), (float(j) + 0.5f) / float(kRes));
             const Vec3 m = sampler.sample(w, u);
             double weight = 1.0;
             if (!sampler.samplesVisibleNormals()) {
