@@ -88,14 +88,14 @@ int main(int argc, char** argv) {
         const size_t n = v.size();
         if (n < 2) return std::vector<double>{};
         const double m = meanOf(v);
-        double ss = 0;
-        for (double x : v) ss += (x - m) * (x - m);
+        double squares = 0;
+        for (double x : v) squares += (x - m) * (x - m);
         static const double t975[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
                                       2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
                                       2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
                                       2.060,  2.056, 2.052, 2.048, 2.045};
         const double t = n - 1 <= 29 ? t975[n - 2] : 1.96;
-        const double half = t * std::sqrt(ss / double(n - 1) / double(n));
+        const double half = t * std::sqrt(squares / double(n - 1) / double(n));
         return std::vector<double>{m - half, m + half};
     };
     nlohmann::json out;
