@@ -5,6 +5,28 @@
 
 namespace ears {
 
+namespace {
+
+// Clips [t0, t1] of the ray o + t d to the box [lo, hi] (slab test); false when nothing is
+// left. `d` need not be normalised.
+bool clipToBox(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, float& t0, float& t1) {
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0f) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return false;
+            continue;
+        }
+        const float inv = 1.0f / d[a];
+        float tNear = (lo[a] - o[a]) * inv, tFar = (hi[a] - o[a]) * inv;
+        if (tNear > tFar) std::swap(tNear, tFar);
+        t0 = std::max(t0, tNear);
+        t1 = std::min(t1, tFar);
+        if (!(t0 < t1)) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
 MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
     const DenseGrid* g = field.grid();
     const int voxels[3] = {g ? g->nx() : 1, g ? g->ny() : 1, g ? g->nz() : 1};
@@ -83,18 +105,7 @@ MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, 
     // Clip [tMin, tMax] to the unit cube (slab test). The direction is not normalized in
     // unit space, so t stays the world ray parameter.
     float t0 = tMin, t1 = tMax;
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0.0f) {
-            if (o[a] < 0.0f || o[a] > 1.0f) return it;
-            continue;
-        }
-        const float inv = 1.0f / d[a];
-        float tNear = (0.0f - o[a]) * inv, tFar = (1.0f - o[a]) * inv;
-        if (tNear > tFar) std::swap(tNear, tFar);
-        t0 = std::max(t0, tNear);
-        t1 = std::min(t1, tFar);
-        if (!(t0 < t1)) return it;
-    }
+    if (!clipToBox(o, d, Vec3(0.0f), Vec3(1.0f), t0, t1)) return it;
     it.grid_ = &grid;
     it.tCur_ = t0;
     it.tEnd_ = t1;
@@ -132,18 +143,7 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
                                                 const Rgb& scale) {
     MajorantIterator it;
     float t0 = tMin, t1 = tMax;
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0.0f) {
-            if (o[a] < lo[a] || o[a] > hi[a]) return it;
-            continue;
-        }
-        const float inv = 1.0f / d[a];
-        float tNear = (lo[a] - o[a]) * inv, tFar = (hi[a] - o[a]) * inv;
-        if (tNear > tFar) std::swap(tNear, tFar);
-        t0 = std::max(t0, tNear);
-        t1 = std::min(t1, tFar);
-        if (!(t0 < t1)) return it;
-    }
+    if (!clipToBox(o, d, lo, hi, t0, t1)) return it;
     it.hier_ = &majorants;
     it.tCur_ = t0;
     it.tEnd_ = t1;

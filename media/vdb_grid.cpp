@@ -67,8 +67,8 @@ void validateVdbFile(const std::string& path) {
     };
     const auto readString = [&](const char* what) {
         const uint32_t n = readU32(what);
-        std::string s(std::min<uint64_t>(n, size - pos), '\0');
         if (n > size - pos) fail(std::string("the file ends inside ") + what);
+        std::string s(n, '\0');
         read(s.data(), n, what);
         return s;
     };
@@ -103,6 +103,18 @@ void validateVdbFile(const std::string& path) {
         pos = uint64_t(endPos);
         in.seekg(std::streamoff(pos));
     }
+}
+
+// An empty fog-volume FloatGrid (background 0) whose voxel (i, j, k) is centred at
+// origin + voxelSize * (i, j, k).
+openvdb::FloatGrid::Ptr makeFogGrid(const std::string& name, float voxelSize, const Vec3& origin) {
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setName(name);
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    xform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
+    grid->setTransform(xform);
+    return grid;
 }
 
 }  // namespace
@@ -227,12 +239,7 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
 void writeVdbGrid(const std::string& path, const DenseGrid& grid, float voxelSize,
                   const Vec3& origin, const std::string& gridName) {
     initializeOpenVdb();
-    auto out = openvdb::FloatGrid::create(0.0f);
-    out->setName(gridName);
-    out->setGridClass(openvdb::GRID_FOG_VOLUME);
-    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
-    xform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
-    out->setTransform(xform);
+    auto out = makeFogGrid(gridName, voxelSize, origin);
     auto acc = out->getAccessor();
     for (int z = 0; z < grid.nz(); ++z)
         for (int y = 0; y < grid.ny(); ++y)
@@ -276,12 +283,7 @@ size_t writeVdbBricks(const std::string& path, const int res[3], float voxelSize
                     mine.push_back(leaf);
                 }
     });
-    auto out = openvdb::FloatGrid::create(0.0f);
-    out->setName(gridName);
-    out->setGridClass(openvdb::GRID_FOG_VOLUME);
-    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
-    xform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
-    out->setTransform(xform);
+    auto out = makeFogGrid(gridName, voxelSize, origin);
     for (std::vector<Leaf*>& leaves : made)
         for (Leaf* leaf : leaves) out->tree().addLeaf(leaf);  // the tree takes ownership
     const size_t active = size_t(out->activeVoxelCount());
