@@ -139,37 +139,30 @@ TEST(VdbGrid, WriteRoundTrip) {
     for (int z = 0; z < 4; ++z)
         for (int y = 0; y < 5; ++y)
             for (int x = 0; x < 6; ++x)
-                ASSERT_NEAR(f.eval(Vec3(-1 + 0.25f * float(x), 0.25f * float(y), 2 + 0.25f * float(z))).r,
-                            grid.voxel(x, y, z).r, 1e-4f)
+                ASSERT_NEAR(
+                    f.eval(Vec3(-1 + 0.25f * float(x), 0.25f * float(y), 2 + 0.25f * float(z))).r,
+                    grid.voxel(x, y, z).r, 1e-4f)
                     << x << " " << y << " " << z;
 }
 
+// Loading `grid` from `path` fails with a message naming the file and holding every needle.
+void expectVdbError(const std::string& path, const std::string& grid,
+                    const std::vector<std::string>& needles) {
+    try {
+        loadVdbGrid(path, grid);
+        ADD_FAILURE() << "no error for " << path << " grid " << grid;
+    } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path), std::string::npos) << msg;
+        for (const std::string& needle : needles)
+            EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    }
+}
+
 void expectVdbError(const std::string& path, const std::string& grid, const std::string& needle) {
-    try {
-        loadVdbGrid(path, grid);
-        ADD_FAILURE() << "no error for " << path << " grid " << grid;
-    } catch (const InputError& e) {
-        const std::string msg = e.what();
-        EXPECT_NE(msg.find(path), std::string::npos) << msg;
-        EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-    }
+    expectVdbError(path, grid, std::vector<std::string>{needle});
 }
 
-void expectVdbErrorListing(const std::string& path, const std::string& grid,
-                           const std::vector<std::string>& names) {
-    try {
-        loadVdbGrid(path, grid);
-        ADD_FAILURE() << "no error for " << path << " grid " << grid;
-    } catch (const InputError& e) {
-        const std::string msg = e.what();
-        EXPECT_NE(msg.find(path), std::string::npos) << msg;
-        EXPECT_NE(msg.find("'" + grid + "'"), std::string::npos) << msg;
-        for (const std::string& name : names) EXPECT_NE(msg.find(name), std::string::npos) << msg;
-    }
-}
-
-// Every truncation of a valid file, in the header, the descriptors or the grid data, is an
-// error naming the file, before OpenVDB reads past the end.
 TEST(VdbGrid, TruncatedFilesAreRefusedBeforeOpenVdbReadsThem) {
     const std::string full = tempPath("full.vdb");
     writeSphere(full, "density", 2.0f);
@@ -202,7 +195,7 @@ TEST(VdbGrid, GridsOfOneFileArePickedByName) {
     const VdbGrid temperature = loadVdbGrid(path, "temperature");
     EXPECT_EQ(density.grid->maxValue(), 2.0f);
     EXPECT_EQ(temperature.grid->maxValue(), 7.0f);
-    expectVdbErrorListing(path, "albedo", {"density", "temperature"});
+    expectVdbError(path, "albedo", {"'albedo'", "density", "temperature"});
     std::remove(path.c_str());
 }
 
