@@ -14,6 +14,10 @@ option(EARS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EARS_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 # CI builds with warnings as errors (.ci/run); a user's newer compiler should not fail.
 option(EARS_WERROR "Treat compiler warnings as errors" OFF)
+# One image rendered by several processes (`mpirun -np N ears ...`, docs/mpi.md): Open MPI
+# from Debian (libopenmpi-dev), found with CMake's FindMPI. Off by default: a build
+# without it renders on one machine and needs no MPI.
+option(EARS_MPI "Build the MPI renderer (mpirun -np N build/ears ...)" OFF)
 # Sanitizers for the whole build, e.g. -DEARS_SANITIZE=address,undefined or thread
 # (scripts/sanitize.sh builds into build-<name> and runs the tests under them).
 set(EARS_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
@@ -104,6 +108,15 @@ file(GLOB EARS_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(ears ${EARS_APP_SOURCES})
 target_compile_options(ears PRIVATE ${EARS_WARNINGS})
 target_link_libraries(ears PRIVATE ears_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# src/mpi/: MPI_COMM_WORLD as the renderer's ProcessGroup (src/core/process_group.h).
+if(EARS_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  file(GLOB EARS_MPI_SOURCES CONFIGURE_DEPENDS src/mpi/*.cpp)
+  ears_library(ears_mpi SOURCES ${EARS_MPI_SOURCES} DEPS ears_core MPI::MPI_CXX)
+  target_compile_definitions(ears PRIVATE EARS_MPI)
+  target_link_libraries(ears PRIVATE ears_mpi)
+endif()
 
 # `cmake --install build [--prefix DIR]`: the renderer (its libraries are static), the
 # project's scenes (without generated grids) and the documentation.

@@ -60,6 +60,7 @@ public:
     bool pretraining() const override { return pretraining_; }
 
     const StatisticsCache* statisticsCache() const override { return cache_.get(); }
+    void shareStatistics(const ProcessGroup* group) override { cache_->shareWith(group); }
     const StatisticsCache& cache() const { return *cache_; }
     const std::shared_ptr<StatisticsCache>& sharedCache() const { return cache_; }
 

@@ -94,9 +94,18 @@ void ImageStatistics::beginIteration() {
     count_ = rejected_ = 0;
 }
 
-IterationEstimate ImageStatistics::endIteration() {
+IterationEstimate ImageStatistics::endIteration(const ProcessGroup& group) {
     if (pass_.count_ > 0) endPass();
     std::lock_guard<std::mutex> lock(mutex_);
+    if (group.distributed()) {
+        double sums[] = {errorSum_, errorSqSum_, costSum_, double(count_), double(rejected_)};
+        group.sum(sums);
+        errorSum_ = sums[0];
+        errorSqSum_ = sums[1];
+        costSum_ = sums[2];
+        count_ = size_t(sums[3]);
+        rejected_ = size_t(sums[4]);
+    }
     IterationEstimate e;
     e.samples = count_;
     e.rejected = rejected_;

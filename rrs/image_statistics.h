@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/process_group.h"
 #include "core/rgb.h"
 
 namespace ears {
@@ -102,8 +103,10 @@ public:
     void endPass();
     void beginIteration();
     // Finishes the iteration (ending an open pass) and returns its estimates; the image
-    // factor is kept for imageFactor() until the next iteration ends.
-    IterationEstimate endIteration();
+    // factor is kept for imageFactor() until the next iteration ends. With several
+    // processes the sums of all are pooled first (each has dropped its own passes'
+    // outliers), so every process gets the same V and C.
+    IterationEstimate endIteration(const ProcessGroup& group = singleProcess());
 
     double imageFactor() const { return last_.imageFactor; }
     const IterationEstimate& lastIteration() const { return last_; }

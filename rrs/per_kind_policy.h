@@ -37,6 +37,10 @@ public:
     void endIteration(double imageFactor) override;
     bool pretraining() const override { return surface_->pretraining() || medium_->pretraining(); }
     const StatisticsCache* statisticsCache() const override;
+    void shareStatistics(const ProcessGroup* group) override {
+        surface_->shareStatistics(group);
+        medium_->shareStatistics(group);
+    }
 
     const RrsPolicy& surface() const { return *surface_; }
     const RrsPolicy& medium() const { return *medium_; }

@@ -42,6 +42,7 @@
 namespace ears {
 
 class StatisticsCache;
+class ProcessGroup;
 
 class RrsPolicy {
 public:
@@ -92,6 +93,9 @@ public:
     // The learning policies' cache, for per-render statistics (nodes, memory); nullptr for
     // policies without one.
     virtual const StatisticsCache* statisticsCache() const { return nullptr; }
+    // Renders on several processes: learning policies pool their statistics over `group`
+    // at every endIteration() (StatisticsCache::shareWith), so all take the same decisions.
+    virtual void shareStatistics(const ProcessGroup* group) { (void)group; }
 
 protected:
     bool usesAlbedo_ = false;

@@ -167,6 +167,10 @@ void StatisticsCache::flushThreadBins() {
             for (BinTotals& t : node.training) t.scale(params_.historyWeight);
         for (SplitTotals& t : splitTraining_) t.scale(params_.historyWeight);
     }
+    if (group_ && group_->distributed()) {
+        poolThreadBins();
+        return;
+    }
     for (ThreadSplats& splats : threadBins_) {
         drain(splats);
         parallelFor(splats.bins.size(), [&](size_t i) {
@@ -180,6 +184,105 @@ void StatisticsCache::flushThreadBins() {
             splats.splitBins[i] = SplitTotals{};
         });
     }
+}
+
+namespace {
+constexpr size_t kBinValues = 8;    // BinTotals: count, sum[3], sumSq[3], cost
+constexpr size_t kSplitValues = 4;  // SplitTotals: degrees, withinSq[3]
+}  // namespace
+
+size_t StatisticsCache::exchangeBytes() const {
+    const size_t perBin = kBinValues + (params_.withinVertexVariance ? kSplitValues : 0);
+    return nodes_.size() * kBinCount * perBin * sizeof(double);
+}
+
+void StatisticsCache::poolThreadBins() {
+    // Every process has the same tree (the same rebuilds from the same pooled totals), so
+    // slot i means the same node and bin everywhere and one element-wise sum pools them.
+    const bool within = params_.withinVertexVariance;
+    const size_t slots = nodes_.size() * kBinCount;
+    const size_t perBin = kBinValues + (within ? kSplitValues : 0);
+    std::vector<double> pooled(slots * perBin, 0.0);
+    for (ThreadSplats& splats : threadBins_) {
+        drain(splats);
+        parallelFor(std::min(splats.bins.size(), slots), [&](size_t i) {
+            BinTotals& b = splats.bins[i];
+            double* out = &pooled[i * perBin];
+            out[0] += b.count;
+            for (int c = 0; c < 3; ++c) {
+                out[1 + c] += b.sum[size_t(c)];
+                out[4 + c] += b.sumSq[size_t(c)];
+            }
+            out[7] += b.cost;
+            b = BinTotals{};
+            if (within && i < splats.splitBins.size()) {
+                SplitTotals& t = splats.splitBins[i];
+                out[8] += t.degrees;
+                for (int c = 0; c < 3; ++c) out[9 + c] += t.withinSq[size_t(c)];
+                t = SplitTotals{};
+            }
+        });
+    }
+    group_->sum(pooled);
+    parallelFor(slots, [&](size_t i) {
+        const double* in = &pooled[i * perBin];
+        if (in[0] == 0) return;
+        BinTotals b;
+        b.count = in[0];
+        for (int c = 0; c < 3; ++c) {
+            b.sum[size_t(c)] = in[1 + c];
+            b.sumSq[size_t(c)] = in[4 + c];
+        }
+        b.cost = in[7];
+        nodes_[i / kBinCount].training[i % kBinCount].add(b);
+        if (within) {
+            SplitTotals t;
+            t.degrees = in[8];
+            for (int c = 0; c < 3; ++c) t.withinSq[size_t(c)] = in[9 + c];
+            splitTraining_[i].add(t);
+        }
+    });
+}
+
+namespace {
+// FNV-1a over the bytes of values without padding.
+struct Fnv1a {
+    uint64_t h = 0xcbf29ce484222325ULL;
+    template <class T>
+    void add(const T& v) {
+        const auto* bytes = reinterpret_cast<const unsigned char*>(&v);
+        for (size_t i = 0; i < sizeof(T); ++i) h = (h ^ bytes[i]) * 0x100000001b3ULL;
+    }
+    void add(const BinTotals& t) {
+        add(t.count);
+        for (int c = 0; c < 3; ++c) add(t.sum[size_t(c)]), add(t.sumSq[size_t(c)]);
+        add(t.cost);
+    }
+};
+}  // namespace
+
+uint64_t StatisticsCache::contentHash() const {
+    Fnv1a f;
+    f.add(uint64_t(nodes_.size()));
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+        f.add(tree_[i].firstChild);
+        f.add(nodes_[i].depth);
+        for (const BinTotals& t : nodes_[i].training) f.add(t);
+        for (const BinTotals& t : nodes_[i].totals) f.add(t);
+    }
+    for (const SplitTotals& t : splitTraining_) {
+        f.add(t.degrees);
+        for (double v : t.withinSq) f.add(v);
+    }
+    for (const BinEstimate& e : resolved_) {
+        f.add(uint8_t(e.valid));
+        f.add(e.count);
+        for (int c = 0; c < 3; ++c) f.add(e.mean[c]), f.add(e.factorR[c]), f.add(e.factorS[c]);
+        f.add(e.meanCost);
+        f.add(e.depth);
+    }
+    for (const BinDecision& d : decisions_) f.add(d);
+    return f.h;
 }
 
 BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position, const Vec3& direction,

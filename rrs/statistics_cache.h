@@ -35,6 +35,7 @@
 
 #include "core/bfloat16.h"
 #include "core/huge_page_allocator.h"
+#include "core/process_group.h"
 #include "core/rgb.h"
 #include "core/vec.h"
 #include "rrs/vertex_context.h"
@@ -207,6 +208,18 @@ public:
     // Single-threaded, between passes: subtree sums, derived estimates, leaf splits.
     void rebuild();
 
+    // Renders on several processes (MPI): from now on rebuild() sums the splats of the
+    // iteration over `group` before adding them, so every process folds in the same totals,
+    // splits the same leaves (decided from the pooled counts) and derives the same decision
+    // tables. All processes must rebuild together. Null (or one process): local only.
+    void shareWith(const ProcessGroup* group) { group_ = group; }
+    // A hash of everything a decision or a later rebuild reads: the tree, every node's
+    // training sums and subtree totals, the resolved estimates and the decision table.
+    // Processes that share statistics hold equal hashes after every rebuild.
+    uint64_t contentHash() const;
+    // Bytes of one rebuild's exchange with the other processes (the pooled splats).
+    size_t exchangeBytes() const;
+
     // Inspection (tests, statistics output). `depth` selects the node on the path at that
     // depth (or the leaf if the path is shallower); totals are as of the last rebuild().
     BinTotals totals(VertexKind kind, const Vec3& position, const Vec3& direction, int depth,
@@ -255,6 +268,9 @@ private:
     static constexpr size_t kSplatBatch = 2048;
     void drain(ThreadSplats& splats) const;
     void flushThreadBins();
+    // flushThreadBins() across processes: this process's splats of the iteration, summed
+    // over group_, into the training sums.
+    void poolThreadBins();
 
     struct Node {
         Bounds3 bounds;
@@ -301,6 +317,7 @@ private:
     std::array<Bounds3, kKindCount> kindBounds_;
     std::array<Vec3, kKindCount> gridScale_;  // cells per unit length along each axis
     int threads_ = 1;  // render threads whose splat bins the memory cap counts
+    const ProcessGroup* group_ = nullptr;  // shareWith(); null: this process alone
     // kind * gridResolution_^3 + cell -> the leaf containing the cell, or ~node for the
     // interior node at the grid's depth whose subtree the lookup descends.
     std::vector<int32_t> grid_;

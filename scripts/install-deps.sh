@@ -3,6 +3,7 @@
 # Idempotent: a second run does nothing and prints nothing but a summary line.
 #   --with-blender   also Blender (Cycles), for the cross-check scripts/cycles-check.sh
 #   --with-chromium  also Chromium, for the test of the benchmark report in a browser
+#   --with-mpi       also Open MPI, for the MPI build (-DEARS_MPI=ON, docs/mpi.md)
 set -euo pipefail
 
 packages=(
@@ -15,7 +16,8 @@ for arg in "$@"; do
   case "$arg" in
     --with-blender) packages+=(blender) ;;
     --with-chromium) packages+=(chromium) ;;
-    *) echo "install-deps: unknown option '$arg' (known: --with-blender, --with-chromium)" >&2
+    --with-mpi) packages+=(openmpi-bin libopenmpi-dev) ;;
+    *) echo "install-deps: unknown option '$arg' (known: --with-blender, --with-chromium, --with-mpi)" >&2
        exit 2 ;;
   esac
 done

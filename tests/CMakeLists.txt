@@ -68,6 +68,27 @@ add_test(NAME install.usable
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install.usable PROPERTIES LABELS install TIMEOUT 300)
 
+# Renders on two MPI ranks (-DEARS_MPI=ON): the GoogleTest executable under mpirun, and the
+# command line end to end (tests/mpi/mpi_cli_test.sh). Loopback only; root needs Open MPI's
+# consent variables.
+if(EARS_MPI)
+  set(_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+               OMPI_MCA_rmaps_base_oversubscribe=1)
+  add_executable(test_mpi ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_render_test.cpp)
+  target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(test_mpi PRIVATE ${EARS_WARNINGS})
+  target_compile_definitions(test_mpi PRIVATE EARS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_mpi PRIVATE ears_render ears_mpi GTest::gtest)
+  add_test(NAME mpi.two_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
+                   $<TARGET_FILE:test_mpi>)
+  add_test(NAME mpi.command_line
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_cli_test.sh ${PROJECT_BINARY_DIR}/ears
+                   ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi.two_ranks mpi.command_line PROPERTIES
+                       LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "${_mpi_env}")
+endif()
+
 if(EARS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -23,6 +23,7 @@
 #include "core/image.h"
 #include "core/log.h"
 #include "core/output_files.h"
+#include "core/process_group.h"
 #include "media/procedural_cloud.h"
 #include "media/vdb_grid.h"
 #include "render/method_comparison.h"
@@ -31,6 +32,9 @@
 #include "rrs/policy_factory.h"
 #include "scene/loader.h"
 #include "scene/scene.h"
+#ifdef EARS_MPI
+#include "mpi/mpi_process_group.h"
+#endif
 
 namespace {
 
@@ -304,19 +308,62 @@ struct CommonOptions {
     }
 };
 
+// Thrown by a rank whose set-up failed somewhere else: it exits with the code, silently
+// (the failing rank has said why).
+struct FailedElsewhere {
+    int code;
+};
+
+// Runs the set-up steps of a render (loading, output checks) on every rank and agrees on
+// the outcome, so that a rank that cannot start never leaves the others waiting in the
+// render's first collective: if any rank failed, the lowest such rank prints its error
+// (naming itself, unless it is rank 0) and every rank exits with that error's code.
+template <class F>
+void agreeOnSetUp(const ears::ProcessGroup& group, F&& setUp) {
+    if (!group.distributed()) {
+        setUp();
+        return;
+    }
+    double code = 0;
+    std::string message;
+    try {
+        setUp();
+    } catch (const ears::InputError& e) {
+        code = 2, message = e.what();
+    } catch (const std::exception& e) {
+        code = 1, message = e.what();
+    }
+    const double mine[] = {code};
+    const std::vector<double> all = group.gather(mine);
+    for (int r = 0; r < group.size(); ++r) {
+        if (all[size_t(r)] == 0) continue;
+        if (r == group.rank())
+            std::cerr << "error: " << (r > 0 ? "rank " + std::to_string(r) + ": " : "") << message
+                      << std::endl;
+        throw FailedElsewhere{int(all[size_t(r)])};
+    }
+}
+
 // independentSeed: a reference's own random sequence, unless --seed chose one.
 int renderCommand(const CommonOptions& common, std::string output, ears::SessionOptions options,
-                  bool independentSeed = false) {
-    std::unique_ptr<ears::Scene> scene = common.load();
-    if (independentSeed && !options.seed)
-        options.seed = scene->sampler.seed + ears::kReferenceSeedOffset;
+                  const ears::ProcessGroup& group, bool independentSeed = false) {
+    std::unique_ptr<ears::Scene> scene;
     if (output.empty())
         output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
     const ears::OutputPaths paths = ears::outputPathsFor(output);
-    // Before rendering: an unwritable output must not throw away a finished image.
-    ears::checkOutputLocation(paths.exr);
+    agreeOnSetUp(group, [&] {
+        scene = common.load();
+        // Before rendering: an unwritable output must not throw away a finished image. Only
+        // rank 0 writes.
+        if (group.isRoot()) ears::checkOutputLocation(paths.exr);
+    });
+    if (independentSeed && !options.seed)
+        options.seed = scene->sampler.seed + ears::kReferenceSeedOffset;
+    options.group = &group;
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);  // what cluster schedulers and `timeout` send
+    // What `mpirun` forwards to every rank without killing them (docs/mpi.md).
+    std::signal(SIGUSR1, onInterrupt);
     // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
     ears::logInfo("rendering " + common.sceneFile + " (Ctrl-C writes the image rendered so far)");
     const std::vector<double> times = common.checkpointTimes();
@@ -338,6 +385,9 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
+    std::signal(SIGUSR1, SIG_DFL);
+    // Every rank holds the whole image now; rank 0 writes it.
+    if (!group.isRoot()) return result.run.interrupted ? 130 : 0;
     ears::writeRenderOutputs(paths, result.images, result.stats);
     if (!result.iterations.empty() && !common.quiet)
         std::cout << ears::iterationTable(result.iterations);
@@ -402,10 +452,13 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     ears::checkOutputLocation(output + ".csv");
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);  // what cluster schedulers and `timeout` send
+    // What `mpirun` forwards to every rank without killing them (docs/mpi.md).
+    std::signal(SIGUSR1, onInterrupt);
     const std::vector<ears::ComparisonRow> rows =
         ears::compareMethods(*scene, reference, options, &gCancel);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
+    std::signal(SIGUSR1, SIG_DFL);
     std::cout << ears::comparisonTable(rows);
     const std::filesystem::path dir = std::filesystem::path(output).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -417,9 +470,35 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     return gCancel.load() ? 130 : 0;
 }
 
+// Reports an error and returns the exit code. On several ranks an error past the set-up may
+// leave the others inside a collective, so the rank that failed names itself and ends the
+// whole job (MPI_Abort): it exits non-zero rather than hanging.
+int failed(const ears::ProcessGroup& group, const std::string& message, int code) {
+    if (!group.distributed()) {
+        std::cerr << "error: " << message << std::endl;
+        return code;
+    }
+    std::cerr << "error: rank " << group.rank() << " of " << group.size() << ": " << message
+              << std::endl;
+#ifdef EARS_MPI
+    static_cast<const ears::MpiProcessGroup&>(group).abort(code);
+#endif
+    return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Under mpirun/srun this process is one rank of a render on several processes; anywhere
+    // else (and in a build without MPI) it renders alone.
+    const ears::ProcessGroup* group = &ears::singleProcess();
+#ifdef EARS_MPI
+    std::unique_ptr<ears::MpiProcessGroup> mpi;
+    if (ears::MpiProcessGroup::launchedByMpi()) {
+        mpi = std::make_unique<ears::MpiProcessGroup>(&argc, &argv);
+        group = mpi.get();
+    }
+#endif
     CLI::App app{
         "ears: a path tracer for surfaces and participating media with "
         "efficiency-aware Russian roulette and splitting"};
@@ -496,6 +575,12 @@ int main(int argc, char** argv) {
         return app.exit(e) == 0 ? 0 : 2;
     }
     if (*generateCloud) {
+        if (group->distributed()) {
+            if (group->isRoot())
+                std::cerr << "error: generate-cloud writes one file; run it without mpirun"
+                          << std::endl;
+            return 2;
+        }
         try {
             // Brick by brick, so that a cloud far too large to hold densely (2048 voxels
             // across is 3 * 10^9 voxels in its box) is written in memory that follows its
@@ -530,10 +615,21 @@ int main(int argc, char** argv) {
         return 0;
     }
     ears::setLogQuiet(active->quiet);
-    const int threads =
-        active->threads > 0 ? active->threads : int(tbb::info::default_concurrency());
+    // Other ranks say nothing: rank 0 speaks for the render (errors still name their rank).
+    if (!group->isRoot()) ears::setLogSink([](const std::string&, const std::string&) {});
+    int defaultThreads = int(tbb::info::default_concurrency());
+#ifdef EARS_MPI
+    // Ranks sharing a machine share its cores.
+    if (group->distributed())
+        defaultThreads = std::max(1, defaultThreads / ears::MpiProcessGroup::ranksOnThisNode());
+#endif
+    const int threads = active->threads > 0 ? active->threads : defaultThreads;
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     try {
+        if (group->distributed() && *compare)
+            throw ears::InputError(
+                "compare runs on one process; render each method with `mpirun ... ears render "
+                "--rrs <method>` instead");
         if (*compare) {
             compareOpts.threads = threads;
             return compareCommand(compareOpts, referenceImage, methods, baseline, compareOutput,
@@ -548,22 +644,24 @@ int main(int argc, char** argv) {
                 referenceOutput.empty()
                     ? "out/" + std::filesystem::path(active->sceneFile).stem().string() + "_ref.exr"
                     : referenceOutput;
-            return renderCommand(*active, out, options, /*independentSeed=*/true);
+            if (!group->isRoot()) options.progress = false;
+            return renderCommand(*active, out, options, *group, /*independentSeed=*/true);
         }
         options.auxiliary = aov;
         options.varianceLayer = variance;
         options.factorMaps = factorMaps;
-        return renderCommand(*active, renderOutput, options);
+        if (!group->isRoot()) options.progress = false;
+        return renderCommand(*active, renderOutput, options, *group);
+    } catch (const FailedElsewhere& f) {
+        return f.code;
     } catch (const ears::InputError& e) {
-        std::cerr << "error: " << e.what() << std::endl;
-        return 2;
+        return failed(*group, e.what(), 2);
     } catch (const std::bad_alloc&) {
-        std::cerr << "error: out of memory: the scene, its film or the statistics cache "
-                     "needs more memory than is available"
-                  << std::endl;
-        return 1;
+        return failed(*group,
+                      "out of memory: the scene, its film or the statistics cache needs more "
+                      "memory than is available",
+                      1);
     } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << std::endl;
-        return 1;
+        return failed(*group, e.what(), 1);
     }
 }

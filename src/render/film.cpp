@@ -104,4 +104,25 @@ Image Film::normal() const {
     return img;
 }
 
+void Film::sumOver(const ProcessGroup& group) {
+    if (!group.distributed()) return;
+    // One buffer of doubles: the counts are exact in a double up to 2^53 samples per pixel,
+    // and float sums (albedo, normal, factors) widen without loss.
+    std::vector<double> all;
+    all.reserve(sum_.size() + sumSq_.size() + count_.size() + albedo_.size() + normal_.size() +
+                factorSum_.size() + factorCount_.size());
+    all.insert(all.end(), sum_.begin(), sum_.end());
+    all.insert(all.end(), sumSq_.begin(), sumSq_.end());
+    for (uint64_t c : count_) all.push_back(double(c));
+    for (const auto* floats : {&albedo_, &normal_, &factorSum_, &factorCount_})
+        all.insert(all.end(), floats->begin(), floats->end());
+    group.sum(all);
+    size_t at = 0;
+    for (auto* doubles : {&sum_, &sumSq_})
+        for (double& v : *doubles) v = all[at++];
+    for (uint64_t& c : count_) c = uint64_t(all[at++]);
+    for (auto* floats : {&albedo_, &normal_, &factorSum_, &factorCount_})
+        for (float& v : *floats) v = float(all[at++]);
+}
+
 }  // namespace ears

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/process_group.h"
 #include "core/rgb.h"
 #include "core/vec.h"
 #include "render/integrator.h"
@@ -39,6 +40,11 @@ public:
     Image sampleVariance() const;
     Image albedo() const;
     Image normal() const;
+
+    // Replaces every process's sums and counts by their totals over `group`, so that each
+    // holds the film of all of them (MPI renders; identity for a single process). Every
+    // process's film must have the same size and layers.
+    void sumOver(const ProcessGroup& group);
 
 private:
     size_t index(int x, int y) const { return size_t(y) * size_t(width_) + size_t(x); }

@@ -3,19 +3,22 @@
 #include <chrono>
 #include <cmath>
 
+#include "render/distributed_render.h"
 #include "rrs/denoiser.h"
 #include "rrs/image_statistics.h"
 #include "rrs/policy.h"
+#include "rrs/statistics_cache.h"
 #include "scene/scene.h"
 
 namespace ears {
 
-std::vector<int> learningSppSchedule(int totalSpp) {
+std::vector<int> learningSppSchedule(int totalSpp, int processes) {
     std::vector<int> sizes;
     int remaining = totalSpp;
+    const int unit = std::max(1, processes);
     for (int i = 0; remaining > 0; ++i) {
-        int size = 1 << std::min(20, i / 8);
-        const int nextSize = 1 << std::min(20, (i + 1) / 8);
+        int size = unit << std::min(20, i / 8);
+        const int nextSize = unit << std::min(20, (i + 1) / 8);
         // Stretch the last iteration rather than leaving a remainder too small to matter.
         if (remaining - size < nextSize) size = remaining;
         sizes.push_back(std::min(size, remaining));
@@ -55,8 +58,10 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
                               const LearningBudget& budget, const PassOptions& baseOptions,
                               double outlierRejection, const std::atomic<bool>* cancel,
                               const ProgressCallback& progress, FactorControl factorControl,
-                              const CheckpointRequest& checkpoints) {
+                              const CheckpointRequest& checkpoints, const ProcessGroup& group) {
     LearningResult result;
+    const bool distributed = group.distributed();
+    if (distributed) policy.shareStatistics(&group);
     const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
     ImageStatistics statistics(outlierRejection);
     IterationMerger merger(true);
@@ -71,42 +76,69 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
     double denoiseSeconds = 0;
 
     const std::vector<int> sppSchedule =
-        budget.spp > 0 ? learningSppSchedule(budget.spp) : std::vector<int>{};
+        budget.spp > 0 ? learningSppSchedule(budget.spp, group.size()) : std::vector<int>{};
     const auto start = Clock::now();
     uint64_t sampleIndex = baseOptions.firstSampleIndex;
     for (int iteration = 0;; ++iteration) {
+        // The plan of this iteration: rank 0's, on every process.
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
         RenderBudget iterationBudget;
         iterationBudget.wholePasses = true;
+        bool stop = false, lastIteration = false;
         if (budget.spp > 0) {
-            if (iteration >= int(sppSchedule.size())) break;
-            if (budget.seconds > 0 && elapsed >= budget.seconds) break;
-            iterationBudget.spp = sppSchedule[size_t(iteration)];
-            if (budget.seconds > 0) iterationBudget.seconds = budget.seconds - elapsed;
+            if (iteration >= int(sppSchedule.size()) ||
+                (budget.seconds > 0 && elapsed >= budget.seconds)) {
+                stop = true;
+            } else {
+                iterationBudget.spp = sppSchedule[size_t(iteration)];
+                if (budget.seconds > 0) iterationBudget.seconds = budget.seconds - elapsed;
+                lastIteration = iteration + 1 == int(sppSchedule.size());
+            }
         } else {
             const double left = budget.seconds - elapsed;
-            if (left <= 0.01) break;
-            double length = budget.firstIterationSeconds * double(1 << std::min(20, iteration / 8));
-            const double nextLength =
-                budget.firstIterationSeconds * double(1 << std::min(20, (iteration + 1) / 8));
-            if (left - length < nextLength) length = left;  // the last one ends at the budget
-            iterationBudget.seconds = std::min(length, left);
+            if (left <= 0.01) {
+                stop = true;
+            } else {
+                double length =
+                    budget.firstIterationSeconds * double(1 << std::min(20, iteration / 8));
+                const double nextLength =
+                    budget.firstIterationSeconds * double(1 << std::min(20, (iteration + 1) / 8));
+                if (left - length < nextLength) length = left;  // the last one ends at the budget
+                iterationBudget.seconds = std::min(length, left);
+                lastIteration = iterationBudget.seconds >= left - 1e-9;
+            }
         }
-        if (cancel && cancel->load()) break;
+        bool cancelled = cancel && cancel->load();
+        const CommunicationTotals commBefore = group.communication();
+        if (distributed) {
+            double plan[] = {stop ? 1.0 : 0.0, double(iterationBudget.spp), iterationBudget.seconds,
+                             lastIteration ? 1.0 : 0.0};
+            group.broadcast(plan);
+            stop = plan[0] > 0;
+            iterationBudget.spp = int(plan[1]);
+            iterationBudget.seconds = plan[2];
+            lastIteration = plan[3] > 0;
+            double anyCancel[] = {cancelled ? 1.0 : 0.0};
+            group.maximum(anyCancel);
+            cancelled = anyCancel[0] > 0;
+        }
+        if (stop || cancelled) break;
+        // This process's passes of the iteration; with an spp budget a process may have none.
+        const int globalSpp = iterationBudget.spp;
+        iterationBudget.spp = passShare(globalSpp, group.rank(), group.size());
+        const bool nothingToRender = globalSpp > 0 && iterationBudget.spp == 0;
 
         policy.beginIteration(iteration);
         statistics.beginIteration();
         const bool auxiliary =
             policy.pretraining() && (baseOptions.auxiliary || auxiliarySpp < kDenoiserAuxiliarySpp);
         Film film(width, height, auxiliary, /*variance=*/false);
-        const bool lastIteration = budget.spp > 0
-                                       ? iteration + 1 == int(sppSchedule.size())
-                                       : iterationBudget.seconds >= budget.seconds - elapsed - 1e-9;
         if (baseOptions.recordFactors && lastIteration) film.enableFactorMaps();
         PassOptions options = baseOptions;
         options.statistics = &statistics;
         options.pixelEstimate = &pixelEstimate;
         options.firstSampleIndex = sampleIndex;
+        interleaveSamples(options, group);
         options.auxiliary = auxiliary;
         options.recordFactors = baseOptions.recordFactors && lastIteration;
         const auto iterationStart = Clock::now();
@@ -138,18 +170,36 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
                 progress(g);
             };
         const RenderRun run =
-            renderPasses(scene, integrator, film, iterationBudget, options, cancel, overall);
-        sampleIndex += uint64_t(run.passes) + 1;
+            nothingToRender
+                ? RenderRun{}
+                : renderPasses(scene, integrator, film, iterationBudget, options, cancel, overall);
         result.run.counters += run.counters;
         result.run.costSum += run.costSum;
         result.run.passes += run.passes;
         result.run.interrupted = run.interrupted;
-        if (run.passes == 0 && run.counters.cameraSamples == 0) break;
+        // What every process rendered: the passes (sum, and the most any one rendered, which
+        // the next iteration's sample numbering starts after), samples and interrupts.
+        int passes = run.passes, mostPasses = run.passes;
+        uint64_t cameraSamples = run.counters.cameraSamples;
+        bool interrupted = run.interrupted;
+        if (distributed) {
+            double sums[] = {double(run.passes), double(run.counters.cameraSamples)};
+            group.sum(sums);
+            double maxima[] = {double(run.passes), run.interrupted ? 1.0 : 0.0};
+            group.maximum(maxima);
+            passes = int(sums[0]);
+            cameraSamples = uint64_t(sums[1]);
+            mostPasses = int(maxima[0]);
+            interrupted = maxima[1] > 0;
+            film.sumOver(group);
+        }
+        sampleIndex += (uint64_t(mostPasses) + 1) * uint64_t(group.size());
+        if (passes == 0 && cameraSamples == 0) break;
 
-        const IterationEstimate estimate = statistics.endIteration();
+        const IterationEstimate estimate = statistics.endIteration(group);
         IterationRecord record;
         record.index = iteration;
-        record.spp = run.passes;
+        record.spp = passes;
         record.seconds = std::chrono::duration<double>(Clock::now() - iterationStart).count();
         record.cost = estimate.cost;
         record.variance = estimate.variance;
@@ -170,19 +220,26 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         // image is still unbiased per pixel. Its spp for weighting is the passes completed
         // (at least one, so a single interrupted pass is not dropped).
         const Image mean = film.mean();
-        merger.add(mean, std::max(1, run.passes), estimate.variance, record.pretraining,
+        merger.add(mean, std::max(1, passes), estimate.variance, record.pretraining,
                    estimate.varianceRelativeError);
-        result.totalSpp += run.passes;
+        result.totalSpp += passes;
         if (film.hasAuxiliary()) {
-            blendInto(result.albedo, auxiliarySpp, film.albedo(), run.passes);
-            blendInto(result.normal, auxiliarySpp, film.normal(), run.passes);
-            auxiliarySpp += run.passes;
+            blendInto(result.albedo, auxiliarySpp, film.albedo(), passes);
+            blendInto(result.normal, auxiliarySpp, film.normal(), passes);
+            auxiliarySpp += passes;
         }
         if (film.hasFactorMaps()) {
             result.factorFilm = std::make_unique<Film>(std::move(film));
         }
         policy.endIteration(factorInUse);
-        if (run.interrupted) break;
+        if (distributed) {
+            if (const StatisticsCache* cache = policy.statisticsCache())
+                result.iterations.back().cacheHash = cache->contentHash();
+            const CommunicationTotals commAfter = group.communication();
+            result.iterations.back().communicationBytes = commAfter.bytes - commBefore.bytes;
+            result.iterations.back().communicationSeconds = commAfter.seconds - commBefore.seconds;
+        }
+        if (interrupted) break;
         // The next iteration's pixel estimate: the denoised merged image. Denoising costs
         // about as much as a 1-spp pass at high resolution, so it runs whenever the merged
         // image has doubled its samples since the last estimate (log2 of the spp in all),
@@ -198,7 +255,14 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         const bool withinBudget = budget.spp > 0 ||
                                   denoiseSeconds <= kDenoiseTimeShare * renderSeconds ||
                                   result.totalSpp >= 8 * sppAtLastEstimate;
-        if (sppAtLastEstimate == 0 || (result.totalSpp >= 2 * sppAtLastEstimate && withinBudget)) {
+        bool denoiseNow =
+            sppAtLastEstimate == 0 || (result.totalSpp >= 2 * sppAtLastEstimate && withinBudget);
+        if (distributed) {  // rank 0's clock decides, so every process keeps the same estimate
+            double denoiseVote[] = {denoiseNow ? 1.0 : 0.0};
+            group.broadcast(denoiseVote);
+            denoiseNow = denoiseVote[0] > 0;
+        }
+        if (denoiseNow) {
             const auto denoiseStart = Clock::now();
             pixelEstimate = denoise(merger.merged(), result.albedo, result.normal, Image());
             denoiseSeconds += std::chrono::duration<double>(Clock::now() - denoiseStart).count();

@@ -3,12 +3,21 @@
 // lengths, classic RR during pre-training, the cache and image statistics rebuilt after
 // every iteration, the final image merged by inverse variance, and a denoised merged image
 // as the pixel estimate of the next iteration. Policies that do not learn never come here.
+//
+// On several processes (`group`), every process renders its share of each iteration's
+// passes; after the iteration the films, the image statistics and the cache's splats are
+// summed over all of them, so each holds the same merged image, the same V and C and the
+// same cache, and takes the same decisions. Rank 0 alone decides the schedule (iteration
+// lengths of a time budget, when to stop, when to denoise) and broadcasts it, so no process
+// follows its own clock; a cancel on any process stops all after the iteration. The
+// result's `run` holds this process's own counters. Checkpoints are not taken.
 #pragma once
 
 #include <atomic>
 #include <vector>
 
 #include "core/image.h"
+#include "core/process_group.h"
 #include "render/film.h"
 #include "render/render_loop.h"
 #include "rrs/image_factor_control.h"
@@ -33,6 +42,12 @@ struct IterationRecord {
     double mergeWeight = 0;            // final weight of the iteration in the merged image
     bool pretraining = false;
     size_t rejected = 0;  // outlier samples dropped
+    // Renders on several processes: the hash of the statistics cache after this iteration's
+    // rebuild (StatisticsCache::contentHash; equal on every process), and what this
+    // iteration exchanged (bytes this process sent, seconds in collectives).
+    uint64_t cacheHash = 0;
+    uint64_t communicationBytes = 0;
+    double communicationSeconds = 0;
 };
 
 struct LearningBudget {
@@ -53,14 +68,16 @@ struct LearningResult {
 };
 
 // Iteration sizes for an spp budget: 2^floor(i / 8) spp each (1,...,1, 2,..., 4,...), the
-// last iteration stretched so the total is exact.
-std::vector<int> learningSppSchedule(int totalSpp);
+// last iteration stretched so the total is exact. With `processes` rendering together
+// every size is that many times larger (each process renders 2^floor(i / 8) of them).
+std::vector<int> learningSppSchedule(int totalSpp, int processes = 1);
 
 LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
                               const LearningBudget& budget, const PassOptions& baseOptions,
                               double outlierRejection, const std::atomic<bool>* cancel,
                               const ProgressCallback& progress,
                               FactorControl factorControl = FactorControl::Guarded,
-                              const CheckpointRequest& checkpoints = {});
+                              const CheckpointRequest& checkpoints = {},
+                              const ProcessGroup& group = singleProcess());
 
 }  // namespace ears

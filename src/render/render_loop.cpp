@@ -77,7 +77,8 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
         if (budget.wholePasses && pass > 0 && budget.seconds > 0 &&
             secondsSince(start) >= budget.seconds)
             break;
-        const uint64_t sampleIndex = options.firstSampleIndex + uint64_t(pass);
+        const uint64_t sampleIndex =
+            options.firstSampleIndex + uint64_t(pass) * options.sampleStride + options.sampleOffset;
         bool passComplete = true;
         std::atomic<bool> aborted{false};
         tbb::parallel_for(

@@ -36,6 +36,11 @@ struct PassOptions {
     const Image* pixelEstimate = nullptr;
     // Index of the first sample: lets iterations continue one pixel's random sequence.
     uint64_t firstSampleIndex = 0;
+    // Pass k of this render takes sample index firstSampleIndex + k * sampleStride +
+    // sampleOffset: with N processes rendering one image, process r takes offset r and
+    // stride N, so their random sequences never overlap and an spp budget renders the
+    // same samples as one process would.
+    uint64_t sampleStride = 1, sampleOffset = 0;
     // Learning renders: per-sample relative errors and costs for the image variance V and
     // cost C (null: not collected, nothing is paid for it).
     ImageStatistics* statistics = nullptr;

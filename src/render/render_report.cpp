@@ -211,8 +211,10 @@ std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths)
     const auto& res = stats["resolution"];
     s << "Rendered " << stats["scene"].get<std::string>() << " at " << res[0].get<int>() << "x"
       << res[1].get<int>() << " with " << stats["spp"]["mean"].get<double>() << " spp in "
-      << stats["wall_seconds"].get<double>() << " s (" << stats["threads"].get<int>()
-      << " threads, integrator " << stats["integrator"].get<std::string>() << ", RRS "
+      << stats["wall_seconds"].get<double>() << " s (";
+    if (stats.contains("processes"))
+        s << stats["processes"]["ranks"].get<int>() << " MPI ranks x ";
+    s << stats["threads"].get<int>() << " threads, integrator " << stats["integrator"].get<std::string>() << ", RRS "
       << stats["rrs"].get<std::string>() << "): " << stats["rays_per_second"].get<double>() / 1e6
       << " M rays/s, " << double(stats["rays"]["total"].get<uint64_t>()) / 1e6 << " M rays ("
       << double(stats["rays"]["camera"].get<uint64_t>()) / 1e6 << " M camera, "

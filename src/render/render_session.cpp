@@ -11,6 +11,7 @@
 #include "media/medium.h"
 #include "media/phase_function.h"
 #include "render/cost_calibration.h"
+#include "render/distributed_render.h"
 #include "render/integrator.h"
 #include "render/progress_bar.h"
 #include "rrs/direction_bins.h"
@@ -77,6 +78,18 @@ nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
     return arr;
 }
 
+// Per iteration of a render on several processes: the cache's hash (equal on all) and
+// what the iteration exchanged.
+void addIterationCommunication(nlohmann::json& arr, const std::vector<IterationRecord>& iterations) {
+    for (size_t i = 0; i < iterations.size() && i < arr.size(); ++i) {
+        char hash[17];
+        std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)iterations[i].cacheHash);
+        arr[i]["cache_hash"] = hash;
+        arr[i]["communication_bytes"] = iterations[i].communicationBytes;
+        arr[i]["communication_seconds"] = iterations[i].communicationSeconds;
+    }
+}
+
 }  // namespace
 
 std::string sessionRrsName(const SessionOptions& options, const std::string& sceneDefault) {
@@ -119,6 +132,11 @@ std::string iterationTable(const std::vector<IterationRecord>& iterations) {
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel) {
     const IntegratorSettings& is = scene.integrator;
+    const ProcessGroup& group = options.group ? *options.group : singleProcess();
+    if (group.distributed() && options.checkpoints.active())
+        throw InputError("--checkpoints is not supported on several MPI ranks (ranks reach a "
+                         "time at different passes); render on one rank for error-over-time "
+                         "curves");
     const std::string rrsName = sessionRrsName(options, is.rrsStrategy);
     const RrsParams params = rrsParamsFor(scene, options);
     std::unique_ptr<RrsPolicy> policy = createRrsPolicy(rrsName, params);
@@ -134,6 +152,11 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     if (options.cost && parseCostMode(*options.cost) == CostMode::Work) {
         calibration = calibrateWorkCost(scene);
         ps.costModel = calibration->model;
+        // Every process decides with rank 0's weights: one cost model for one image.
+        double weights[] = {ps.costModel.perLookup, ps.costModel.perSegment};
+        group.broadcast(weights);
+        ps.costModel.perLookup = weights[0];
+        ps.costModel.perSegment = weights[1];
     }
     if (options.mediumBins) {
         const int bins = *options.mediumBins;
@@ -192,6 +215,11 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     ctx.threads = options.threads;
     ctx.seed = seed;
 
+    // The processes start together, so that their time budgets end together.
+    if (group.distributed()) {
+        double start[] = {0.0};
+        group.sum(start);
+    }
     if (policy->learns()) {
         LearningBudget lb;
         lb.spp = budget.spp;
@@ -201,9 +229,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                                           : FactorControl::Guarded;
         LearningResult lr =
             renderLearning(scene, *integrator, *policy, lb, pass, params.outlierRejection, cancel,
-                           progress, control, options.checkpoints);
+                           progress, control, options.checkpoints, group);
         bar.finish();
-        result.run = lr.run;
+        result.run = pooledRun(lr.run, group);
         result.iterations = lr.iterations;
         result.images.color = std::move(lr.merged);
         if (options.auxiliary) {
@@ -221,6 +249,10 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         result.stats = renderStatistics(width, height, spp, spp + 1, spp, result.run, ctx);
         result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
         result.stats["iterations"] = iterationsJson(result.iterations);
+        if (group.distributed()) {
+            addIterationCommunication(result.stats["iterations"], result.iterations);
+            result.stats["processes"] = processStatistics(lr.run, options.threads, group);
+        }
         result.stats["factor_control"] = factorControlName(control);
         nlohmann::json cost = {{"mode", costModeName(ps.costModel.mode)},
                                {"per_lookup", ps.costModel.perLookup},
@@ -280,9 +312,19 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                 }
                 if (progress) progress(p);
             };
-        result.run =
-            renderPasses(scene, *integrator, *result.film, budget, pass, cancel, plainProgress);
+        // Each process renders its share of the passes (all of them until the time budget).
+        RenderBudget share = budget;
+        if (budget.spp > 0) share.spp = passShare(budget.spp, group.rank(), group.size());
+        interleaveSamples(pass, group);
+        const RenderRun local =
+            share.spp == 0 && budget.spp > 0
+                ? RenderRun{}
+                : renderPasses(scene, *integrator, *result.film, share, pass, cancel, plainProgress);
         bar.finish();
+        result.film->sumOver(group);
+        result.run = pooledRun(local, group);
+        const nlohmann::json processes =
+            group.distributed() ? processStatistics(local, options.threads, group) : nlohmann::json();
         result.images.color = result.film->mean();
         if (options.auxiliary) {
             result.images.albedo = result.film->albedo();
@@ -293,6 +335,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
                 result.images.factorMaps.push_back(result.film->factorMap(d));
         result.stats = renderStatistics(*result.film, result.run, ctx);
+        if (group.distributed()) result.stats["processes"] = processes;
     }
     if (result.run.counters.nonFiniteSamples > 0)
         logWarning(std::to_string(result.run.counters.nonFiniteSamples) +

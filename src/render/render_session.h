@@ -19,6 +19,7 @@
 namespace ears {
 
 class Scene;
+class ProcessGroup;
 
 struct SessionOptions {
     std::optional<int> spp;          // overrides the scene's sample count
@@ -48,6 +49,10 @@ struct SessionOptions {
     // Benchmarks only: run the volumetric integrator even without media (to measure what
     // the automatic choice of the surface integrator saves).
     bool forceVolumetricIntegrator = false;
+    // The processes rendering this image together (MPI ranks; src/mpi/), null for this
+    // process alone. Every process runs the session with the same options; each renders
+    // its share, and every process returns the whole image and the pooled statistics.
+    const ProcessGroup* group = nullptr;
 };
 
 // `ears reference` renders with the scene's seed plus this offset unless --seed is given: a

@@ -1,0 +1,113 @@
+#include "mpi/mpi_process_group.h"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <climits>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace ears {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void check(int status, const char* what) {
+    if (status == MPI_SUCCESS) return;
+    char text[MPI_MAX_ERROR_STRING];
+    int length = 0;
+    MPI_Error_string(status, text, &length);
+    throw std::runtime_error(std::string(what) + ": " + std::string(text, size_t(length)));
+}
+
+// MPI counts are int: long buffers (a film of 10^8 doubles is fine, 3 * 10^9 is not) go in
+// pieces.
+constexpr size_t kMaxCount = size_t(1) << 30;
+
+template <class F>
+void inPieces(std::span<double> values, F&& f) {
+    for (size_t offset = 0; offset < values.size(); offset += kMaxCount)
+        f(values.data() + offset, int(std::min(kMaxCount, values.size() - offset)));
+}
+
+}  // namespace
+
+MpiProcessGroup::MpiProcessGroup(int* argc, char*** argv) {
+    int provided = 0;
+    check(MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    // Errors come back as codes (turned into exceptions above) rather than aborting inside MPI.
+    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+MpiProcessGroup::~MpiProcessGroup() { MPI_Finalize(); }
+
+bool MpiProcessGroup::launchedByMpi() {
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE",
+                             "MPI_LOCALNRANKS", "MV2_COMM_WORLD_SIZE"})
+        if (std::getenv(name)) return true;
+    return false;
+}
+
+int MpiProcessGroup::ranksOnThisNode() {
+    for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"})
+        if (const char* v = std::getenv(name)) {
+            const int n = std::atoi(v);
+            if (n > 0) return n;
+        }
+    return 1;
+}
+
+void MpiProcessGroup::sum(std::span<double> values) const {
+    const auto start = Clock::now();
+    inPieces(values, [](double* data, int count) {
+        check(MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+    });
+    totals_.bytes += values.size_bytes();
+    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    ++totals_.calls;
+}
+
+void MpiProcessGroup::maximum(std::span<double> values) const {
+    const auto start = Clock::now();
+    inPieces(values, [](double* data, int count) {
+        check(MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
+              "MPI_Allreduce");
+    });
+    totals_.bytes += values.size_bytes();
+    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    ++totals_.calls;
+}
+
+void MpiProcessGroup::broadcast(std::span<double> values) const {
+    const auto start = Clock::now();
+    inPieces(values, [](double* data, int count) {
+        check(MPI_Bcast(data, count, MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    });
+    if (rank_ == 0) totals_.bytes += values.size_bytes();
+    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    ++totals_.calls;
+}
+
+std::vector<double> MpiProcessGroup::gather(std::span<const double> values) const {
+    if (values.size() > size_t(INT_MAX)) throw std::length_error("MPI gather of too many values");
+    const auto start = Clock::now();
+    std::vector<double> all(values.size() * size_t(size_));
+    check(MPI_Allgather(values.data(), int(values.size()), MPI_DOUBLE, all.data(),
+                        int(values.size()), MPI_DOUBLE, MPI_COMM_WORLD),
+          "MPI_Allgather");
+    totals_.bytes += values.size_bytes();
+    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    ++totals_.calls;
+    return all;
+}
+
+void MpiProcessGroup::abort(int code) const {
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::_Exit(code);  // MPI_Abort does not return; this keeps [[noreturn]] honest
+}
+
+}  // namespace ears

@@ -1,0 +1,43 @@
+// MPI_COMM_WORLD as a ProcessGroup (core/process_group.h), for `mpirun -np N ears ...`
+// and Slurm's `srun`. Built only with -DEARS_MPI=ON.
+#pragma once
+
+#include <string>
+
+#include "core/process_group.h"
+
+namespace ears {
+
+class MpiProcessGroup final : public ProcessGroup {
+public:
+    // MPI_Init_thread (only the main thread calls MPI); MPI_Finalize in the destructor.
+    MpiProcessGroup(int* argc, char*** argv);
+    ~MpiProcessGroup() override;
+    MpiProcessGroup(const MpiProcessGroup&) = delete;
+    MpiProcessGroup& operator=(const MpiProcessGroup&) = delete;
+
+    // True when an MPI launcher (mpirun, mpiexec, srun with PMI/PMIx) started this process:
+    // a plain `ears scene.xml` of an MPI build then never touches MPI.
+    static bool launchedByMpi();
+    // Processes of this job on this machine (Open MPI's local size; 1 if unknown): the
+    // default threads per rank divide the cores between them.
+    static int ranksOnThisNode();
+
+    int rank() const override { return rank_; }
+    int size() const override { return size_; }
+    void sum(std::span<double> values) const override;
+    void maximum(std::span<double> values) const override;
+    void broadcast(std::span<double> values) const override;
+    std::vector<double> gather(std::span<const double> values) const override;
+    CommunicationTotals communication() const override { return totals_; }
+
+    // Ends the whole job from one rank (every rank's process exits with `code`): what a rank
+    // that failed must do, so that the others do not wait for it forever.
+    [[noreturn]] void abort(int code) const;
+
+private:
+    int rank_ = 0, size_ = 1;
+    mutable CommunicationTotals totals_;
+};
+
+}  // namespace ears
