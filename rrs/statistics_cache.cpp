@@ -191,6 +191,14 @@ constexpr size_t kBinValues = 8;    // BinTotals: count, sum[3], sumSq[3], cost
 constexpr size_t kSplitValues = 4;  // SplitTotals: degrees, withinSq[3]
 }  // namespace
 
+void StatisticsCache::shareWith(const ProcessGroup* group) {
+    group_ = group;
+    if (!group_ || !group_->distributed()) return;
+    double threads[] = {double(threads_)};
+    group_->maximum(threads);
+    threads_ = int(threads[0]);
+}
+
 size_t StatisticsCache::exchangeBytes() const {
     const size_t perBin = kBinValues + (params_.withinVertexVariance ? kSplitValues : 0);
     return nodes_.size() * kBinCount * perBin * sizeof(double);

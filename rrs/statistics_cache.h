@@ -212,7 +212,9 @@ public:
     // iteration over `group` before adding them, so every process folds in the same totals,
     // splits the same leaves (decided from the pooled counts) and derives the same decision
     // tables. All processes must rebuild together. Null (or one process): local only.
-    void shareWith(const ProcessGroup* group) { group_ = group; }
+    // Collective: the processes also agree on the render threads the memory cap reserves
+    // splat bins for (the most any of them has), since the cap decides which leaves split.
+    void shareWith(const ProcessGroup* group);
     // A hash of everything a decision or a later rebuild reads: the tree, every node's
     // training sums and subtree totals, the resolved estimates and the decision table.
     // Processes that share statistics hold equal hashes after every rebuild.

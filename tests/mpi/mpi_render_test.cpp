@@ -106,33 +106,51 @@ CacheParams smallCache() {
 
 // The pooled statistics are exactly what the ranks splatted, summed: a cache on each rank
 // fed its own splats and rebuilt across the ranks equals, bit for bit (its content hash),
-// one cache fed every rank's splats on one process; and the ranks' caches are equal.
+// one cache fed every rank's splats on one process; and the ranks' caches are equal. The
+// ranks have different thread counts (1 and 2) under a memory cap that bites, so that
+// their trees stay equal only if they agree on what the cap reserves per thread.
 TEST(Mpi, CacheStatisticsPoolExactlyAndStayIdentical) {
-    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    StatisticsCache shared(smallCache()), alone(smallCache());
-    shared.shareWith(&world());
+    CacheParams params = smallCache();
+    // About 60 nodes at one thread, 49 at two: splits stop at different sizes.
+    params.memoryCapBytes =
+        StatisticsCache::gridBytes() + 60 * StatisticsCache::nodeBytes(true, true, 1);
+    std::unique_ptr<StatisticsCache> shared, alone;
+    {
+        tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
+                                    size_t(1 + world().rank()));
+        shared = std::make_unique<StatisticsCache>(params);
+    }
+    {
+        tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+        alone = std::make_unique<StatisticsCache>(params);
+    }
+    shared->shareWith(&world());
+    EXPECT_EQ(shared->threads(), 2);
     for (int iteration = 0; iteration < 3; ++iteration) {
         const int count = 3000 * (iteration + 1);
         for (const Splat& s : splatsOf(world().rank() + 10 * iteration, count))
-            shared.splat(s.kind, s.position, s.direction, s.sum, s.sumSq, s.cost, s.n);
+            shared->splat(s.kind, s.position, s.direction, s.sum, s.sumSq, s.cost, s.n);
         for (int r = 0; r < world().size(); ++r)
             for (const Splat& s : splatsOf(r + 10 * iteration, count))
-                alone.splat(s.kind, s.position, s.direction, s.sum, s.sumSq, s.cost, s.n);
-        shared.rebuild();
-        alone.rebuild();
-        EXPECT_GT(shared.nodeCount(), size_t(2 * 9)) << "the splats split no leaf";
-        EXPECT_EQ(shared.nodeCount(), alone.nodeCount()) << "iteration " << iteration;
-        EXPECT_EQ(shared.contentHash(), alone.contentHash()) << "iteration " << iteration;
+                alone->splat(s.kind, s.position, s.direction, s.sum, s.sumSq, s.cost, s.n);
+        shared->rebuild();
+        alone->rebuild();
+        EXPECT_GT(shared->nodeCount(), size_t(2 * 9)) << "the splats split no leaf";
+        EXPECT_EQ(shared->nodeCount(), alone->nodeCount()) << "iteration " << iteration;
+        EXPECT_EQ(shared->contentHash(), alone->contentHash()) << "iteration " << iteration;
         // A probe of the totals themselves, for a readable failure.
-        const BinTotals a = shared.totals(VertexKind::Surface, Vec3(0.3f), Vec3(0, 0, 1), 1);
-        const BinTotals b = alone.totals(VertexKind::Surface, Vec3(0.3f), Vec3(0, 0, 1), 1);
+        const BinTotals a = shared->totals(VertexKind::Surface, Vec3(0.3f), Vec3(0, 0, 1), 1);
+        const BinTotals b = alone->totals(VertexKind::Surface, Vec3(0.3f), Vec3(0, 0, 1), 1);
         EXPECT_EQ(a.count, b.count);
         EXPECT_EQ(a.sum[0], b.sum[0]);
         EXPECT_EQ(a.cost, b.cost);
-        const double hash[] = {double(shared.contentHash() >> 11)};
+        const double hash[] = {double(shared->contentHash() >> 11)};
         const std::vector<double> hashes = world().gather(hash);
         EXPECT_EQ(hashes[0], hashes[1]) << "the ranks' caches differ after iteration " << iteration;
     }
+    // The cap bit: the cache stopped below what three iterations of splats would split.
+    EXPECT_LE(shared->nodeCount(), size_t(49));
+    EXPECT_GE(shared->nodeCount(), size_t(42)) << "the splats did not fill the cap";
 }
 
 SessionResult renderOn(const ProcessGroup* group, const Scene& scene, const std::string& rrs,
