@@ -369,7 +369,8 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     const std::vector<double> times = common.checkpointTimes();
     if (!times.empty()) {
         options.checkpoints.seconds = times;
-        options.checkpoints.callback = [paths](const ears::Checkpoint& c) {
+        options.checkpoints.callback = [paths, &group](const ears::Checkpoint& c) {
+            if (!group.isRoot()) return;  // every rank holds the image; rank 0 writes it
             std::ostringstream name;
             name << paths.stem << "_t" << c.target;
             const std::filesystem::path dir = std::filesystem::path(name.str()).parent_path();

@@ -22,6 +22,18 @@ inline void interleaveSamples(PassOptions& options, const ProcessGroup& group) {
     options.sampleOffset = uint64_t(group.rank());
 }
 
+// The plain render loop (renderPasses) on several processes that take checkpoints: the
+// render runs in rounds that end at the checkpoint times of rank 0's clock (each process
+// finishes the pass in flight), and at the end of each round the processes exchange
+// whether any was interrupted and pool their films for the checkpoint image, which the
+// callback receives on every process. Without checkpoints renderPasses alone serves, and
+// the processes exchange nothing until the end. Returns this process's own run; the film
+// holds this process's own samples (sum it over the group afterwards).
+RenderRun renderPassRounds(const Scene& scene, const Integrator& integrator, Film& film,
+                           const RenderBudget& budget, PassOptions options,
+                           const std::atomic<bool>* cancel, const ProgressCallback& progress,
+                           const CheckpointRequest& checkpoints, const ProcessGroup& group);
+
 // The render's counters summed over the processes (the most expensive sample and the wall
 // time are the maxima, passes the sum: global passes), the same on every process.
 RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group);

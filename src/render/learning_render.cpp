@@ -148,7 +148,9 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         if (progress || checkpoints.active())
             overall = [&](const PassProgress& p) {
                 const double now = std::chrono::duration<double>(Clock::now() - start).count();
-                const std::vector<double> due = schedule.due(now);
+                // (on several processes checkpoints wait for the iteration's end, below)
+                const std::vector<double> due =
+                    distributed ? std::vector<double>{} : schedule.due(now);
                 if (!due.empty() && checkpoints.active()) {
                     // What an interrupt now would write: the merged iterations so far and
                     // this iteration's complete passes, weighted as the merger would.
@@ -238,6 +240,18 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
             const CommunicationTotals commAfter = group.communication();
             result.iterations.back().communicationBytes = commAfter.bytes - commBefore.bytes;
             result.iterations.back().communicationSeconds = commAfter.seconds - commBefore.seconds;
+        }
+        // On several processes a checkpoint is the merged image at the end of the iteration
+        // that crossed its time on rank 0's clock: only there do all hold the same image.
+        if (distributed && checkpoints.active()) {
+            double now[] = {std::chrono::duration<double>(Clock::now() - start).count()};
+            group.broadcast(now);
+            const std::vector<double> due = schedule.due(now[0]);
+            if (!due.empty()) {
+                const Image image = merger.merged();
+                for (double target : due)
+                    checkpoints.callback(Checkpoint{target, now[0], result.totalSpp, image});
+            }
         }
         if (interrupted) break;
         // The next iteration's pixel estimate: the denoised merged image. Denoising costs

@@ -133,10 +133,6 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                                const std::atomic<bool>* cancel) {
     const IntegratorSettings& is = scene.integrator;
     const ProcessGroup& group = options.group ? *options.group : singleProcess();
-    if (group.distributed() && options.checkpoints.active())
-        throw InputError("--checkpoints is not supported on several MPI ranks (ranks reach a "
-                         "time at different passes); render on one rank for error-over-time "
-                         "curves");
     const std::string rrsName = sessionRrsName(options, is.rrsStrategy);
     const RrsParams params = rrsParamsFor(scene, options);
     std::unique_ptr<RrsPolicy> policy = createRrsPolicy(rrsName, params);
@@ -316,10 +312,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         RenderBudget share = budget;
         if (budget.spp > 0) share.spp = passShare(budget.spp, group.rank(), group.size());
         interleaveSamples(pass, group);
-        const RenderRun local =
-            share.spp == 0 && budget.spp > 0
-                ? RenderRun{}
-                : renderPasses(scene, *integrator, *result.film, share, pass, cancel, plainProgress);
+        RenderRun local;
+        if (group.distributed() && options.checkpoints.active())
+            local = renderPassRounds(scene, *integrator, *result.film, budget, pass, cancel,
+                                     progress, options.checkpoints, group);
+        else if (!(share.spp == 0 && budget.spp > 0))
+            local = renderPasses(scene, *integrator, *result.film, share, pass, cancel, plainProgress);
         bar.finish();
         result.film->sumOver(group);
         result.run = pooledRun(local, group);

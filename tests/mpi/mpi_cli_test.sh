@@ -4,7 +4,8 @@
 # 1. two ranks render one image; rank 0 writes it and the JSON records both ranks;
 # 2. a scene error on one rank only ends the job with exit 2 and one message naming it;
 # 3. a rank killed mid-render ends the job non-zero within seconds, not a hang;
-# 4. Ctrl-C (SIGINT to mpirun) writes the image rendered so far.
+# 4. checkpoints on two ranks are written by rank 0, for a plain and a learning method;
+# 5. Ctrl-C (SIGINT to mpirun) writes the image rendered so far.
 set -uo pipefail
 ears="$1"
 mpirun="${2:-mpirun}"
@@ -61,7 +62,19 @@ took=$(( $(date +%s) - start ))
 [ $took -le 20 ] || fail "the job took ${took} s to end after a rank died"
 echo "ok: a rank killed mid-render ends the job (exit $status, ${took} s)"
 
-# 4. SIGINT to mpirun writes what the ranks have rendered.
+# 4. Checkpoints on two ranks: rank 0 writes each, for classic and EARS-RRS.
+for method in classic ears-rrs; do
+  run -np 2 "$ears" "$scene" --res 32x32 --time 3 --checkpoints 1,2 --rrs $method --threads 1 -q \
+      -o "$work/ck_$method.exr" > "$work/ck.log" 2>&1 || { cat "$work/ck.log"; fail "checkpoint render exited $?"; }
+  for t in 1 2; do
+    [ -s "$work/ck_${method}_t$t.exr" ] || fail "$method: no checkpoint image at $t s"
+    spp=$(field "$work/ck_${method}_t$t.json" "j['spp']")
+    [ "$spp" -gt 0 ] || fail "$method: checkpoint at $t s has $spp spp"
+  done
+done
+echo "ok: checkpoints on two ranks"
+
+# 5. SIGINT to mpirun writes what the ranks have rendered.
 # (mpirun itself in the background, not a shell function: $! must be mpirun's pid)
 "$mpirun" --oversubscribe -np 2 "$ears" "$scene" --res 32x32 --time 60 --threads 1 -q \
     -o "$work/int.exr" > "$work/int.log" 2>&1 &

@@ -189,6 +189,44 @@ TEST(Mpi, ClassicImageAgreesWithOneProcess) {
     }
 }
 
+// Checkpoints on several ranks split the render into rounds that end at their times; the
+// samples do not depend on the rounds (each rank numbers its own passes), so with the same
+// seed the final image still equals one process's, and every rank sees the same
+// checkpoints with the pooled image.
+TEST(Mpi, CheckpointRoundsKeepTheSamples) {
+    const auto scene = loadProjectScene("cornell-spheres.xml", 24);
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    SessionOptions options;
+    options.spp = 200;
+    options.rrs = "classic";
+    options.seed = 5;
+    options.threads = 1;
+    options.group = &world();
+    std::vector<double> times, spp;
+    options.checkpoints.seconds = {0.01, 0.02, 0.05, 0.1};
+    options.checkpoints.callback = [&](const Checkpoint& c) {
+        times.push_back(c.target);
+        spp.push_back(double(c.spp));
+        EXPECT_EQ(c.image.width(), 24);
+    };
+    const SessionResult split = runRenderSession(*scene, options, nullptr);
+    EXPECT_EQ(split.stats["spp"]["min"], 200.0);
+    const std::vector<double> counts = world().gather(std::vector<double>{double(times.size())});
+    EXPECT_EQ(counts[0], counts[1]) << "the ranks took different checkpoints";
+    for (size_t i = 1; i < spp.size(); ++i) EXPECT_GE(spp[i], spp[i - 1]);
+    if (world().isRoot()) {
+        const SessionResult same = renderOn(nullptr, *scene, "classic", 200, 5, 1);
+        double worst = 0;
+        for (size_t i = 0; i < same.images.color.pixels().size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double a = split.images.color.pixels()[i][c];
+                const double b = same.images.color.pixels()[i][c];
+                worst = std::max(worst, std::fabs(a - b) / std::max(1e-3, std::fabs(b)));
+            }
+        EXPECT_LT(worst, 1e-5) << "rounds changed the samples";
+    }
+}
+
 // EARS-RRS in a medium: K renders on two ranks x one thread against K on one rank x two
 // threads; per block of 4 x 4 pixels and channel a Welch t-test of the renders' block means
 // (a learning image has no per-pixel variance), Sidak-corrected over the blocks. The
