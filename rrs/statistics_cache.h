@@ -318,7 +318,7 @@ private:
     size_t gridCells_ = 1;  // gridResolution_^3, per kind
     std::array<Bounds3, kKindCount> kindBounds_;
     std::array<Vec3, kKindCount> gridScale_;  // cells per unit length along each axis
-    int threads_ = 1;  // render threads whose splat bins the memory cap counts
+    int threads_ = 1;                      // render threads whose splat bins the memory cap counts
     const ProcessGroup* group_ = nullptr;  // shareWith(); null: this process alone
     // kind * gridResolution_^3 + cell -> the leaf containing the cell, or ~node for the
     // interior node at the grid's depth whose subtree the lookup descends.

@@ -15,8 +15,8 @@ namespace ears {
 
 // What a group has exchanged so far (for the per-iteration communication figures).
 struct CommunicationTotals {
-    uint64_t bytes = 0;   // payload sent by this process
-    double seconds = 0;   // wall time spent in collectives, waiting included
+    uint64_t bytes = 0;  // payload sent by this process
+    double seconds = 0;  // wall time spent in collectives, waiting included
     uint64_t calls = 0;
 };
 

@@ -52,7 +52,8 @@ bool MpiProcessGroup::launchedByMpi() {
 }
 
 int MpiProcessGroup::ranksOnThisNode() {
-    for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"})
+    for (const char* name :
+         {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS", "SLURM_NTASKS_PER_NODE"})
         if (const char* v = std::getenv(name)) {
             const int n = std::atoi(v);
             if (n > 0) return n;

@@ -36,7 +36,9 @@ RenderRun renderPassRounds(const Scene& scene, const Integrator& integrator, Fil
                            const CheckpointRequest& checkpoints, const ProcessGroup& group) {
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
-    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    const auto elapsed = [&] {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
     const int size = group.size(), share = passShare(budget.spp, group.rank(), size);
     const uint64_t first = options.firstSampleIndex;
     CheckpointSchedule schedule(checkpoints);
@@ -116,12 +118,18 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
     if (!group.distributed()) return local;
     const RenderCounters& c = local.counters;
     // Counts travel as doubles: exact up to 2^53, far beyond any render's.
-    std::vector<double> sums = {double(c.cameraSamples),    double(c.cameraRays),
-                                double(c.shadowRays),       double(c.continuationRays),
-                                double(c.depthCapHits),     double(c.nonFiniteSamples),
-                                double(c.realScatterEvents), double(c.nullCollisions),
-                                double(c.majorantSteps),    double(c.workBoundHits),
-                                local.costSum,              double(local.passes)};
+    std::vector<double> sums = {double(c.cameraSamples),
+                                double(c.cameraRays),
+                                double(c.shadowRays),
+                                double(c.continuationRays),
+                                double(c.depthCapHits),
+                                double(c.nonFiniteSamples),
+                                double(c.realScatterEvents),
+                                double(c.nullCollisions),
+                                double(c.majorantSteps),
+                                double(c.workBoundHits),
+                                local.costSum,
+                                double(local.passes)};
     for (const VertexKindCounters& k : c.kinds) appendKind(sums, k);
     group.sum(sums);
     double maxima[] = {c.maxSampleCost, local.seconds, local.interrupted ? 1.0 : 0.0};
@@ -161,9 +169,8 @@ nlohmann::json processStatistics(const RenderRun& local, int threads, const Proc
     return {{"ranks", group.size()},
             {"threads_per_rank", threads},
             {"per_rank", ranks},
-            {"communication", {{"bytes_sent", comm.bytes},
-                               {"seconds", comm.seconds},
-                               {"collectives", comm.calls}}}};
+            {"communication",
+             {{"bytes_sent", comm.bytes}, {"seconds", comm.seconds}, {"collectives", comm.calls}}}};
 }
 
 }  // namespace ears

@@ -212,11 +212,11 @@ std::string renderSummary(const nlohmann::json& stats, const OutputPaths& paths)
     s << "Rendered " << stats["scene"].get<std::string>() << " at " << res[0].get<int>() << "x"
       << res[1].get<int>() << " with " << stats["spp"]["mean"].get<double>() << " spp in "
       << stats["wall_seconds"].get<double>() << " s (";
-    if (stats.contains("processes"))
-        s << stats["processes"]["ranks"].get<int>() << " MPI ranks x ";
-    s << stats["threads"].get<int>() << " threads, integrator " << stats["integrator"].get<std::string>() << ", RRS "
-      << stats["rrs"].get<std::string>() << "): " << stats["rays_per_second"].get<double>() / 1e6
-      << " M rays/s, " << double(stats["rays"]["total"].get<uint64_t>()) / 1e6 << " M rays ("
+    if (stats.contains("processes")) s << stats["processes"]["ranks"].get<int>() << " MPI ranks x ";
+    s << stats["threads"].get<int>() << " threads, integrator "
+      << stats["integrator"].get<std::string>() << ", RRS " << stats["rrs"].get<std::string>()
+      << "): " << stats["rays_per_second"].get<double>() / 1e6 << " M rays/s, "
+      << double(stats["rays"]["total"].get<uint64_t>()) / 1e6 << " M rays ("
       << double(stats["rays"]["camera"].get<uint64_t>()) / 1e6 << " M camera, "
       << double(stats["rays"]["shadow"].get<uint64_t>()) / 1e6 << " M shadow, "
       << double(stats["rays"]["continuation"].get<uint64_t>()) / 1e6

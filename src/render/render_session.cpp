@@ -80,7 +80,8 @@ nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
 
 // Per iteration of a render on several processes: the cache's hash (equal on all) and
 // what the iteration exchanged.
-void addIterationCommunication(nlohmann::json& arr, const std::vector<IterationRecord>& iterations) {
+void addIterationCommunication(nlohmann::json& arr,
+                               const std::vector<IterationRecord>& iterations) {
     for (size_t i = 0; i < iterations.size() && i < arr.size(); ++i) {
         char hash[17];
         std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)iterations[i].cacheHash);
@@ -317,12 +318,14 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             local = renderPassRounds(scene, *integrator, *result.film, budget, pass, cancel,
                                      progress, options.checkpoints, group);
         else if (!(share.spp == 0 && budget.spp > 0))
-            local = renderPasses(scene, *integrator, *result.film, share, pass, cancel, plainProgress);
+            local =
+                renderPasses(scene, *integrator, *result.film, share, pass, cancel, plainProgress);
         bar.finish();
         result.film->sumOver(group);
         result.run = pooledRun(local, group);
-        const nlohmann::json processes =
-            group.distributed() ? processStatistics(local, options.threads, group) : nlohmann::json();
+        const nlohmann::json processes = group.distributed()
+                                             ? processStatistics(local, options.threads, group)
+                                             : nlohmann::json();
         result.images.color = result.film->mean();
         if (options.auxiliary) {
             result.images.albedo = result.film->albedo();

@@ -81,7 +81,8 @@ std::vector<Splat> splatsOf(int rank, int count) {
         Splat s;
         s.kind = i % 3 == 0 ? VertexKind::Medium : VertexKind::Surface;
         s.position = Vec3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
-        s.direction = normalize(Vec3(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f));
+        s.direction =
+            normalize(Vec3(rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f, rng.nextFloat() - 0.5f));
         s.n = 1 << int(rng.nextFloat() * 3);  // powers of two: sum^2 / n stays exact
         const float v = std::floor(rng.nextFloat() * 16.0f) / 8.0f;
         s.sum = Rgb(v, 2 * v, 0.5f * v);
@@ -272,15 +273,16 @@ TEST(Mpi, EarsRrsImageAgreesWithOneProcessAndCachesMatch) {
     int failures = 0;
     for (size_t i = 0; i < split.size(); ++i) {
         const MeanEstimate a = meanAndError(split[i]), b = meanAndError(alone[i]);
-        const double se = std::sqrt(a.standardError * a.standardError + b.standardError * b.standardError);
+        const double se =
+            std::sqrt(a.standardError * a.standardError + b.standardError * b.standardError);
         if (!(se > 0)) {
             EXPECT_EQ(a.mean, b.mean);
             continue;
         }
         // Welch-Satterthwaite degrees of freedom.
-        const double va = a.standardError * a.standardError,
-                     vb = b.standardError * b.standardError;
-        const double dof = (va + vb) * (va + vb) / (va * va / (renders - 1) + vb * vb / (renders - 1));
+        const double va = a.standardError * a.standardError, vb = b.standardError * b.standardError;
+        const double dof =
+            (va + vb) * (va + vb) / (va * va / (renders - 1) + vb * vb / (renders - 1));
         const double p = twoSidedStudentP((a.mean - b.mean) / se, dof);
         if (p < level && failures++ < 5)
             ADD_FAILURE() << "block-channel " << i << ": " << a.mean << " +- " << a.standardError
