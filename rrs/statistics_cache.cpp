@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
@@ -24,6 +26,16 @@ void parallelFor(size_t count, F&& f) {
 // Decision factors are stored as floats; a huge ratio (e.g. a zero cost) must not become
 // inf, so that products with a zero prefix weight stay defined.
 float toFiniteFloat(double v) { return static_cast<float>(std::min(v, double(FLT_MAX))); }
+
+// Grows `v` to `size` elements allocating exactly that many: a plain resize may double the
+// capacity, and the per-thread splat bins would then hold up to twice what the memory cap
+// reserved for them.
+template <class V>
+void growExactly(V& v, size_t size) {
+    if (v.size() >= size) return;
+    if (v.capacity() < size) v.reserve(size);
+    v.resize(size);
+}
 
 // A continuation traces at least one ray; a recorded cost below this is treated as this.
 constexpr double kMinMeanCost = 1e-6;
@@ -128,9 +140,9 @@ void StatisticsCache::splat(VertexKind kind, const Vec3& position, const Vec3& d
 
 void StatisticsCache::drain(ThreadSplats& splats) const {
     const size_t size = nodes_.size() * kBinCount;
-    if (splats.bins.size() < size) splats.bins.resize(size);
+    growExactly(splats.bins, size);
     const bool within = params_.withinVertexVariance;
-    if (within && splats.splitBins.size() < size) splats.splitBins.resize(size);
+    if (within) growExactly(splats.splitBins, size);
     // The adds are independent; prefetching a few splats ahead keeps several of their
     // cache misses in flight.
     constexpr size_t kAhead = 8;
@@ -207,6 +219,15 @@ size_t StatisticsCache::exchangeBytes() const {
 void StatisticsCache::poolThreadBins() {
     // Every process has the same tree (the same rebuilds from the same pooled totals), so
     // slot i means the same node and bin everywhere and one element-wise sum pools them.
+    // Checked, because a mismatch would make the sum below combine unrelated bins (or
+    // fail inside MPI): every process must hold as many nodes.
+    double nodes[] = {double(nodes_.size()), -double(nodes_.size())};
+    group_->maximum(nodes);
+    if (nodes[0] != -nodes[1])
+        throw std::runtime_error("the processes' statistics caches diverged (" +
+                                 std::to_string(uint64_t(-nodes[1])) + " to " +
+                                 std::to_string(uint64_t(nodes[0])) +
+                                 " nodes); their statistics cannot be pooled");
     const bool within = params_.withinVertexVariance;
     const size_t slots = nodes_.size() * kBinCount;
     const size_t perBin = kBinValues + (within ? kSplitValues : 0);
@@ -351,7 +372,7 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 bool StatisticsCache::canSplit() const {
     return (nodes_.size() + 8) *
                    nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_) +
-               gridBytes() <=
+               gridBytes() + splatLogBytes(threads_) <=
            params_.memoryCapBytes;
 }
 
@@ -446,6 +467,11 @@ size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions,
     const size_t estimates = 2 * kBinCount * sizeof(BinEstimate);
     return sizeof(Node) + sizeof(TraversalNode) + estimates + within + decisions +
            size_t(std::max(threads, 0)) * threadBinBytes(withinVertexVariance);
+}
+
+size_t StatisticsCache::splatLogBytes(int threads) {
+    // Each render thread's log is allocated once, at its full batch.
+    return size_t(std::max(threads, 0)) * kSplatBatch * sizeof(PendingSplat);
 }
 
 size_t StatisticsCache::threadBinBytes(bool withinVertexVariance) {

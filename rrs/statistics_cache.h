@@ -241,6 +241,8 @@ public:
                             int threads = 1);
     // One render thread's splat bins of one node.
     static size_t threadBinBytes(bool withinVertexVariance);
+    // The logs of pending splats of `threads` render threads (one batch each).
+    static size_t splatLogBytes(int threads);
     // Render threads whose splat bins the memory cap reserves (oneTBB's limit at creation).
     int threads() const { return threads_; }
     // The descent grid's largest size, reserved within the memory cap.

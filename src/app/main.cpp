@@ -350,9 +350,13 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     std::unique_ptr<ears::Scene> scene;
     if (output.empty())
         output = "out/" + std::filesystem::path(common.sceneFile).stem().string() + ".exr";
-    const ears::OutputPaths paths = ears::outputPathsFor(output);
+    ears::OutputPaths paths;
+    std::vector<double> times;
     agreeOnSetUp(group, [&] {
+        paths = ears::outputPathsFor(output);
+        times = common.checkpointTimes();
         scene = common.load();
+        ears::checkSessionOptions(*scene, options);
         // Before rendering: an unwritable output must not throw away a finished image. Only
         // rank 0 writes.
         if (group.isRoot()) ears::checkOutputLocation(paths.exr);
@@ -366,7 +370,6 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
     std::signal(SIGUSR1, onInterrupt);
     // Said once the Ctrl-C handler is in place: from here on an interrupt writes an image.
     ears::logInfo("rendering " + common.sceneFile + " (Ctrl-C writes the image rendered so far)");
-    const std::vector<double> times = common.checkpointTimes();
     if (!times.empty()) {
         options.checkpoints.seconds = times;
         options.checkpoints.callback = [paths, &group](const ears::Checkpoint& c) {
@@ -621,16 +624,18 @@ int main(int argc, char** argv) {
     int defaultThreads = int(tbb::info::default_concurrency());
 #ifdef EARS_MPI
     // Ranks sharing a machine share its cores.
-    if (group->distributed())
-        defaultThreads = std::max(1, defaultThreads / ears::MpiProcessGroup::ranksOnThisNode());
+    if (group->distributed()) defaultThreads = ears::MpiProcessGroup::defaultThreads();
 #endif
     const int threads = active->threads > 0 ? active->threads : defaultThreads;
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     try {
-        if (group->distributed() && *compare)
-            throw ears::InputError(
-                "compare runs on one process; render each method with `mpirun ... ears render "
-                "--rrs <method>` instead");
+        if (group->distributed() && *compare) {
+            if (group->isRoot())
+                std::cerr << "error: compare runs on one process; render each method with "
+                             "`mpirun ... ears render --rrs <method>` instead"
+                          << std::endl;
+            return 2;
+        }
         if (*compare) {
             compareOpts.threads = threads;
             return compareCommand(compareOpts, referenceImage, methods, baseline, compareOutput,

@@ -1,11 +1,13 @@
 #include "mpi/mpi_process_group.h"
 
 #include <mpi.h>
+#include <tbb/info.h>
 
 #include <chrono>
 #include <climits>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
 namespace ears {
 
@@ -21,9 +23,9 @@ void check(int status, const char* what) {
     throw std::runtime_error(std::string(what) + ": " + std::string(text, size_t(length)));
 }
 
-// MPI counts are int: long buffers (a film of 10^8 doubles is fine, 3 * 10^9 is not) go in
-// pieces.
-constexpr size_t kMaxCount = size_t(1) << 30;
+// MPI counts are int, and messages beyond 2 GiB have tripped MPI implementations: long
+// buffers go in pieces of 1 GiB (2^27 doubles).
+constexpr size_t kMaxCount = size_t(1) << 27;
 
 template <class F>
 void inPieces(std::span<double> values, F&& f) {
@@ -59,6 +61,13 @@ int MpiProcessGroup::ranksOnThisNode() {
             if (n > 0) return n;
         }
     return 1;
+}
+
+int MpiProcessGroup::defaultThreads() {
+    const int allowed = int(tbb::info::default_concurrency());
+    const int machine = int(std::thread::hardware_concurrency());
+    if (machine > 0 && allowed < machine) return std::max(1, allowed);  // bound by the launcher
+    return std::max(1, allowed / ranksOnThisNode());
 }
 
 void MpiProcessGroup::sum(std::span<double> values) const {

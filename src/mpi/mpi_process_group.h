@@ -19,9 +19,13 @@ public:
     // True when an MPI launcher (mpirun, mpiexec, srun with PMI/PMIx) started this process:
     // a plain `ears scene.xml` of an MPI build then never touches MPI.
     static bool launchedByMpi();
-    // Processes of this job on this machine (Open MPI's local size; 1 if unknown): the
-    // default threads per rank divide the cores between them.
+    // Processes of this job on this machine (Open MPI's local size; 1 if unknown).
     static int ranksOnThisNode();
+    // The default render threads of this rank: the cores the launcher bound it to, when it
+    // bound it to part of the machine (oneTBB's default follows the affinity mask; Slurm's
+    // --cpus-per-task, Open MPI's --map-by ...:PE=n), else the machine's cores divided
+    // among the ranks on it.
+    static int defaultThreads();
 
     int rank() const override { return rank_; }
     int size() const override { return size_; }

@@ -92,6 +92,8 @@ RenderRun renderPassRounds(const Scene& scene, const Integrator& integrator, Fil
         total.seconds = elapsed();
         // The end of a round: did any process stop, has any work left, and the checkpoints
         // due on rank 0's clock, taken from the pooled film.
+        // (a process with no passes left still answers a cancel)
+        if (cancel && cancel->load()) total.interrupted = true;
         double state[] = {total.interrupted ? 1.0 : 0.0,
                           budget.spp > 0 && done < share ? 1.0 : 0.0};
         group.maximum(state);

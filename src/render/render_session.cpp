@@ -130,8 +130,30 @@ std::string iterationTable(const std::vector<IterationRecord>& iterations) {
     return s.str();
 }
 
+void checkSessionOptions(const Scene& scene, const SessionOptions& options) {
+    const IntegratorSettings& is = scene.integrator;
+    (void)canonicalRrsName(sessionRrsName(options, is.rrsStrategy));
+    (void)rrsParamsFor(scene, options);
+    if (options.lightSampling) (void)parseLightSampling(*options.lightSampling);
+    if (options.cost) (void)parseCostMode(*options.cost);
+    if (options.factorControl) (void)parseFactorControl(*options.factorControl);
+    if (options.mediumBins) {
+        const int bins = *options.mediumBins;
+        if (bins != 1 && bins != 4 && bins != 16)
+            throw InputError("--medium-bins: expected 1, 4 or 16, got " + std::to_string(bins));
+    }
+    const std::string requested = lower(options.integrator.value_or(is.type));
+    if (requested != "path" && requested != "volpath" && requested != "volpathmis" &&
+        requested != "recursive_path")
+        throw InputError("unknown integrator '" + requested +
+                         "' (expected path, volpath, volpathmis or recursive_path)");
+    if (options.spp && *options.spp < 0) throw InputError("--spp must be positive");
+    if (options.seconds && *options.seconds < 0) throw InputError("--time must be positive");
+}
+
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel) {
+    checkSessionOptions(scene, options);
     const IntegratorSettings& is = scene.integrator;
     const ProcessGroup& group = options.group ? *options.group : singleProcess();
     const std::string rrsName = sessionRrsName(options, is.rrsStrategy);
@@ -156,19 +178,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         ps.costModel.perSegment = weights[1];
     }
     if (options.mediumBins) {
-        const int bins = *options.mediumBins;
-        if (bins != 1 && bins != 4 && bins != 16)
-            throw InputError("--medium-bins: expected 1, 4 or 16, got " + std::to_string(bins));
+        const int bins = *options.mediumBins;  // 1, 4 or 16 (checkSessionOptions)
         ps.mediumDirectionResolution = bins == 1 ? 1 : bins == 4 ? 2 : 4;
     }
     // A scene without media never runs medium code: the surface integrator serves it even
     // when the file asks for volpath. Media force the volumetric integrator, whatever the
     // file says (a surface integrator would silently ignore them).
-    const std::string requested = lower(options.integrator.value_or(is.type));
-    if (requested != "path" && requested != "volpath" && requested != "volpathmis" &&
-        requested != "recursive_path")
-        throw InputError("unknown integrator '" + requested +
-                         "' (expected path, volpath, volpathmis or recursive_path)");
     std::unique_ptr<Integrator> integrator = scene.hasMedia() || options.forceVolumetricIntegrator
                                                  ? makeVolPathIntegrator(scene, *policy, ps)
                                                  : makePathIntegrator(scene, *policy, ps);
@@ -184,8 +199,6 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         else
             budget.spp = scene.sampler.sampleCount;
     }
-    if (budget.spp < 0) throw InputError("--spp must be positive");
-    if (budget.seconds < 0) throw InputError("--time must be positive");
 
     SessionResult result;
     const int width = scene.film.regionWidth(), height = scene.film.regionHeight();
@@ -321,6 +334,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             local =
                 renderPasses(scene, *integrator, *result.film, share, pass, cancel, plainProgress);
         bar.finish();
+        // A process whose share was done before a cancel still reports it.
+        if (cancel && cancel->load()) local.interrupted = true;
         result.film->sumOver(group);
         result.run = pooledRun(local, group);
         const nlohmann::json processes = group.distributed()

@@ -71,7 +71,12 @@ struct SessionResult {
     nlohmann::json stats;
 };
 
-// Throws InputError for bad option values (unknown RRS name, ...).
+// Throws InputError for the option values runRenderSession would refuse (an unknown RRS
+// method or integrator, splitting limits, medium bins, ...), before any work: so that
+// processes rendering together can agree on a bad option before their first collective.
+void checkSessionOptions(const Scene& scene, const SessionOptions& options);
+
+// Throws InputError for bad option values (checkSessionOptions).
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel);
 

@@ -7,6 +7,7 @@
 #
 # Renders go one after another (the two layouts never share the CPU), alternating which
 # layout goes first per seed. Prints a Markdown table; the renders stay in out/bench/mpi/.
+# REPORT_ONLY=1 prints the table of renders already there.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 scene="$1"
@@ -36,8 +37,11 @@ render() {  # layout method seed
   "$error" "$stem.exr" "$reference" > "$stem.error.json"
 }
 
+# REPORT_ONLY=1: summarise renders already in out/bench/mpi/<scene>/ (e.g. after adding
+# seeds in a second run) without rendering.
 i=0
-for seed in ${seeds//,/ }; do
+[ "${REPORT_ONLY:-0}" = 1 ] && seeds_to_render="" || seeds_to_render="${seeds//,/ }"
+for seed in $seeds_to_render; do
   for method in classic ears-rrs; do
     if [ $((i % 2)) -eq 0 ]; then order=(1x2 2x1); else order=(2x1 1x2); fi
     for layout in "${order[@]}"; do render "$layout" "$method" "$seed"; done
@@ -58,7 +62,10 @@ def load(layout, method, seed):
             "spp": j["spp"]["mean"], "iterations": len(its),
             "bytes": statistics.mean(c[0] for c in comm) if comm else 0,
             "ms": 1e3 * statistics.mean(c[1] for c in comm) if comm else 0,
-            "total_comm": j.get("processes", {}).get("communication", {})}
+            "total_comm": j.get("processes", {}).get("communication", {}),
+            "first_bytes": comm[0][0] if comm else 0, "last_bytes": comm[-1][0] if comm else 0,
+            "nodes": j.get("cache", {}).get("nodes", 0),
+            "cache_bytes": j.get("cache", {}).get("memory_bytes", 0)}
 print("| method | layout | rays/s (M) | spp | relMSE (mean of seeds) | efficiency vs 1x2 | iterations | exchange per iteration |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- |")
 for method in ["classic", "ears-rrs"]:
@@ -78,4 +85,8 @@ for method in ["classic", "ears-rrs"]:
               f"{statistics.mean(r['spp'] for r in rs):.0f} | "
               f"{statistics.mean(r['relmse'] for r in rs):.5f} | {eff:.2f}x | "
               f"{statistics.mean(r['iterations'] for r in rs):.0f} | {comm} |")
+r = load("2x1", "ears-rrs", seeds[0])
+print(f"\nears-rrs on 2 ranks, seed {seeds[0]}: exchange {r['first_bytes'] / 1e6:.2f} MB in the first "
+      f"iteration, {r['last_bytes'] / 1e6:.2f} MB in the last; final cache {r['nodes']} nodes, "
+      f"{r['cache_bytes'] / 2**20:.1f} MiB")
 PY

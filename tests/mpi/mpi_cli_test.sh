@@ -2,7 +2,8 @@
 # The MPI renderer from the command line (ctest mpi.command_line, -DEARS_MPI=ON):
 #   tests/mpi/mpi_cli_test.sh build/ears mpirun
 # 1. two ranks render one image; rank 0 writes it and the JSON records both ranks;
-# 2. a scene error on one rank only ends the job with exit 2 and one message naming it;
+# 2. a scene error on one rank only ends the job with exit 2 and one message naming it, and
+#    a bad option (on every rank) with one message;
 # 3. a rank killed mid-render ends the job non-zero within seconds, not a hang;
 # 4. checkpoints on two ranks are written by rank 0, for a plain and a learning method;
 # 5. Ctrl-C (SIGINT to mpirun) writes the image rendered so far.
@@ -36,6 +37,13 @@ status=$?
 [ $status -eq 2 ] || { cat "$work/broken.log"; fail "a scene error on rank 1 exited $status, expected 2"; }
 grep -q "error: rank 1: .*broken.xml" "$work/broken.log" || { cat "$work/broken.log"; fail "the error does not name rank 1"; }
 echo "ok: a set-up error on one rank ends the job with exit 2"
+# A bad option fails on every rank alike: one message (rank 0's), exit 2.
+timeout 60 "$mpirun" --oversubscribe -np 2 "$ears" "$scene" --spp 1 --rrs nonsense -q \
+    -o "$work/o.exr" > "$work/option.log" 2>&1
+status=$?
+[ $status -eq 2 ] || { cat "$work/option.log"; fail "a bad --rrs on two ranks exited $status, expected 2"; }
+[ "$(grep -c '^error:' "$work/option.log")" = 1 ] || { cat "$work/option.log"; fail "expected one error line"; }
+echo "ok: a bad option on every rank gives one message and exit 2"
 
 # 3. A rank that dies mid-render: the job ends non-zero, promptly.
 "$mpirun" --oversubscribe -np 2 "$ears" "$scene" --res 64x64 --time 60 --threads 1 -q \

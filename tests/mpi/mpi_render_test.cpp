@@ -112,9 +112,9 @@ CacheParams smallCache() {
 // their trees stay equal only if they agree on what the cap reserves per thread.
 TEST(Mpi, CacheStatisticsPoolExactlyAndStayIdentical) {
     CacheParams params = smallCache();
-    // About 60 nodes at one thread, 49 at two: splits stop at different sizes.
-    params.memoryCapBytes =
-        StatisticsCache::gridBytes() + 60 * StatisticsCache::nodeBytes(true, true, 1);
+    // About 70 nodes at one thread, 49 at two: splits stop at different sizes.
+    params.memoryCapBytes = StatisticsCache::gridBytes() + StatisticsCache::splatLogBytes(2) +
+                            60 * StatisticsCache::nodeBytes(true, true, 1);
     std::unique_ptr<StatisticsCache> shared, alone;
     {
         tbb::global_control threads(tbb::global_control::max_allowed_parallelism,

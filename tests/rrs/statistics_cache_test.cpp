@@ -407,7 +407,7 @@ TEST(StatisticsCache, MemoryCapStopsSplitting) {
     CacheParams params = noSplitParams();
     params.splitThreshold = 50;
     const size_t presplitNodes = 2 * (1 + 8 + 64 + 512);
-    params.memoryCapBytes = StatisticsCache::gridBytes() +
+    params.memoryCapBytes = StatisticsCache::gridBytes() + StatisticsCache::splatLogBytes(2) +
                             (presplitNodes + 3 * 8) * StatisticsCache::nodeBytes(false, false, 2);
     StatisticsCache cache(params);
     ASSERT_EQ(cache.threads(), 2);
@@ -428,6 +428,29 @@ TEST(StatisticsCache, MemoryCapStopsSplitting) {
     cache.rebuild();
     EXPECT_EQ(cache.nodeCount(), presplitNodes + 24);
     EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes);
+}
+
+// A tree that grows a few nodes per rebuild up to the cap: the splat bins grow with it, and
+// must be allocated to size (a vector's geometric growth would take up to twice what the
+// cap reserved for them).
+TEST(StatisticsCache, GrowingTreeStaysWithinTheCap) {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+    CacheParams params = noSplitParams();
+    params.splitThreshold = 50;
+    const size_t presplitNodes = 2 * (1 + 8 + 64 + 512);
+    params.memoryCapBytes = StatisticsCache::gridBytes() + StatisticsCache::splatLogBytes(1) +
+                            (presplitNodes + 10 * 8) * StatisticsCache::nodeBytes(false, false, 1);
+    StatisticsCache cache(params);
+    const Vec3 cell = kBounds.extent() / 8.0f;
+    for (int round = 0; round < 12; ++round) {
+        // One leaf over the threshold per round: the tree grows by 8 nodes each time.
+        const Vec3 p =
+            kBounds.lo + cell * Vec3(0.5f + float(round % 8), 0.5f + float(round / 8), 0.5f);
+        fill(cache, p, Vec3(1, 0, 0), 60);
+        cache.rebuild();
+        EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes) << "round " << round;
+    }
+    EXPECT_EQ(cache.nodeCount(), presplitNodes + 10 * 8);
 }
 
 TEST(StatisticsCache, DefaultCapAllowsThousandsOfNodes) {
