@@ -68,6 +68,7 @@ status=$?
 took=$(( $(date +%s) - start ))
 [ $status -ne 0 ] || fail "a killed rank left the job exiting 0"
 [ $took -le 20 ] || fail "the job took ${took} s to end after a rank died"
+grep -q "rank 1" "$work/killed.log" || { cat "$work/killed.log"; fail "nothing names the rank that died"; }
 echo "ok: a rank killed mid-render ends the job (exit $status, ${took} s)"
 
 # 4. Checkpoints on two ranks: rank 0 writes each, for classic and EARS-RRS.
