@@ -165,7 +165,8 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
                 }
                 if (!progress) return;
                 PassProgress g;
-                g.passesDone = sppBefore + p.passesDone;
+                // (on several processes: rank 0's passes stand for every process's)
+                g.passesDone = sppBefore + p.passesDone * group.size();
                 g.passesPlanned = budget.spp;
                 g.seconds = std::chrono::duration<double>(Clock::now() - start).count();
                 g.budgetSeconds = budget.seconds;
