@@ -13,8 +13,6 @@ namespace ears {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 void check(int status, const char* what) {
     if (status == MPI_SUCCESS) return;
     char text[MPI_MAX_ERROR_STRING];
@@ -70,26 +68,33 @@ int MpiProcessGroup::defaultThreads() {
     return std::max(1, allowed / ranksOnThisNode());
 }
 
-void MpiProcessGroup::sum(std::span<double> values) const {
-    const auto start = Clock::now();
-    inPieces(values, [](double* data, int count) {
-        check(MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+namespace {
+
+void allReduce(std::span<double> values, MPI_Op op) {
+    inPieces(values, [op](double* data, int count) {
+        check(MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, op, MPI_COMM_WORLD),
               "MPI_Allreduce");
     });
-    totals_.bytes += values.size_bytes();
+}
+
+}  // namespace
+
+void MpiProcessGroup::record(uint64_t bytes, Clock::time_point start) const {
+    totals_.bytes += bytes;
     totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
     ++totals_.calls;
 }
 
+void MpiProcessGroup::sum(std::span<double> values) const {
+    const auto start = Clock::now();
+    allReduce(values, MPI_SUM);
+    record(values.size_bytes(), start);
+}
+
 void MpiProcessGroup::maximum(std::span<double> values) const {
     const auto start = Clock::now();
-    inPieces(values, [](double* data, int count) {
-        check(MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
-              "MPI_Allreduce");
-    });
-    totals_.bytes += values.size_bytes();
-    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-    ++totals_.calls;
+    allReduce(values, MPI_MAX);
+    record(values.size_bytes(), start);
 }
 
 void MpiProcessGroup::broadcast(std::span<double> values) const {
@@ -97,9 +102,7 @@ void MpiProcessGroup::broadcast(std::span<double> values) const {
     inPieces(values, [](double* data, int count) {
         check(MPI_Bcast(data, count, MPI_DOUBLE, 0, MPI_COMM_WORLD), "MPI_Bcast");
     });
-    if (rank_ == 0) totals_.bytes += values.size_bytes();
-    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-    ++totals_.calls;
+    record(rank_ == 0 ? values.size_bytes() : 0, start);
 }
 
 std::vector<double> MpiProcessGroup::gather(std::span<const double> values) const {
@@ -109,9 +112,7 @@ std::vector<double> MpiProcessGroup::gather(std::span<const double> values) cons
     check(MPI_Allgather(values.data(), int(values.size()), MPI_DOUBLE, all.data(),
                         int(values.size()), MPI_DOUBLE, MPI_COMM_WORLD),
           "MPI_Allgather");
-    totals_.bytes += values.size_bytes();
-    totals_.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-    ++totals_.calls;
+    record(values.size_bytes(), start);
     return all;
 }
 

@@ -2,6 +2,7 @@
 // and Slurm's `srun`. Built only with -DEARS_MPI=ON.
 #pragma once
 
+#include <chrono>
 #include <string>
 
 #include "core/process_group.h"
@@ -40,6 +41,10 @@ public:
     [[noreturn]] void abort(int code) const;
 
 private:
+    using Clock = std::chrono::steady_clock;
+    // Counts one collective that started at `start` and sent `bytes` from this process.
+    void record(uint64_t bytes, Clock::time_point start) const;
+
     int rank_ = 0, size_ = 1;
     mutable CommunicationTotals totals_;
 };

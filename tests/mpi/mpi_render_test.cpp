@@ -166,6 +166,18 @@ SessionResult renderOn(const ProcessGroup* group, const Scene& scene, const std:
     return runRenderSession(scene, options, nullptr);
 }
 
+// The largest difference between two images of the same samples, relative to the second
+// (summed in another order, they differ in the last bits only).
+double largestRelativeDifference(const Image& a, const Image& b) {
+    double worst = 0;
+    for (size_t i = 0; i < b.pixels().size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double x = a.pixels()[i][c], y = b.pixels()[i][c];
+            worst = std::max(worst, std::fabs(x - y) / std::max(1e-3, std::fabs(y)));
+        }
+    return worst;
+}
+
 // Classic RR: two ranks x one thread against one rank x two threads at the same total spp,
 // per pixel (z-test with both films' variances). With the same seed the two render the
 // same samples (the ranks interleave the passes), so the images are equal up to the order
@@ -179,14 +191,8 @@ TEST(Mpi, ClassicImageAgreesWithOneProcess) {
         const SessionResult other = renderOn(nullptr, *scene, "classic", 64, 6, 2);
         test::expectFilmsAgree(*split.film, *other.film, "2 ranks against 1 (other seed)");
         const SessionResult same = renderOn(nullptr, *scene, "classic", 64, 5, 2);
-        double worst = 0;
-        for (size_t i = 0; i < same.images.color.pixels().size(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                const double a = split.images.color.pixels()[i][c];
-                const double b = same.images.color.pixels()[i][c];
-                worst = std::max(worst, std::fabs(a - b) / std::max(1e-3, std::fabs(b)));
-            }
-        EXPECT_LT(worst, 1e-5) << "the same seed on two ranks renders other samples";
+        EXPECT_LT(largestRelativeDifference(split.images.color, same.images.color), 1e-5)
+            << "the same seed on two ranks renders other samples";
     }
 }
 
@@ -217,14 +223,8 @@ TEST(Mpi, CheckpointRoundsKeepTheSamples) {
     for (size_t i = 1; i < spp.size(); ++i) EXPECT_GE(spp[i], spp[i - 1]);
     if (world().isRoot()) {
         const SessionResult same = renderOn(nullptr, *scene, "classic", 200, 5, 1);
-        double worst = 0;
-        for (size_t i = 0; i < same.images.color.pixels().size(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                const double a = split.images.color.pixels()[i][c];
-                const double b = same.images.color.pixels()[i][c];
-                worst = std::max(worst, std::fabs(a - b) / std::max(1e-3, std::fabs(b)));
-            }
-        EXPECT_LT(worst, 1e-5) << "rounds changed the samples";
+        EXPECT_LT(largestRelativeDifference(split.images.color, same.images.color), 1e-5)
+            << "rounds changed the samples";
     }
 }
 
