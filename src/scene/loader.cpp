@@ -247,7 +247,9 @@ private:
                                           "<scene> has no version; assuming Mitsuba 0.5"));
             } else {
                 const auto major = parseNumber(version.substr(0, version.find('.')));
-                if (!major)
+                // A whole number of a plausible size (the int conversion of a huge one is
+                // undefined).
+                if (!major || !(*major >= 0 && *major <= 1000) || *major != std::floor(*major))
                     failAt(src, root, "expected a version like 0.5.0, got '" + version + "'");
                 majorVersion_ = int(*major);
             }

@@ -18,6 +18,16 @@ TEST_F(LoaderTest, MalformedXmlNamesFileAndLine) {
     EXPECT_TRUE(has(e, "malformed XML")) << e;
 }
 
+// A version whose major number is huge, negative or fractional is refused (a huge one once
+// reached an undefined int conversion: tests/fuzz/crashes/xml_loader/).
+TEST_F(LoaderTest, ImplausibleVersionIsAnError) {
+    for (const std::string version : {"2222222222222222222222.0.0", "1e300.0", "-3.0.0", "1e-3.0"}) {
+        const std::string e = loadError("<scene version=\"" + version + "\">\n</scene>\n");
+        EXPECT_TRUE(has(e, "scene.xml:1:")) << version << ": " << e;
+        EXPECT_TRUE(has(e, "expected a version like 0.5.0")) << version << ": " << e;
+    }
+}
+
 TEST_F(LoaderTest, UnknownPluginTypeListsKnownTypes) {
     const std::string e = loadError(
         "<scene version=\"3.0.0\">\n"
