@@ -94,7 +94,8 @@ void ImageStatistics::beginIteration() {
     count_ = rejected_ = 0;
 }
 
-IterationEstimate ImageStatistics::endIteration(const ProcessGroup& group) {
+IterationEstimate ImageStatistics::endIteration(const ProcessGroup& group,
+                                                  double sampleOverhead) {
     if (pass_.count_ > 0) endPass();
     std::lock_guard<std::mutex> lock(mutex_);
     if (group.distributed()) {
@@ -112,7 +113,8 @@ IterationEstimate ImageStatistics::endIteration(const ProcessGroup& group) {
     if (count_ > 0) {
         const double n = double(count_);
         e.variance = errorSum_ / n;
-        e.cost = costSum_ / n;
+        e.sampleOverhead = std::isfinite(sampleOverhead) ? std::max(sampleOverhead, 0.0) : 0.0;
+        e.cost = costSum_ / n + e.sampleOverhead;
         if (count_ > 1 && e.variance > 0) {
             const double spread = std::max(errorSqSum_ / n - e.variance * e.variance, 0.0);
             e.varianceRelativeError = std::sqrt(spread / (n - 1)) / e.variance;

@@ -39,7 +39,9 @@ struct IterationEstimate {
     // Relative standard error of V from its samples (0 with fewer than two): how much of
     // a change between iterations' V is noise.
     double varianceRelativeError = 0;
-    double cost = 0;         // C: mean cost per camera sample
+    double cost = 0;  // C: mean cost per camera sample, its fixed part included
+    // The fixed cost per camera sample in C (render/sample_overhead.h; 0 unless measured).
+    double sampleOverhead = 0;
     double imageFactor = 1;  // sqrt(C / V); 1 when undefined (no samples)
     size_t samples = 0;      // camera samples kept after outlier rejection
     size_t rejected = 0;
@@ -105,8 +107,11 @@ public:
     // Finishes the iteration (ending an open pass) and returns its estimates; the image
     // factor is kept for imageFactor() until the next iteration ends. With several
     // processes the sums of all are pooled first (each has dropped its own passes'
-    // outliers), so every process gets the same V and C.
-    IterationEstimate endIteration(const ProcessGroup& group = singleProcess());
+    // outliers), so every process gets the same V and C. `sampleOverhead`: a fixed cost per
+    // camera sample that the counted costs leave out, added to C (the same on every
+    // process).
+    IterationEstimate endIteration(const ProcessGroup& group = singleProcess(),
+                                   double sampleOverhead = 0);
 
     double imageFactor() const { return last_.imageFactor; }
     const IterationEstimate& lastIteration() const { return last_; }

@@ -190,8 +190,9 @@ struct CommonOptions {
                         "Cost model of the learning methods: 'rays' (every ray costs 1, as the "
                         "EARS authors; the default) or 'work' (rays plus density lookups and "
                         "majorant segments in media, weighted by their time measured at "
-                        "start-up)")
-            ->check(CLI::IsMember({"rays", "work"}));
+                        "start-up) or 'time' (work plus the fixed cost of a camera sample, "
+                        "timed while rendering; not reproducible bit for bit)")
+            ->check(CLI::IsMember({"rays", "work", "time"}));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
                         "stopped then would output is written as <stem>_t<time>.exr (render) or "

@@ -6,7 +6,11 @@
 // lookups at tentative collisions and majorant segments walked, which rays do not count.
 // The `work` model adds them with weights measured on this machine and this scene at start-up
 // (render/cost_calibration.h), so that a vertex deep in a dense cloud is not priced like one
-// on a wall. `--cost rays|work` selects the model; the render JSON records the weights.
+// on a wall. `time` is `work` plus the fixed cost of a camera sample (its random numbers,
+// filter sample, camera set-up and film update), which only the image's mean cost C needs:
+// it is timed while rendering (render/sample_overhead.h), and each iteration's value is in
+// the render JSON. `--cost rays|work|time` selects the model; the render JSON records the
+// weights.
 #pragma once
 
 #include <string>
@@ -15,7 +19,7 @@
 
 namespace ears {
 
-enum class CostMode { Rays, Work };
+enum class CostMode { Rays, Work, Time };
 
 struct CostModel {
     CostMode mode = CostMode::Rays;
@@ -28,7 +32,7 @@ struct CostModel {
     }
 };
 
-// "rays" or "work"; throws InputError naming both otherwise.
+// "rays", "work" or "time"; throws InputError naming them otherwise.
 CostMode parseCostMode(const std::string& name);
 const char* costModeName(CostMode mode);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "render/distributed_render.h"
+#include "render/sample_overhead.h"
 #include "rrs/denoiser.h"
 #include "rrs/image_statistics.h"
 #include "rrs/policy.h"
@@ -199,12 +200,15 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
         sampleIndex += (uint64_t(mostPasses) + 1) * uint64_t(group.size());
         if (passes == 0 && cameraSamples == 0) break;
 
-        const IterationEstimate estimate = statistics.endIteration(group);
+        const double sampleOverhead =
+            baseOptions.sampleOverhead ? baseOptions.sampleOverhead->endIteration(group) : 0.0;
+        const IterationEstimate estimate = statistics.endIteration(group, sampleOverhead);
         IterationRecord record;
         record.index = iteration;
         record.spp = passes;
         record.seconds = std::chrono::duration<double>(Clock::now() - iterationStart).count();
         record.cost = estimate.cost;
+        record.sampleOverhead = estimate.sampleOverhead;
         record.variance = estimate.variance;
         record.efficiency =
             estimate.cost * estimate.variance > 0 ? 1.0 / (estimate.cost * estimate.variance) : 0.0;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/rng.h"
+#include "render/sample_overhead.h"
 #include "rrs/image_statistics.h"
 #include "scene/pixel_filter.h"
 #include "scene/scene.h"
@@ -86,6 +87,9 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                 TileCounters& local = perThread.local();
                 std::optional<ImageStatistics::Accumulator> errors;
                 if (options.statistics) errors.emplace(options.statistics->makeAccumulator());
+                std::vector<TimedSample> timed;
+                const int timingStride =
+                    options.sampleOverhead ? options.sampleOverhead->stride() : 0;
                 for (int t = r.begin(); t != r.end(); ++t) {
                     if (stopRequested()) {
                         aborted.store(true, std::memory_order_relaxed);
@@ -96,6 +100,9 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                     for (int y = y0; y < y1; ++y)
                         for (int x = x0; x < x1; ++x) {
                             const int fx = offsetX + x, fy = offsetY + y;
+                            const bool timeThis =
+                                timingStride > 0 && (x + y * width + pass) % timingStride == 0;
+                            const uint64_t startTicks = timeThis ? cycleCount() : 0;
                             // The random sequence depends only on (seed, pixel, sample index),
                             // never on the thread or the tile order.
                             const uint64_t pixelId =
@@ -134,8 +141,12 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                             local.costSum += s.cost;
                             if (s.cost > local.counters.maxSampleCost)
                                 local.counters.maxSampleCost = s.cost;
+                            if (timeThis)
+                                timed.push_back(
+                                    {float(s.cost), float(cycleCount() - startTicks)});
                         }
                     if (errors) options.statistics->merge(*errors);
+                    if (!timed.empty()) options.sampleOverhead->merge(timed);
                 }
             });
         if (options.statistics) options.statistics->endPass();

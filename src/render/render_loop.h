@@ -16,6 +16,7 @@
 namespace ears {
 
 class Scene;
+class SampleOverheadMeter;
 
 struct RenderBudget {
     int spp = 0;         // samples per pixel; 0 = no spp limit
@@ -44,6 +45,9 @@ struct PassOptions {
     // Learning renders: per-sample relative errors and costs for the image variance V and
     // cost C (null: not collected, nothing is paid for it).
     ImageStatistics* statistics = nullptr;
+    // Learning renders with `--cost time`: every meter->stride()-th camera sample is timed
+    // for the fixed cost per sample (render/sample_overhead.h; null: nothing is timed).
+    SampleOverheadMeter* sampleOverhead = nullptr;
     // Record per-pixel RRS factors at depths 1..3 into the film's factor maps.
     bool recordFactors = false;
 };

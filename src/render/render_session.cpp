@@ -14,6 +14,7 @@
 #include "render/distributed_render.h"
 #include "render/integrator.h"
 #include "render/progress_bar.h"
+#include "render/sample_overhead.h"
 #include "rrs/direction_bins.h"
 #include "rrs/per_kind_policy.h"
 #include "rrs/policy.h"
@@ -65,6 +66,7 @@ nlohmann::json iterationsJson(const std::vector<IterationRecord>& iterations) {
                        {"spp", r.spp},
                        {"seconds", r.seconds},
                        {"cost", r.cost},
+                       {"sample_overhead", r.sampleOverhead},
                        {"relative_variance", r.variance},
                        {"efficiency", r.efficiency},
                        {"image_factor", r.imageFactor},
@@ -168,9 +170,11 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     // The work cost model is measured on this machine and scene before rendering; only the
     // learning methods read costs, and only media add work to the rays.
     std::optional<CostCalibration> calibration;
-    if (options.cost && parseCostMode(*options.cost) == CostMode::Work) {
+    const CostMode costMode = options.cost ? parseCostMode(*options.cost) : CostMode::Rays;
+    if (costMode != CostMode::Rays) {
         calibration = calibrateWorkCost(scene);
         ps.costModel = calibration->model;
+        ps.costModel.mode = costMode;
         // Every process decides with rank 0's weights: one cost model for one image.
         double weights[] = {ps.costModel.perLookup, ps.costModel.perSegment};
         group.broadcast(weights);
@@ -237,9 +241,13 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         const FactorControl control = options.factorControl
                                           ? parseFactorControl(*options.factorControl)
                                           : FactorControl::Guarded;
+        // `--cost time`: the fixed cost of a camera sample, timed while rendering.
+        std::optional<SampleOverheadMeter> overhead;
+        PassOptions learningPass = pass;
+        if (costMode == CostMode::Time) learningPass.sampleOverhead = &overhead.emplace();
         LearningResult lr =
-            renderLearning(scene, *integrator, *policy, lb, pass, params.outlierRejection, cancel,
-                           progress, control, options.checkpoints, group);
+            renderLearning(scene, *integrator, *policy, lb, learningPass, params.outlierRejection,
+                           cancel, progress, control, options.checkpoints, group);
         bar.finish();
         result.run = pooledRun(lr.run, group);
         result.iterations = lr.iterations;

@@ -21,7 +21,9 @@ TEST(CostModel, WorkAddsWeightedLookupsAndSegmentsToTheRays) {
     CostModel weighted{CostMode::Work, 0.25, 0.5};
     EXPECT_DOUBLE_EQ(weighted.cost(7, work), 7 + 25 + 5);
     EXPECT_EQ(parseCostMode("work"), CostMode::Work);
-    EXPECT_THROW(parseCostMode("time"), InputError);
+    EXPECT_EQ(parseCostMode("time"), CostMode::Time);
+    EXPECT_STREQ(costModeName(CostMode::Time), "time");
+    EXPECT_THROW(parseCostMode("seconds"), InputError);
 }
 
 const char* kFog = R"(

@@ -188,6 +188,22 @@ TEST(ImageStatistics, NoRejectionAndTinyPasses) {
     EXPECT_DOUBLE_EQ(e.imageFactor, 2.0);
 }
 
+// `--cost time`: the measured fixed cost per camera sample joins C, and so the image
+// factor sqrt(C / V); a negative or non-finite value adds nothing.
+TEST(ImageStatistics, SampleOverheadIsAddedToC) {
+    for (const double overhead : {0.0, 3.0, -1.0, double(NAN)}) {
+        ImageStatistics stats(0);
+        ImageStatistics::Accumulator a = stats.makeAccumulator();
+        for (int i = 0; i < 100; ++i) a.addError(4.0, 6.0);
+        stats.merge(a);
+        const IterationEstimate e = stats.endIteration(singleProcess(), overhead);
+        const double added = overhead > 0 ? overhead : 0.0;
+        EXPECT_DOUBLE_EQ(e.sampleOverhead, added);
+        EXPECT_DOUBLE_EQ(e.cost, 6.0 + added);
+        EXPECT_DOUBLE_EQ(e.imageFactor, std::sqrt((6.0 + added) / 4.0));
+    }
+}
+
 TEST(ImageStatistics, DegenerateEstimatesStayFinite) {
     ImageStatistics stats(0);
     ImageStatistics::Accumulator a = stats.makeAccumulator();
