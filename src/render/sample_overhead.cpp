@@ -61,7 +61,17 @@ double fixedSampleCost(std::vector<TimedSample> samples, int bins) {
 
 void SampleOverheadMeter::merge(std::vector<TimedSample>& local) {
     std::lock_guard<std::mutex> lock(mutex_);
-    samples_.insert(samples_.end(), local.begin(), local.end());
+    for (const TimedSample& s : local) {
+        // Reservoir sampling: the i-th sample offered replaces a random kept one with
+        // probability kMaxSamples / i, so every sample is kept with the same probability.
+        ++offered_;
+        if (samples_.size() < kMaxSamples) {
+            samples_.push_back(s);
+        } else {
+            const uint64_t j = uint64_t(rng_.nextDouble() * double(offered_));
+            if (j < kMaxSamples) samples_[size_t(j)] = s;
+        }
+    }
     local.clear();
 }
 
@@ -69,6 +79,7 @@ double SampleOverheadMeter::endIteration(const ProcessGroup& group) {
     std::lock_guard<std::mutex> lock(mutex_);
     double fit[] = {fixedSampleCost(std::move(samples_)), 1.0};
     samples_.clear();
+    offered_ = 0;
     group.sum(fit);
     last_ = fit[0] / fit[1];
     return last_;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/process_group.h"
+#include "core/rng.h"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <x86intrin.h>
@@ -59,11 +60,17 @@ double fixedSampleCost(std::vector<TimedSample> samples, int bins = 32);
 class SampleOverheadMeter {
 public:
     static constexpr size_t kMinSamples = 1000;
+    // The most samples an iteration keeps, a uniform random subset of those timed (a
+    // reservoir, so that a long iteration on a large image is not represented by its first
+    // tiles alone): the fit's error is then far below its change between iterations, and
+    // sorting them costs a few milliseconds per iteration.
+    static constexpr size_t kMaxSamples = size_t(1) << 16;
     // The share of camera samples timed: one in `stride` (two counter reads each).
     explicit SampleOverheadMeter(int stride = 4) : stride_(stride < 1 ? 1 : stride) {}
 
     int stride() const { return stride_; }
-    // Thread-safe; call once per tile. Moves `local`'s samples in and clears it.
+    // Thread-safe; call once per tile. Offers `local`'s samples to the reservoir and clears
+    // it.
     void merge(std::vector<TimedSample>& local);
     // The iteration's fixed cost per camera sample (fixedSampleCost), and starts the next.
     // On several processes each fits its own samples and all take the mean, so every
@@ -74,7 +81,9 @@ public:
 private:
     int stride_;
     std::mutex mutex_;
-    std::vector<TimedSample> samples_;
+    std::vector<TimedSample> samples_;  // the reservoir
+    uint64_t offered_ = 0;              // samples offered in this iteration
+    Pcg32 rng_;                         // picks what the reservoir keeps
     double last_ = 0;
 };
 

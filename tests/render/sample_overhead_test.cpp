@@ -2,6 +2,7 @@
 // against counted cost, the meter, and `--cost time` in a learning render.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <thread>
@@ -110,6 +111,25 @@ TEST(SampleOverhead, TheMeterPoolsThreadsAndStartsEachIterationAfresh) {
     EXPECT_GT(k, 1.0);
     EXPECT_DOUBLE_EQ(meter.last(), k);
     EXPECT_EQ(meter.endIteration(), 0);  // nothing timed since
+}
+
+// An iteration that times more samples than the meter keeps is represented by a uniform
+// subset, not by its first tiles: here the samples arrive in cost order (as tiles of a
+// cheap sky before a costly floor would), and the fit still sees every cost. (A meter
+// that kept the first kMaxSamples would see cost 1 alone, and fit nothing.)
+TEST(SampleOverhead, ALongIterationIsSampledUniformly) {
+    std::vector<TimedSample> all =
+        syntheticSamples(200, 100, 4 * SampleOverheadMeter::kMaxSamples, 0, 11);
+    std::sort(all.begin(), all.end(),
+              [](const TimedSample& a, const TimedSample& b) { return a.cost < b.cost; });
+    SampleOverheadMeter meter;
+    for (size_t begin = 0; begin < all.size(); begin += 256) {
+        std::vector<TimedSample> tile(all.begin() + long(begin), all.begin() + long(begin + 256));
+        meter.merge(tile);
+    }
+    // The subset's fit has the spread of a fit over kMaxSamples samples: well within 0.2
+    // of the true 2 (the replicas above give a standard deviation of 0.06 at 20,000).
+    EXPECT_NEAR(meter.endIteration(), 2.0, 0.2);
 }
 
 const char* kFog64 = R"(
