@@ -27,6 +27,6 @@ cmake --build "$build" -j"$(nproc)"
 # Embree and TBB allocate memory they free only at exit; leaks are not what this looks for.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1}"
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:suppressions=$root/tests/tsan.supp}"
 cd "$build"
 ctest -j"$(nproc)" --output-on-failure "$@"

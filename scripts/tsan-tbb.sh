@@ -34,7 +34,7 @@ EOF
 fi
 command -v dpkg-source > /dev/null || apt-get install -y -qq dpkg-dev >> "$log" 2>&1
 
-src="$(find "$dest/src" -maxdepth 1 -type d -name 'onetbb-*' 2>/dev/null | head -n 1)"
+src="$(find "$dest/src" -maxdepth 1 -type d -name 'onetbb-*' 2>/dev/null | head -n 1 || true)"
 if [ -z "$src" ]; then
   mkdir -p "$dest/src"
   (cd "$dest/src" && apt-get source -qq onetbb >> "$log" 2>&1)
