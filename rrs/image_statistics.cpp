@@ -94,8 +94,7 @@ void ImageStatistics::beginIteration() {
     count_ = rejected_ = 0;
 }
 
-IterationEstimate ImageStatistics::endIteration(const ProcessGroup& group,
-                                                  double sampleOverhead) {
+IterationEstimate ImageStatistics::endIteration(const ProcessGroup& group, double sampleOverhead) {
     if (pass_.count_ > 0) endPass();
     std::lock_guard<std::mutex> lock(mutex_);
     if (group.distributed()) {

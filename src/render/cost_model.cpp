@@ -13,9 +13,12 @@ CostMode parseCostMode(const std::string& name) {
 
 const char* costModeName(CostMode mode) {
     switch (mode) {
-        case CostMode::Work: return "work";
-        case CostMode::Time: return "time";
-        default: return "rays";
+        case CostMode::Work:
+            return "work";
+        case CostMode::Time:
+            return "time";
+        default:
+            return "rays";
     }
 }
 

@@ -31,8 +31,9 @@ struct IterationRecord {
     int index = 0;
     int spp = 0;
     double seconds = 0;
-    double cost = 0;  // C: mean cost per camera sample (after outlier rejection), fixed part included
-    double sampleOverhead = 0;  // the fixed part of C (`--cost time`; else 0)
+    double cost =
+        0;  // C: mean cost per camera sample (after outlier rejection), fixed part included
+    double sampleOverhead = 0;         // the fixed part of C (`--cost time`; else 0)
     double variance = 0;               // V: mean squared relative error per camera sample
     double efficiency = 0;             // 1 / (C V)
     double imageFactor = 1;            // sqrt(C / V) of this iteration: the paper's next factor

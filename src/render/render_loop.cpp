@@ -142,8 +142,7 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                             if (s.cost > local.counters.maxSampleCost)
                                 local.counters.maxSampleCost = s.cost;
                             if (timeThis)
-                                timed.push_back(
-                                    {float(s.cost), float(cycleCount() - startTicks)});
+                                timed.push_back({float(s.cost), float(cycleCount() - startTicks)});
                         }
                     if (errors) options.statistics->merge(*errors);
                     if (!timed.empty()) options.sampleOverhead->merge(timed);
