@@ -11,10 +11,10 @@
 // hold the fixed part, so only C needs it.
 //
 // The meter times every `stride`-th camera sample with the CPU's cycle counter and fits
-// time = a + b cost by least squares through equal-count bins of the samples sorted by
-// cost (each bin's mean cost and mean time), where each bin drops the samples more than
-// eight times slower than its median: the few that a preemption or an interrupt made
-// thousands of times slower. a / b is the fixed cost in cost units; it depends on the
+// time = a + b cost by least squares over those samples, leaving out the ones more than
+// eight times slower than the median of samples of similar cost (bins of whole cost groups
+// in cost order): the few that a preemption or an interrupt made thousands of times
+// slower. a / b is the fixed cost in cost units; it depends on the
 // machine and the scene, and timing makes it differ slightly from run to run (so
 // `--cost time` renders are not reproducible bit for bit, unlike `rays`).
 #pragma once
@@ -52,9 +52,10 @@ inline uint64_t cycleCount() {
 #endif
 }
 
-// The intercept a / b of time = a + b cost, in cost units: the fit above through up to
-// `bins` equal-count bins of the samples sorted by cost. 0 when it is undefined or
-// not positive (fewer than kMinSamples samples, a single cost value, a slope <= 0).
+// The intercept a / b of time = a + b cost, in cost units: the fit above, with the
+// preempted samples judged within up to `bins` bins of about equal count. 0 when it is
+// undefined or not positive (fewer than kMinSamples samples, a single cost value, a slope
+// or an intercept <= 0).
 double fixedSampleCost(std::vector<TimedSample> samples, int bins = 32);
 
 class SampleOverheadMeter {

@@ -64,7 +64,8 @@ TEST(SampleOverhead, TheFitRecoversTheFixedCostDespitePreemptions) {
     EXPECT_GT(standardError, 0);
     EXPECT_NEAR(mean, a / b, 4 * standardError + 1e-9) << "sd " << sd;
     EXPECT_LT(sd, 0.5);  // the fit is useful: a fixed cost of 3 rays is told from 0 and 6
-    EXPECT_GT(std::abs(plainSum / replicas - a / b), 1.0);  // what the medians guard against
+    EXPECT_GT(std::abs(plainSum / replicas - a / b),
+              1.0);  // what dropping the preempted guards against
 }
 
 TEST(SampleOverhead, TheFitIsZeroWhereItIsUndefined) {
