@@ -6,6 +6,7 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     CacheParams c;
     c.bounds = params.sceneBounds;
     c.mediumBounds = params.mediaBounds;
+    c.mediumVertices = params.mediumVertices;
     c.usableThreshold = params.usableThreshold;
     c.splitThreshold = params.splitThreshold;
     c.memoryCapBytes = params.memoryCapBytes;

@@ -26,8 +26,9 @@ struct RrsParams {
     int pretrainIterations = 3;
 
     // Statistics cache (rrs/statistics_cache.h).
-    Bounds3 sceneBounds;  // invalid bounds -> unit cube
-    Bounds3 mediaBounds;  // the medium vertices' root; invalid -> sceneBounds
+    Bounds3 sceneBounds;         // invalid bounds -> unit cube
+    Bounds3 mediaBounds;         // the medium vertices' root; invalid -> sceneBounds
+    bool mediumVertices = true;  // false: no medium vertex can occur (CacheParams)
     size_t memoryCapBytes = size_t(24) << 20;
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;

@@ -87,7 +87,8 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
     // Uniform pre-split: breadth-first so that leaves of one level are contiguous.
     for (int level = 0; level < params_.presplitDepth; ++level) {
         std::vector<int> leaves;
-        for (int k = 0; k < kKindCount; ++k) collectLeaves(k, leaves);
+        for (int k = 0; k < kKindCount; ++k)
+            if (params_.mediumVertices || k != root(VertexKind::Medium)) collectLeaves(k, leaves);
         for (int leaf : leaves) split(leaf);
     }
     rebuild();

@@ -107,6 +107,7 @@ struct CommonOptions {
     std::string factorControl;
     int mediumBins = 0;
     std::string cost;
+    long long minIterationSamples = 0;
     std::string checkpoints;  // "5,10,20"
     std::optional<uint64_t> seed;
     bool quiet = false;
@@ -193,6 +194,12 @@ struct CommonOptions {
                         "start-up) or 'time' (work plus the fixed cost of a camera sample, "
                         "timed while rendering; not reproducible bit for bit)")
             ->check(CLI::IsMember({"rays", "work", "time"}));
+        app->add_option("--min-iteration-samples", minIterationSamples,
+                        "Fewest camera samples in an iteration of a learning method under an spp "
+                        "budget (default 1048576, about one pass of a 1-Mpx image: iterations "
+                        "start at that many spp / pixels; 1 gives the EARS authors' 1-spp start "
+                        "at any resolution)")
+            ->check(integerIn(1, 1LL << 40, "a whole number of samples from 1 to 2^40"));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
                         "stopped then would output is written as <stem>_t<time>.exr (render) or "
@@ -277,6 +284,7 @@ struct CommonOptions {
         if (!factorControl.empty()) o.factorControl = factorControl;
         if (mediumBins > 0) o.mediumBins = mediumBins;
         if (!cost.empty()) o.cost = cost;
+        if (minIterationSamples > 0) o.minIterationSamples = minIterationSamples;
         o.seed = seed;
         o.progress = !quiet;
         return o;

@@ -13,16 +13,24 @@
 
 namespace ears {
 
-std::vector<int> learningSppSchedule(int totalSpp, int processes) {
+std::vector<int> learningSppSchedule(int totalSpp, long long pixels, int processes,
+                                     long long minSamples) {
     std::vector<int> sizes;
-    int remaining = totalSpp;
-    const int unit = std::max(1, processes);
+    const long long unit = std::max(1, processes);
+    minSamples = std::max(1LL, minSamples);
+    long long minSpp = pixels > 0 ? (minSamples + pixels - 1) / pixels : minSamples;
+    // At most 1/kBaseIterationsPerBudget of the budget per base iteration, so that
+    // pre-training (3 of them) stays under 5 % of it, as a time budget's first 3 s are of a
+    // minute: a small budget gets smaller iterations rather than mostly classic RR.
+    minSpp = std::min(minSpp, std::max(1LL, totalSpp / kBaseIterationsPerBudget));
+    const long long base = (std::max(minSpp, unit) + unit - 1) / unit * unit;
+    const auto sizeOf = [&](int i) { return base << std::min(20, i / 8); };  // < 2^62
+    long long remaining = totalSpp;
     for (int i = 0; remaining > 0; ++i) {
-        int size = unit << std::min(20, i / 8);
-        const int nextSize = unit << std::min(20, (i + 1) / 8);
+        long long size = sizeOf(i);
         // Stretch the last iteration rather than leaving a remainder too small to matter.
-        if (remaining - size < nextSize) size = remaining;
-        sizes.push_back(std::min(size, remaining));
+        if (remaining - size < sizeOf(i + 1)) size = remaining;
+        sizes.push_back(int(std::min(size, remaining)));
         remaining -= sizes.back();
     }
     return sizes;
@@ -77,7 +85,9 @@ LearningResult renderLearning(const Scene& scene, const Integrator& integrator, 
     double denoiseSeconds = 0;
 
     const std::vector<int> sppSchedule =
-        budget.spp > 0 ? learningSppSchedule(budget.spp, group.size()) : std::vector<int>{};
+        budget.spp > 0 ? learningSppSchedule(budget.spp, (long long)width * height, group.size(),
+                                             budget.minIterationSamples)
+                       : std::vector<int>{};
     const auto start = Clock::now();
     uint64_t sampleIndex = baseOptions.firstSampleIndex;
     for (int iteration = 0;; ++iteration) {

@@ -52,10 +52,23 @@ struct IterationRecord {
     double communicationSeconds = 0;
 };
 
+// Fewest camera samples an iteration of an spp budget holds (a small budget lowers it, below):
+// about one 1-spp pass of a 1-Mpx image, the smallest iteration of the authors' renders.
+// An iteration's V and C steer the next one's image factor, and V is a mean of squared
+// relative errors, heavy-tailed wherever rare bright paths exist: from a 1-spp pass of a
+// small image (16,384 samples at 128x128) it scatters by orders of magnitude between
+// identical iterations, and a low draw locks EARS into strong roulette (docs/rrs.md).
+constexpr long long kMinIterationSamples = 1LL << 20;
+// ... but a base iteration is at most this fraction of an spp budget (see
+// learningSppSchedule).
+constexpr long long kBaseIterationsPerBudget = 64;
+
 struct LearningBudget {
     int spp = 0;         // total samples per pixel over all iterations (0 = none)
     double seconds = 0;  // total time (0 = none); iteration lengths follow the schedule
     double firstIterationSeconds = 1.0;  // doubles after every 8 iterations
+    // With an spp budget: the fewest camera samples of an iteration (learningSppSchedule).
+    long long minIterationSamples = kMinIterationSamples;
 };
 
 struct LearningResult {
@@ -69,10 +82,14 @@ struct LearningResult {
     int totalSpp = 0;
 };
 
-// Iteration sizes for an spp budget: 2^floor(i / 8) spp each (1,...,1, 2,..., 4,...), the
-// last iteration stretched so the total is exact. With `processes` rendering together
-// every size is that many times larger (each process renders 2^floor(i / 8) of them).
-std::vector<int> learningSppSchedule(int totalSpp, int processes = 1);
+// Iteration sizes for an spp budget on an image of `pixels` pixels: base * 2^floor(i / 8)
+// spp each, the last iteration stretched so the total is exact. base is the fewest spp that
+// give `minSamples` camera samples (with the default, 1 from 1 Mpx up; minSamples = 1 is
+// the authors' 1-spp start at any size), but at most totalSpp / kBaseIterationsPerBudget
+// (at least 1). With `processes` rendering together, base is rounded up to a multiple of
+// the process count (each process renders base / processes of every iteration's passes).
+std::vector<int> learningSppSchedule(int totalSpp, long long pixels, int processes = 1,
+                                     long long minSamples = kMinIterationSamples);
 
 LearningResult renderLearning(const Scene& scene, const Integrator& integrator, RrsPolicy& policy,
                               const LearningBudget& budget, const PassOptions& baseOptions,

@@ -52,6 +52,8 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     if (options.withinVertexVariance) p.withinVertexVariance = *options.withinVertexVariance;
     p.sceneBounds = scene.bounds();
     p.mediaBounds = scene.mediaBounds();
+    // Invalid exactly when no medium is ever entered: no medium vertex can occur.
+    p.mediumVertices = p.mediaBounds.valid();
     if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
         throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +
                          std::to_string(p.splittingMin) + ", " + std::to_string(p.splittingMax) +
@@ -238,6 +240,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         LearningBudget lb;
         lb.spp = budget.spp;
         lb.seconds = budget.seconds;  // with both, the render stops at whichever comes first
+        if (options.minIterationSamples) lb.minIterationSamples = *options.minIterationSamples;
         const FactorControl control = options.factorControl
                                           ? parseFactorControl(*options.factorControl)
                                           : FactorControl::Guarded;
@@ -272,6 +275,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             result.stats["processes"] = processStatistics(lr.run, options.threads, group);
         }
         result.stats["factor_control"] = factorControlName(control);
+        if (budget.spp > 0) result.stats["min_iteration_samples"] = lb.minIterationSamples;
         nlohmann::json cost = {{"mode", costModeName(ps.costModel.mode)},
                                {"per_lookup", ps.costModel.perLookup},
                                {"per_segment", ps.costModel.perSegment}};

@@ -40,9 +40,12 @@ struct SessionOptions {
     std::optional<std::string> factorControl;  // --factor-control guarded | paper
     std::optional<int> mediumBins;             // --medium-bins 1 | 4 | 16 (default: by phase)
     std::optional<std::string> cost;           // --cost rays | work
-    CheckpointRequest checkpoints;             // --checkpoints: images at these times
-    int threads = 0;                           // for the report; the caller sets TBB's limit
-    bool auxiliary = false;                    // albedo + normal layers
+    // --min-iteration-samples: the fewest camera samples of a learning iteration under an
+    // spp budget (default kMinIterationSamples, render/learning_render.h).
+    std::optional<long long> minIterationSamples;
+    CheckpointRequest checkpoints;  // --checkpoints: images at these times
+    int threads = 0;                // for the report; the caller sets TBB's limit
+    bool auxiliary = false;         // albedo + normal layers
     bool varianceLayer = false;
     bool factorMaps = false;  // false-colour RRS factor maps at depths 1..3
     bool progress = false;    // progress bar on stderr

@@ -30,15 +30,17 @@ TEST(DistributedRender, PassSharesAddUpAndInterleave) {
 }
 
 TEST(DistributedRender, LearningScheduleScalesWithProcesses) {
+    const long long megapixel = 1024 * 1024;
     for (int processes : {1, 2, 4})
         for (int spp : {1, 7, 64, 1000}) {
-            const std::vector<int> sizes = learningSppSchedule(spp, processes);
+            const std::vector<int> sizes = learningSppSchedule(spp, megapixel, processes);
             EXPECT_EQ(std::accumulate(sizes.begin(), sizes.end(), 0), spp);
-            // Every iteration but the stretched last one is processes * 2^floor(i / 8).
+            // From 1 Mpx up, every iteration but the stretched last one is
+            // processes * 2^floor(i / 8) spp.
             for (size_t i = 0; i + 1 < sizes.size(); ++i)
                 EXPECT_EQ(sizes[i], processes << (i / 8)) << spp << " spp, " << processes;
         }
-    EXPECT_EQ(learningSppSchedule(64, 1), learningSppSchedule(64));
+    EXPECT_EQ(learningSppSchedule(64, megapixel, 1), learningSppSchedule(64, megapixel));
 }
 
 TEST(DistributedRender, OneProcessIsAnIdentity) {

@@ -401,6 +401,43 @@ TEST(StatisticsCache, SplitsAtThresholdAndLooksUpDeepestUsable) {
     EXPECT_FALSE(cache.lookup(VertexKind::Surface, p, Vec3(0, 0, -1)).valid);
 }
 
+// A scene without media never records a medium vertex: its root is not pre-split, and the
+// nodes it would take stay free for surface splits under the same cap.
+TEST(StatisticsCache, NoMediaLeavesTheMediumRootOneLeaf) {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+    CacheParams params = noSplitParams();
+    params.splitThreshold = 50;
+    const size_t surfacePresplit = 1 + 8 + 64 + 512;
+    // Room for the surface pre-split and the medium root, plus 585 nodes.
+    params.memoryCapBytes =
+        StatisticsCache::gridBytes() + StatisticsCache::splatLogBytes(1) +
+        (surfacePresplit + 1 + 585) * StatisticsCache::nodeBytes(false, false, 1);
+    params.mediumVertices = false;
+    StatisticsCache cache(params);
+    EXPECT_EQ(cache.leafCount(VertexKind::Surface), 512u);
+    EXPECT_EQ(cache.leafCount(VertexKind::Medium), 1u);
+    EXPECT_EQ(cache.nodeCount(), surfacePresplit + 1);
+    // 73 busy surface leaves split (8 nodes each, 584 in all): the cap that held a medium
+    // pre-split now holds them.
+    const Vec3 cell = kBounds.extent() / 8.0f;
+    std::vector<Vec3> points;
+    for (int i = 0; i < 73; ++i) {
+        points.push_back(kBounds.lo + cell * Vec3(0.5f + float(i % 8), 0.5f + float((i / 8) % 8),
+                                                  0.5f + float(i / 64)));
+        fill(cache, points.back(), Vec3(1, 0, 0), 60);
+    }
+    cache.rebuild();
+    EXPECT_EQ(cache.nodeCount(), surfacePresplit + 1 + 73 * 8);
+    EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes);
+    for (const Vec3& p : points) EXPECT_EQ(cache.leafDepth(VertexKind::Surface, p), 4);
+    // With media the same cap is full after the pre-split: no leaf splits.
+    params.mediumVertices = true;
+    StatisticsCache withMedia(params);
+    for (const Vec3& p : points) fill(withMedia, p, Vec3(1, 0, 0), 60);
+    withMedia.rebuild();
+    EXPECT_EQ(withMedia.nodeCount(), 2 * surfacePresplit);
+}
+
 TEST(StatisticsCache, MemoryCapStopsSplitting) {
     // The cap reserves every render thread's splat bins: two threads here.
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
