@@ -31,6 +31,10 @@ if(EARS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # UBSan stays off inside OpenVDB's own reader templates (tests/fuzz/openvdb-ignorelist.txt).
+  set_source_files_properties(
+    media/vdb_grid.cpp PROPERTIES COMPILE_OPTIONS
+    "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/openvdb-ignorelist.txt")
 endif()
 if(EARS_SANITIZE)
   add_compile_options(-fsanitize=${EARS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

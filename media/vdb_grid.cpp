@@ -27,12 +27,37 @@ void initializeOpenVdb() {
 }
 
 // Checks the structure OpenVDB trusts before it reads a file: the header, the file
-// metadata and every grid descriptor, with each grid's byte range inside the file.
+// metadata and every grid descriptor, with each grid's byte range inside the file, and for
+// the grid `gridName` the counts of its root node (after its metadata and transform), which
+// must fit the bytes of its topology.
 // OpenVDB seeks to and reads from these offsets unchecked: on a truncated file it reads
 // uninitialised memory, prints junk or loads an empty grid. Throws InputError naming the
 // file and what is wrong. Files older than format version 220 (OpenVDB 2, 2013) are left
 // to OpenVDB.
-void validateVdbFile(const std::string& path) {
+// Bytes of one value of a grid whose descriptor type is `gridType` (e.g. Tree_float_5_4_3),
+// or 0 for a type not listed.
+uint64_t valueBytes(const std::string& gridType) {
+    static const std::pair<const char*, uint64_t> kSizes[] = {
+        {"Tree_float_", 4},  {"Tree_double_", 8}, {"Tree_int32_", 4}, {"Tree_int64_", 8},
+        {"Tree_bool_", 1},   {"Tree_mask_", 1},   {"Tree_half_", 2},  {"Tree_vec3s_", 12},
+        {"Tree_vec3d_", 24}, {"Tree_vec3i_", 12}, {"Tree_uint32_", 4}};
+    for (const auto& [prefix, bytes] : kSizes)
+        if (gridType.rfind(prefix, 0) == 0) return bytes;
+    return 0;
+}
+
+// Bytes that each transform map type of OpenVDB's current format writes (math/Maps.h), or
+// 0 for one not listed (the frustum map, which the loader refuses anyway).
+uint64_t mapBytes(const std::string& mapType) {
+    constexpr uint64_t kVec3d = 24;
+    if (mapType == "AffineMap" || mapType == "UnitaryMap") return 16 * 8;  // a Mat4d
+    if (mapType == "ScaleMap" || mapType == "UniformScaleMap") return 5 * kVec3d;
+    if (mapType == "TranslationMap") return kVec3d;
+    if (mapType == "ScaleTranslateMap" || mapType == "UniformScaleTranslateMap") return 6 * kVec3d;
+    return 0;
+}
+
+void validateVdbFile(const std::string& path, const std::string& gridName) {
     std::error_code ec;
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (ec) return;  // missing or unreadable: OpenVDB's open gives the message
@@ -91,8 +116,8 @@ void validateVdbFile(const std::string& path) {
     const uint32_t gridCount = readU32("the grid count");
     for (uint32_t i = 0; i < gridCount; ++i) {
         const std::string name = readString("a grid descriptor");
-        readString("a grid descriptor");  // type
-        readString("a grid descriptor");  // instance parent
+        const std::string type = readString("a grid descriptor");
+        const std::string instanceParent = readString("a grid descriptor");
         const int64_t gridPos = readI64("a grid descriptor");
         const int64_t blockPos = readI64("a grid descriptor");
         const int64_t endPos = readI64("a grid descriptor");
@@ -100,6 +125,34 @@ void validateVdbFile(const std::string& path) {
             fail("grid '" + name + "' has inconsistent offsets");
         if (uint64_t(endPos) > size)
             fail("grid '" + name + "' ends at byte " + std::to_string(endPos));
+        // The grid to be read: its root node's tile and child counts must fit the topology
+        // bytes before its buffers. OpenVDB loops over them reading past the end (a count
+        // of 2^32 tiles took 7 minutes), or allocates a node per child.
+        if (name == gridName && instanceParent.empty() && version >= 222 && valueBytes(type) > 0) {
+            pos = uint64_t(gridPos);
+            in.seekg(std::streamoff(pos));
+            skip(4, "a grid's compression flags");
+            const uint32_t gridMetadata = readU32("a grid's metadata");
+            for (uint32_t m = 0; m < gridMetadata; ++m) {
+                readString("a grid metadata name");
+                readString("a grid metadata type");
+                skip(readU32("a grid metadata value"), "a grid metadata value");
+            }
+            const uint64_t transform = mapBytes(readString("a grid transform"));
+            if (transform > 0) {
+                skip(transform, "a grid transform");
+                skip(4, "a grid's buffer count");
+                skip(valueBytes(type), "a grid's background value");
+                const uint64_t tiles = readU32("a grid's root tile count");
+                const uint64_t children = readU32("a grid's root child count");
+                // A tile is its origin, value and active flag; a child at least its origin.
+                const uint64_t least = tiles * (12 + valueBytes(type) + 1) + children * 12;
+                if (uint64_t(blockPos) < pos || least > uint64_t(blockPos) - pos)
+                    fail("grid '" + name + "' declares " + std::to_string(tiles) +
+                         " root tiles and " + std::to_string(children) +
+                         " root children, more than its topology holds");
+            }
+        }
         pos = uint64_t(endPos);
         in.seekg(std::streamoff(pos));
     }
@@ -121,7 +174,7 @@ openvdb::FloatGrid::Ptr makeFogGrid(const std::string& name, float voxelSize, co
 
 VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     initializeOpenVdb();
-    validateVdbFile(path);
+    validateVdbFile(path, gridName);
     openvdb::GridBase::Ptr base;
     try {
         openvdb::io::File file(path);
@@ -148,6 +201,15 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     if (!grid->transform().isLinear())
         throw InputError(path + ": OpenVDB grid '" + gridName +
                          "' has a non-affine (frustum) transform, which is not supported");
+    // The index-to-world matrix; OpenVDB throws for a (nearly) singular one, which a
+    // corrupt file can hold (a fuzz finding: the exception escaped the loader).
+    openvdb::math::Mat4d m;
+    try {
+        m = grid->transform().baseMap()->getAffineMap()->getMat4();
+    } catch (const std::exception& e) {
+        throw InputError(path + ": OpenVDB grid '" + gridName + "' has an unusable transform (" +
+                         e.what() + ")");
+    }
 
     VdbGrid out;
     // Active tiles (constant regions stored above the leaves) become leaves, so that every
@@ -210,7 +272,6 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     }
     sparse.setWindow(windowLo, windowHi);
     out.activeVoxels = size_t(grid->activeVoxelCount());
-    const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
     const openvdb::Vec3d vs = grid->voxelSize();
     out.voxelSize = float(std::max({vs.x(), vs.y(), vs.z()}));
     grid.reset();  // the tree is no longer needed
@@ -231,8 +292,13 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     const Vec3 originF(float(first.x()), float(first.y()), float(first.z()));
     const Vec3 extent(float(windowHi[0] - windowLo[0]), float(windowHi[1] - windowLo[1]),
                       float(windowHi[2] - windowLo[2]));
-    out.unitToWorld =
-        Transform(indexToWorld) * Transform::translate(originF) * Transform::scale(extent);
+    try {
+        out.unitToWorld =
+            Transform(indexToWorld) * Transform::translate(originF) * Transform::scale(extent);
+    } catch (const std::exception& e) {
+        throw InputError(path + ": OpenVDB grid '" + gridName + "' has an unusable transform (" +
+                         e.what() + ")");
+    }
     return out;
 }
 

@@ -1,7 +1,10 @@
 // Fuzz target: OpenVDB grid loading with the project's validation in front of OpenVDB's
-// own reader (media/vdb_grid.cpp).
+// own reader (media/vdb_grid.cpp). OpenVDB allocates block sizes read from the file, so the
+// target's allocations throw std::bad_alloc on failure as in a normal build, instead of
+// ASan's fatal out-of-memory report (throwing_allocation.h).
 #include "fuzz_input.h"
 #include "media/vdb_grid.h"
+#include "throwing_allocation.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string path = ears::fuzz::writeScratch(data, size, ".vdb");

@@ -179,6 +179,41 @@ TEST(VdbGrid, TruncatedFilesAreRefusedBeforeOpenVdbReadsThem) {
     std::remove(cut.c_str());
 }
 
+// A count of 2^32 - 1 written over the root node's counts, which follow the grid's
+// transform (its map name, then 144 bytes of a UniformScaleTranslateMap, a buffer count and
+// the background value): the file is refused at once. OpenVDB itself would loop over the
+// count reading past the end of the file (2^32 tiles took 7 minutes; a fuzz finding) or
+// allocate a node per child. Every offset of the 40 bytes around the counts is tried; each
+// result must be a clean load or a clean refusal, and the counts themselves a refusal.
+TEST(VdbGrid, HugeRootCountsAreRefusedBeforeOpenVdbLoopsOverThem) {
+    const std::string full = tempPath("full.vdb");
+    writeSphere(full, "density", 2.0f);
+    std::ifstream in(full, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::remove(full.c_str());
+    const std::string map = "UniformScaleTranslateMap";
+    const size_t mapAt = bytes.find(map);
+    ASSERT_NE(mapAt, std::string::npos);
+    const size_t counts = mapAt + map.size() + 144 + 4 + 4;  // tiles, then children
+    ASSERT_LT(counts + 32, bytes.size());
+    const std::string bad = tempPath("bad.vdb");
+    const auto loadsWith = [&](size_t at) {
+        std::string b = bytes;
+        for (int i = 0; i < 4; ++i) b[at + size_t(i)] = char(0xFF);
+        std::ofstream(bad, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+        try {
+            loadVdbGrid(bad);
+            return true;
+        } catch (const InputError&) {
+            return false;
+        }
+    };
+    EXPECT_FALSE(loadsWith(counts)) << "tile count";
+    EXPECT_FALSE(loadsWith(counts + 4)) << "child count";
+    for (size_t at = counts - 12; at < counts + 28; ++at) (void)loadsWith(at);
+    std::remove(bad.c_str());
+}
+
 TEST(VdbGrid, GridsOfOneFileArePickedByName) {
     openvdb::initialize();
     const std::string path = tempPath("two.vdb");
