@@ -49,8 +49,8 @@ struct CacheParams {
     uint64_t splitThreshold = 20000;           // a leaf splits when one of its bins has this many
     size_t memoryCapBytes = size_t(24) << 20;  // no split beyond it
     int presplitDepth = 3;                     // initial uniform 8^3 grid of leaves
-    // False when the scene has no media: the medium root stays one leaf, so the 585 nodes
-    // of its pre-split (a fifth of what the cap holds with two threads) go to surfaces.
+    // False when the scene has no media: the medium root stays one leaf, so the 584 nodes
+    // its pre-split would add (a fifth of what the cap holds with two threads) go to surfaces.
     bool mediumVertices = true;
     int maxDepth = 24;
     // Weight of the statistics of earlier iterations at each rebuild(): 1 keeps them all

@@ -163,12 +163,18 @@ void expectVdbError(const std::string& path, const std::string& grid, const std:
     expectVdbError(path, grid, std::vector<std::string>{needle});
 }
 
-TEST(VdbGrid, TruncatedFilesAreRefusedBeforeOpenVdbReadsThem) {
+// The bytes of a valid file holding the sphere as grid 'density'.
+std::string sphereFileBytes() {
     const std::string full = tempPath("full.vdb");
     writeSphere(full, "density", 2.0f);
     std::ifstream in(full, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::remove(full.c_str());
+    return bytes;
+}
+
+TEST(VdbGrid, TruncatedFilesAreRefusedBeforeOpenVdbReadsThem) {
+    const std::string bytes = sphereFileBytes();
     ASSERT_GT(bytes.size(), 1000u);
     const std::string cut = tempPath("cut.vdb");
     for (const size_t length : {size_t(0), size_t(7), size_t(30), size_t(60), size_t(70),
@@ -186,11 +192,7 @@ TEST(VdbGrid, TruncatedFilesAreRefusedBeforeOpenVdbReadsThem) {
 // allocate a node per child. Every offset of the 40 bytes around the counts is tried; each
 // result must be a clean load or a clean refusal, and the counts themselves a refusal.
 TEST(VdbGrid, HugeRootCountsAreRefusedBeforeOpenVdbLoopsOverThem) {
-    const std::string full = tempPath("full.vdb");
-    writeSphere(full, "density", 2.0f);
-    std::ifstream in(full, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::remove(full.c_str());
+    const std::string bytes = sphereFileBytes();
     const std::string map = "UniformScaleTranslateMap";
     const size_t mapAt = bytes.find(map);
     ASSERT_NE(mapAt, std::string::npos);
