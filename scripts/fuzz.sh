@@ -51,8 +51,9 @@ shared_seeds() {
 }
 
 # Allocations above 2 GB return null (std::bad_alloc, which the readers turn into an input
-# error as a normal build does) where the sanitizer allows it. OpenVDB sizes its buffers
-# from the file, and ASan still aborts on those; docs/performance.md says what that means.
+# error as a normal build does) where the sanitizer allows it. ASan's operator new still
+# aborts on a failed allocation, so targets whose library sizes buffers from the file
+# (vdb_reader: OpenVDB) replace it with one that throws (tests/fuzz/throwing_allocation.h).
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1:max_allocation_size_mb=2048}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 status=0
