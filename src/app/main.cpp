@@ -108,6 +108,7 @@ struct CommonOptions {
     int mediumBins = 0;
     std::string cost;
     long long minIterationSamples = 0;
+    int earsStartDepth = 0;
     std::string checkpoints;  // "5,10,20"
     std::optional<uint64_t> seed;
     bool quiet = false;
@@ -200,6 +201,11 @@ struct CommonOptions {
                         "start at that many spp / pixels; 1 gives the EARS authors' 1-spp start "
                         "at any resolution)")
             ->check(integerIn(1, 1LL << 40, "a whole number of samples from 1 to 2^40"));
+        app->add_option("--ears-start-depth", earsStartDepth,
+                        "First path depth at which EARS decides (default 1, the EARS authors': "
+                        "the camera ray's first vertex; 2 continues every camera path past its "
+                        "first vertex once, as ADRRS does)")
+            ->check(integerIn(1, 1 << 20, "a depth from 1 to 2^20"));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
                         "stopped then would output is written as <stem>_t<time>.exr (render) or "
@@ -285,6 +291,7 @@ struct CommonOptions {
         if (mediumBins > 0) o.mediumBins = mediumBins;
         if (!cost.empty()) o.cost = cost;
         if (minIterationSamples > 0) o.minIterationSamples = minIterationSamples;
+        if (earsStartDepth > 0) o.earsStartDepth = earsStartDepth;
         o.seed = seed;
         o.progress = !quiet;
         return o;

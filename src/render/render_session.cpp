@@ -50,6 +50,12 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     if (options.memoryCapMiB) p.memoryCapBytes = size_t(*options.memoryCapMiB * 1024.0 * 1024.0);
     if (options.cacheHistory) p.cacheHistoryWeight = *options.cacheHistory;
     if (options.withinVertexVariance) p.withinVertexVariance = *options.withinVertexVariance;
+    if (options.earsStartDepth) {
+        if (*options.earsStartDepth < 1)
+            throw InputError("--ears-start-depth: expected a depth >= 1, got " +
+                             std::to_string(*options.earsStartDepth));
+        p.earsStartDepth = *options.earsStartDepth;
+    }
     p.sceneBounds = scene.bounds();
     p.mediaBounds = scene.mediaBounds();
     // Invalid exactly when no medium is ever entered: no medium vertex can occur.
@@ -276,6 +282,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         }
         result.stats["factor_control"] = factorControlName(control);
         if (budget.spp > 0) result.stats["min_iteration_samples"] = lb.minIterationSamples;
+        if (rrsName.find("ears") != std::string::npos)
+            result.stats["ears_start_depth"] = params.earsStartDepth;
         nlohmann::json cost = {{"mode", costModeName(ps.costModel.mode)},
                                {"per_lookup", ps.costModel.perLookup},
                                {"per_segment", ps.costModel.perSegment}};
