@@ -14,8 +14,12 @@ struct RrsParams {
     // the learning methods use while pre-training (Mitsuba's rrDepth; the paper uses 5).
     int rrDepth = 5;
     float classicMaxSurvival = 0.95f;
-    // First depth at which the learning methods decide (the authors: EARS 1, ADRRS 2).
-    int earsStartDepth = 1;
+    // First depth at which the learning methods decide. The authors': EARS 1, ADRRS 2. EARS
+    // starts at 2 here too (--ears-start-depth 1 restores the authors'): a decision at the
+    // first vertex reads a bin that pools many pixels against one pixel's weight, and
+    // docs/performance.md ("Where EARS starts") measures depth 2 as efficient or more on
+    // every media scene and the surface control.
+    int earsStartDepth = 2;
     int adrrsStartDepth = 2;
     // Clamp of every learned factor (paper Sec. 5.1).
     float splittingMin = 0.05f;

@@ -202,9 +202,9 @@ struct CommonOptions {
                         "at any resolution)")
             ->check(integerIn(1, 1LL << 40, "a whole number of samples from 1 to 2^40"));
         app->add_option("--ears-start-depth", earsStartDepth,
-                        "First path depth at which EARS decides (default 1, the EARS authors': "
-                        "the camera ray's first vertex; 2 continues every camera path past its "
-                        "first vertex once, as ADRRS does)")
+                        "First path depth at which EARS decides (default 2: every camera path "
+                        "continues past its first vertex once, as ADRRS does; 1 is the EARS "
+                        "authors', deciding at the camera ray's first vertex)")
             ->check(integerIn(1, 1 << 20, "a depth from 1 to 2^20"));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "

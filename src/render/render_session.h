@@ -43,7 +43,7 @@ struct SessionOptions {
     // --min-iteration-samples: the fewest camera samples of a learning iteration under an
     // spp budget (default kMinIterationSamples, render/learning_render.h).
     std::optional<long long> minIterationSamples;
-    // --ears-start-depth: the first depth at which EARS decides (default RrsParams'; the
+    // --ears-start-depth: the first depth at which EARS decides (default RrsParams' 2; the
     // authors' 1).
     std::optional<int> earsStartDepth;
     CheckpointRequest checkpoints;  // --checkpoints: images at these times

@@ -1,6 +1,7 @@
 // --ears-start-depth (SessionOptions::earsStartDepth): below that depth EARS does not decide,
-// at surface and at medium vertices alike; from it on it does. The option is recorded in the
-// render's JSON, and a depth below 1 is an input error.
+// at surface and at medium vertices alike; from it on it does. The default is 2, 1 gives the
+// authors' decisions at the first vertex. The depth is recorded in the render's JSON, and a
+// depth below 1 is an input error.
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -47,9 +48,9 @@ TEST(EarsStartDepth, NoDecisionBelowTheStartDepthAtEitherKind) {
     options.spp = 256;
     options.rrs = "ears-rrs";
     options.seed = 3;
+    const SessionResult later = runRenderSession(*scene, options, nullptr);  // the default
+    options.earsStartDepth = 1;
     const SessionResult authors = runRenderSession(*scene, options, nullptr);
-    options.earsStartDepth = 2;
-    const SessionResult later = runRenderSession(*scene, options, nullptr);
     EXPECT_EQ(authors.stats["ears_start_depth"].get<int>(), 1);
     EXPECT_EQ(later.stats["ears_start_depth"].get<int>(), 2);
     for (const char* kind : {"surface", "medium"}) {

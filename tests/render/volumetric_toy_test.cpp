@@ -139,6 +139,7 @@ TEST(VolumetricToy, LearnedMediumFactorsConvergeToTheFixedPoint) {
     params.usableThreshold = 800;
     params.splitThreshold = uint64_t(1) << 40;
     params.outlierRejection = 0;
+    params.earsStartDepth = 1;  // the toy's only decision is at the first vertex
     EarsPolicy policy(params, /*allowSplitting=*/false);
     PathSettings settings;
     settings.maxDepth = 2;

@@ -91,6 +91,7 @@ RrsParams nestedParams() {
     params.usableThreshold = 2000;
     params.splitThreshold = 1000000;  // keep the 8^3 grid
     params.rrDepth = 3;
+    params.earsStartDepth = 1;  // the paper's toy problem decides at the first vertex
     return params;
 }
 
