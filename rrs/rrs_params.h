@@ -15,10 +15,9 @@ struct RrsParams {
     int rrDepth = 5;
     float classicMaxSurvival = 0.95f;
     // First depth at which the learning methods decide. The authors': EARS 1, ADRRS 2. EARS
-    // starts at 2 here too (--ears-start-depth 1 restores the authors'): a decision at the
-    // first vertex reads a bin that pools many pixels against one pixel's weight, and
-    // docs/performance.md ("Where EARS starts") measures depth 2 as efficient or more on
-    // every media scene and the surface control.
+    // starts at 2 here too (--ears-start-depth 1 restores the authors'): docs/performance.md
+    // ("Where EARS starts") measures depth 2 as efficient or more on every scene tried, and
+    // docs/rrs.md ("Where.") argues why.
     int earsStartDepth = 2;
     int adrrsStartDepth = 2;
     // Clamp of every learned factor (paper Sec. 5.1).
