@@ -2,6 +2,8 @@
 // PNG/JPEG (read through stb_image), sRGB PNG previews (write through stb_image_write).
 #pragma once
 
+#include <cstdint>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,9 +31,16 @@ private:
     std::vector<Rgb> pixels_;
 };
 
+// Images whose header declares more pixels than this are refused before anything is
+// allocated: 2^30 pixels (32768 x 32768, 12 GiB as float RGB) is beyond any texture or
+// environment map in use, so a larger count means a corrupt or hostile header, which would
+// otherwise cost a multi-gigabyte allocation and a long fill before the decoder fails.
+inline constexpr int64_t kMaxImagePixels = int64_t(1) << 30;
+
 // Reads an EXR (RGB or Y channels, any pixel type) or an 8-bit PNG/JPEG (converted from
-// sRGB to linear unless `linear` is set). Throws InputError naming the path on failure.
-Image readImage(const std::string& path, bool linear = false);
+// sRGB to linear unless `linear` is set). Throws InputError naming the path on failure,
+// including an image of more than `maxPixels` pixels (checked from the header).
+Image readImage(const std::string& path, bool linear = false, int64_t maxPixels = kMaxImagePixels);
 
 // A named extra layer of an EXR file, e.g. {"albedo", image}. Channels are written as
 // "<name>.R", "<name>.G", "<name>.B".

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "core/error.h"
 #include "core/image.h"
@@ -47,6 +49,62 @@ TEST(Image, MissingFileNamesThePath) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/texture.png"), std::string::npos);
     }
+}
+
+// The pixel limit is checked from the header: a 5 x 3 image is read under a limit of 15
+// pixels and refused, with the declared size in the message, under a limit of 14.
+TEST(Image, DeclaredSizeAboveTheLimitIsRefusedBeforeDecoding) {
+    Image img(5, 3);
+    for (auto& p : img.pixels()) p = Rgb(0.25f);
+    for (const char* ext : {".exr", ".png"}) {
+        const std::string path =
+            (std::filesystem::temp_directory_path() / (std::string("ears_image_limit") + ext))
+                .string();
+        if (std::string(ext) == ".exr")
+            writeExr(path, img, {});
+        else
+            writePng(path, img);
+        EXPECT_EQ(readImage(path, false, 15).width(), 5) << ext;
+        try {
+            readImage(path, false, 14);
+            ADD_FAILURE() << ext << ": expected InputError";
+        } catch (const InputError& e) {
+            const std::string message = e.what();
+            EXPECT_NE(message.find(path), std::string::npos) << message;
+            EXPECT_NE(message.find("5 x 3 pixels"), std::string::npos) << message;
+        }
+        std::filesystem::remove(path);
+    }
+}
+
+// An EXR header attribute whose size field passes the end of the file is refused before
+// OpenEXR allocates the declared size; so is a file cut inside its header.
+TEST(Image, ExrHeaderThatOverrunsTheFileIsAnInputError) {
+    Image img(4, 2);
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "ears_image_header.exr").string();
+    writeExr(path, img, {});
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    auto expectError = [&](const std::string& content, const std::string& expected) {
+        std::ofstream(path, std::ios::binary | std::ios::trunc) << content;
+        try {
+            readImage(path);
+            ADD_FAILURE() << "expected InputError containing '" << expected << "'";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        }
+    };
+    const size_t type = bytes.find(std::string("chlist") + '\0');
+    ASSERT_NE(type, std::string::npos);
+    std::string huge = bytes;
+    huge.replace(type + 7, 4, "\xff\xff\xff\x7f");  // size field: 2^31 - 1
+    expectError(huge, "attribute 'channels' declares 2147483647 bytes");
+    expectError(bytes.substr(0, type + 5), "truncated header");
+    std::filesystem::remove(path);
 }
 
 TEST(Image, SrgbConversionsInvertEachOther) {
