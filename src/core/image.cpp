@@ -15,6 +15,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/image_header_check.h"
 
 namespace ears {
 
@@ -33,74 +34,6 @@ std::string lowerExtension(const std::string& path) {
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
     return ext;
-}
-
-// The declared size, checked before any pixel memory is taken.
-void checkImageSize(const std::string& path, int64_t width, int64_t height, int64_t maxPixels) {
-    if (width <= 0 || height <= 0)
-        throw InputError(path + ": image declares an empty size (" + std::to_string(width) + " x " +
-                         std::to_string(height) + " pixels)");
-    if (width * height > maxPixels)
-        throw InputError(path + ": image declares " + std::to_string(width) + " x " +
-                         std::to_string(height) + " pixels, more than the limit of " +
-                         std::to_string(maxPixels) + " (a corrupt header?)");
-}
-
-// OpenEXR allocates what a header declares before it reads it: an attribute's value buffer
-// from the attribute's size field, line-offset tables from the data window. A corrupt file
-// can so cost gigabytes before OpenEXR notices the file is short. This walks the header(s)
-// first (the layout of the OpenEXR file format: magic, version flags, then per part a list
-// of name, type name, int32 size, value, ended by an empty name) and checks that every
-// attribute fits in the file and every data window within the pixel limit.
-void checkExrHeaders(const std::string& path, int64_t maxPixels) {
-    std::ifstream in(path, std::ios::binary);
-    std::error_code ec;
-    const auto fileSize = int64_t(std::filesystem::file_size(path, ec));
-    if (!in || ec) throw InputError(path + ": cannot open EXR file");
-    auto fail = [&](const std::string& what) {
-        throw InputError(path + ": not a valid EXR file (" + what + ")");
-    };
-    auto readInt32 = [&]() {
-        unsigned char b[4];
-        if (!in.read(reinterpret_cast<char*>(b), 4)) fail("truncated header");
-        return int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 |
-                       uint32_t(b[3]) << 24);
-    };
-    // A null-terminated name of at most 255 characters (OpenEXR's long-name limit).
-    auto readName = [&]() {
-        std::string name;
-        for (char c; in.get(c);) {
-            if (c == '\0') return name;
-            if (name.size() == 255) fail("a header name longer than 255 characters");
-            name += c;
-        }
-        fail("truncated header");
-        return name;
-    };
-    if (readInt32() != 20000630) fail("wrong magic number");
-    const bool multipart = (readInt32() & 0x1000) != 0;
-    for (int part = 0;; ++part) {
-        bool emptyHeader = true;
-        for (std::string name = readName(); !name.empty(); name = readName()) {
-            emptyHeader = false;
-            const std::string type = readName();
-            const int64_t size = readInt32();
-            const int64_t at = int64_t(in.tellg());
-            if (size < 0 || size > fileSize - at)
-                fail("attribute '" + name + "' declares " + std::to_string(size) +
-                     " bytes where the file has " + std::to_string(fileSize - at) + " left");
-            if (name == "dataWindow" && type == "box2i" && size == 16) {
-                const int64_t x0 = readInt32(), y0 = readInt32();
-                const int64_t x1 = readInt32(), y1 = readInt32();
-                checkImageSize(path, x1 - x0 + 1, y1 - y0 + 1, maxPixels);
-            } else {
-                in.seekg(size, std::ios::cur);
-            }
-        }
-        // A single-part file has one header; a multi-part one ends with an empty header.
-        if (!multipart || emptyHeader) break;
-        if (part > 1000) fail("more than 1000 parts");
-    }
 }
 
 Image readExr(const std::string& path, int64_t maxPixels) {

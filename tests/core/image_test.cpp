@@ -78,7 +78,8 @@ TEST(Image, DeclaredSizeAboveTheLimitIsRefusedBeforeDecoding) {
 }
 
 // An EXR header attribute whose size field passes the end of the file is refused before
-// OpenEXR allocates the declared size; so is a file cut inside its header.
+// OpenEXR allocates the declared size; so is one whose size disagrees with its content, and
+// a file cut inside its header.
 TEST(Image, ExrHeaderThatOverrunsTheFileIsAnInputError) {
     Image img(4, 2);
     const std::string path =
@@ -103,6 +104,13 @@ TEST(Image, ExrHeaderThatOverrunsTheFileIsAnInputError) {
     std::string huge = bytes;
     huge.replace(type + 7, 4, "\xff\xff\xff\x7f");  // size field: 2^31 - 1
     expectError(huge, "attribute 'channels' declares 2147483647 bytes");
+    // A size that fits in the file but not the channel list OpenEXR will read: OpenEXR reads
+    // a channel list to its end and ignores the size, so the two readings would part.
+    std::string longer = bytes;
+    const uint32_t declared = uint8_t(bytes[type + 7]) | uint8_t(bytes[type + 8]) << 8;
+    longer[type + 7] = char(declared + 4);
+    expectError(longer, "holds " + std::to_string(declared) + " bytes where it declares " +
+                            std::to_string(declared + 4));
     expectError(bytes.substr(0, type + 5), "truncated header");
     std::filesystem::remove(path);
 }
