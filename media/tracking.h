@@ -116,16 +116,9 @@ Rgb sampleMajorantWalk(const MediumT& medium, const Ray& ray, float tMin, float 
                 depthLeft = sampleExponential(rng.nextFloat(), 1.0f);
                 drawn = true;
             }
-            // Most segments are passed through: compare optical depths first, so that they
-            // cost a multiply instead of a division.
-            const double segmentDepth = double(sigmaHero) * (double(seg.tMax) - t);
-            if (!(depthLeft < segmentDepth)) {  // no collision in the rest of this segment
-                depthLeft -= segmentDepth;
-                break;
-            }
             const double dt = depthLeft / sigmaHero;
-            if (!(t + dt < seg.tMax)) {  // the same, decided by rounding at the boundary
-                depthLeft = 0;
+            if (!(t + dt < seg.tMax)) {  // no collision in the rest of this segment
+                depthLeft = std::max(0.0, depthLeft - double(sigmaHero) * (seg.tMax - t));
                 break;
             }
             addOpticalDepth(tau, seg.sigmaMaj, float(dt));
