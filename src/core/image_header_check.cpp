@@ -12,7 +12,7 @@ void checkImageSize(const std::string& path, int64_t width, int64_t height, int6
     if (width <= 0 || height <= 0)
         throw InputError(path + ": image declares an empty size (" + std::to_string(width) + " x " +
                          std::to_string(height) + " pixels)");
-    if (width * height > maxPixels)
+    if (width > maxPixels / height)  // width * height > maxPixels, without overflow
         throw InputError(path + ": image declares " + std::to_string(width) + " x " +
                          std::to_string(height) + " pixels, more than the limit of " +
                          std::to_string(maxPixels) + " (a corrupt header?)");
@@ -127,7 +127,11 @@ void checkAttributeValue(HeaderReader& in, const std::string& name, const std::s
         }
     } else if (type == "preview") {
         const int64_t width = uint32_t(in.int32()), height = uint32_t(in.int32());
-        if (size != 8 + 4 * width * height)
+        // 4 * width * height == size - 8, tested without overflow (each is below 2^32).
+        const bool consistent = size >= 8 && (width == 0 ? size == 8
+                                                         : (size - 8) % (4 * width) == 0 &&
+                                                               (size - 8) / (4 * width) == height);
+        if (!consistent)
             mismatch("declares " + std::to_string(width) + " x " + std::to_string(height) +
                      " pixels in " + std::to_string(size) + " bytes");
         in.skip(size - 8);

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#include "core/image_header_check.h"
 
 namespace ears {
 namespace {
@@ -113,6 +114,18 @@ TEST(Image, ExrHeaderThatOverrunsTheFileIsAnInputError) {
                             std::to_string(declared + 4));
     expectError(bytes.substr(0, type + 5), "truncated header");
     std::filesystem::remove(path);
+}
+
+// Data-window extents up to 2^32 each (differences of int32 corners): their product passes
+// int64, and is still refused, not overflowed (the fuzzer's finding,
+// tests/fuzz/crashes/image_reader/).
+TEST(Image, HugeDeclaredSizesAreRefusedWithoutOverflow) {
+    EXPECT_THROW(checkImageSize("x.exr", 3418189997, 3331637178, kMaxImagePixels), InputError);
+    EXPECT_THROW(checkImageSize("x.exr", int64_t(1) << 32, int64_t(1) << 32, kMaxImagePixels),
+                 InputError);
+    EXPECT_THROW(checkImageSize("x.exr", 0, 5, kMaxImagePixels), InputError);
+    EXPECT_NO_THROW(checkImageSize("x.exr", 32768, 32768, kMaxImagePixels));
+    EXPECT_THROW(checkImageSize("x.exr", 32768, 32769, kMaxImagePixels), InputError);
 }
 
 TEST(Image, SrgbConversionsInvertEachOther) {
