@@ -41,9 +41,7 @@ Image readExr(const std::string& path, int64_t maxPixels) {
     try {
         Imf::InputFile file(path.c_str());
         const Imath::Box2i dw = file.header().dataWindow();
-        // In 64 bits: a corrupt window's extent can pass the int range.
-        checkImageSize(path, int64_t(dw.max.x) - dw.min.x + 1, int64_t(dw.max.y) - dw.min.y + 1,
-                       maxPixels);
+        // checkExrHeaders has bounded the window (to maxPixels pixels), so it fits an int.
         const int width = dw.max.x - dw.min.x + 1;
         const int height = dw.max.y - dw.min.y + 1;
         const Imf::ChannelList& channels = file.header().channels();
