@@ -8,6 +8,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -26,14 +28,6 @@ void initializeOpenVdb() {
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-// Checks the structure OpenVDB trusts before it reads a file: the header, the file
-// metadata and every grid descriptor, with each grid's byte range inside the file, and for
-// the grid `gridName` the counts of its root node (after its metadata and transform), which
-// must fit the bytes of its topology.
-// OpenVDB seeks to and reads from these offsets unchecked: on a truncated file it reads
-// uninitialised memory, prints junk or loads an empty grid. Throws InputError naming the
-// file and what is wrong. Files older than format version 220 (OpenVDB 2, 2013) are left
-// to OpenVDB.
 // Bytes of one value of a grid whose descriptor type is `gridType` (e.g. Tree_float_5_4_3),
 // or 0 for a type not listed.
 uint64_t valueBytes(const std::string& gridType) {
@@ -57,7 +51,17 @@ uint64_t mapBytes(const std::string& mapType) {
     return 0;
 }
 
-void validateVdbFile(const std::string& path, const std::string& gridName) {
+// Checks the structure OpenVDB trusts before it reads a file: the header (its UUID parsed
+// as OpenVDB parses it), the file metadata and every grid descriptor, with each grid's byte
+// range inside the file, and for every grid of a known type its metadata, transform and the
+// counts of its root node, which must fit the bytes of its topology.
+// OpenVDB seeks to and reads from these offsets unchecked: on a truncated file it reads
+// uninitialised memory, prints junk or loads an empty grid. Throws InputError naming the
+// file and what is wrong. Files that this check cannot follow are refused rather than
+// handed to OpenVDB unchecked: format versions before 220 and files written as a stream
+// (without grid offsets, whose grids OpenVDB reads at open without any bound; fuzzed
+// such files made it allocate gigabytes for a minute before failing).
+void validateVdbFile(const std::string& path) {
     std::error_code ec;
     const uint64_t size = std::filesystem::file_size(path, ec);
     if (ec) return;  // missing or unreadable: OpenVDB's open gives the message
@@ -101,18 +105,89 @@ void validateVdbFile(const std::string& path, const std::string& gridName) {
     read(&magic, 8, "the header");
     if (magic != int64_t(0x56444220)) fail("no OpenVDB magic number");
     const uint32_t version = readU32("the header");
-    if (version < 220) return;
+    if (version < 220)
+        fail("format version " + std::to_string(version) +
+             ", older than 220 (OpenVDB 1.x); re-save the file with a current OpenVDB");
     skip(8, "the header");  // library major and minor version
     char hasOffsets = 0;
     read(&hasOffsets, 1, "the header");
-    skip(36, "the header");   // the file's UUID
-    if (!hasOffsets) return;  // streamed files carry no grid offsets to check
-    const uint32_t metadataCount = readU32("the file metadata");
-    for (uint32_t i = 0; i < metadataCount; ++i) {
-        readString("a metadata name");
-        readString("a metadata type");
-        skip(readU32("a metadata value"), "a metadata value");
+    if (!hasOffsets)
+        fail(
+            "a file written as a stream, without grid offsets; re-save it with "
+            "openvdb::io::File");
+    if (version < 222) skip(1, "the header");  // the file-wide compression flag
+    // The UUID, read as OpenVDB reads it (boost's operator>>): 16 hex byte pairs with
+    // dashes after the 4th, 6th, 8th and 10th, each character after optional whitespace.
+    // A malformed one fails OpenVDB's stream, which then reads uninitialised counts.
+    const auto readUuidChar = [&] {
+        char c = ' ';
+        while (std::isspace(static_cast<unsigned char>(c))) read(&c, 1, "the file's UUID");
+        return c;
+    };
+    for (int byte = 0; byte < 16; ++byte) {
+        for (int digit = 0; digit < 2; ++digit)
+            if (!std::isxdigit(static_cast<unsigned char>(readUuidChar())))
+                fail("a malformed file UUID");
+        if ((byte == 3 || byte == 5 || byte == 7 || byte == 9) && readUuidChar() != '-')
+            fail("a malformed file UUID");
     }
+    // The value of OpenVDB's delayed-load metadata (io::DelayedLoadMetadata, written with
+    // every grid), `bytes` long: a leaf count, then a mask of a byte per leaf and optionally
+    // a size of 8 bytes per leaf, each either raw or Blosc-compressed behind a size field.
+    // OpenVDB allocates what these fields say, decompresses by the Blosc header's own sizes
+    // and reads on past `bytes` if they overrun it, so each must agree with the others.
+    const auto skipDelayedLoadValue = [&](uint32_t bytes) {
+        const char* what = "the delayed-load metadata";
+        const uint64_t end = pos + bytes;
+        const uint64_t leaves = readU32(what);
+        if (leaves > size)
+            fail(std::string(what) + " declaring more leaves than the file has bytes");
+        const auto skipArray = [&](uint32_t stored, uint64_t elementBytes) {
+            if (stored == 0) return skip(leaves * elementBytes, what);
+            // A Blosc block: its header holds the uncompressed (bytes 4-7) and the
+            // compressed size (bytes 12-15, header included).
+            uint8_t header[16];
+            if (stored < sizeof header) fail(std::string(what) + " with a truncated Blosc block");
+            read(header, sizeof header, what);
+            const auto field = [&](int at) {
+                uint32_t v = 0;
+                std::memcpy(&v, header + at, 4);
+                return v;
+            };
+            if (field(4) != leaves * elementBytes || field(12) != stored)
+                fail(std::string(what) + " with a Blosc block whose sizes disagree");
+            skip(stored - sizeof header, what);
+        };
+        skipArray(readU32(what), 1);
+        const uint32_t sizes = readU32(what);
+        if (sizes != UINT32_MAX) skipArray(sizes, 8);
+        if (pos > end) fail(std::string(what) + " longer than its declared size");
+        skip(end - pos, what);
+    };
+    // A metadata map as OpenVDB reads it (MetaMap::readMeta): a value of a registered type
+    // other than string is read as that type's size whatever its size field says, so the
+    // field must hold that size, else OpenVDB's reading position and ours part (a fuzz
+    // finding: OpenVDB then took an int64 value for a string length of 1.7 GB).
+    const auto skipMetadata = [&](const char* what) {
+        const uint32_t count = readU32(what);
+        for (uint32_t i = 0; i < count; ++i) {
+            readString(what);
+            const std::string type = readString(what);
+            const uint32_t bytes = readU32(what);
+            if (type == "__delayedload") {
+                if (bytes > 0) skipDelayedLoadValue(bytes);
+                continue;
+            }
+            if (type != "string" && openvdb::Metadata::isRegisteredType(type)) {
+                const uint32_t expected = openvdb::Metadata::createMetadata(type)->size();
+                if (bytes != expected)
+                    fail(std::string(what) + " of type " + type + " declaring " +
+                         std::to_string(bytes) + " bytes instead of " + std::to_string(expected));
+            }
+            skip(bytes, what);
+        }
+    };
+    skipMetadata("the file metadata");
     const uint32_t gridCount = readU32("the grid count");
     for (uint32_t i = 0; i < gridCount; ++i) {
         const std::string name = readString("a grid descriptor");
@@ -125,21 +200,18 @@ void validateVdbFile(const std::string& path, const std::string& gridName) {
             fail("grid '" + name + "' has inconsistent offsets");
         if (uint64_t(endPos) > size)
             fail("grid '" + name + "' ends at byte " + std::to_string(endPos));
-        // The grid to be read: its root node's tile and child counts must fit the topology
+        // Every grid (the one to be read, or the parent of an instance of it, may sit
+        // under any name): its root node's tile and child counts must fit the topology
         // bytes before its buffers. OpenVDB loops over them reading past the end (a count
-        // of 2^32 tiles took 7 minutes), or allocates a node per child.
-        if (name == gridName && instanceParent.empty() && version >= 222 && valueBytes(type) > 0) {
+        // of 2^32 tiles took 7 minutes), or allocates a node per child. An instance has
+        // no topology of its own, only metadata and a transform.
+        if (valueBytes(type) > 0) {
             pos = uint64_t(gridPos);
             in.seekg(std::streamoff(pos));
-            skip(4, "a grid's compression flags");
-            const uint32_t gridMetadata = readU32("a grid's metadata");
-            for (uint32_t m = 0; m < gridMetadata; ++m) {
-                readString("a grid metadata name");
-                readString("a grid metadata type");
-                skip(readU32("a grid metadata value"), "a grid metadata value");
-            }
+            if (version >= 222) skip(4, "a grid's compression flags");
+            skipMetadata("a grid's metadata");
             const uint64_t transform = mapBytes(readString("a grid transform"));
-            if (transform > 0) {
+            if (transform > 0 && instanceParent.empty()) {
                 skip(transform, "a grid transform");
                 skip(4, "a grid's buffer count");
                 skip(valueBytes(type), "a grid's background value");
@@ -174,7 +246,7 @@ openvdb::FloatGrid::Ptr makeFogGrid(const std::string& name, float voxelSize, co
 
 VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     initializeOpenVdb();
-    validateVdbFile(path, gridName);
+    validateVdbFile(path);
     openvdb::GridBase::Ptr base;
     try {
         openvdb::io::File file(path);

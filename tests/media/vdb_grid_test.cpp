@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -214,6 +215,120 @@ TEST(VdbGrid, HugeRootCountsAreRefusedBeforeOpenVdbLoopsOverThem) {
     EXPECT_FALSE(loadsWith(counts + 4)) << "child count";
     for (size_t at = counts - 12; at < counts + 28; ++at) (void)loadsWith(at);
     std::remove(bad.c_str());
+}
+
+// Headers that OpenVDB would read without bounds (fuzz findings: such files of 1-10 KB made
+// it allocate up to 11 GB and run for up to a minute before failing): a file written as a
+// stream has no grid offsets and OpenVDB reads every grid at open, a format older than 220
+// has another layout, and a malformed UUID fails OpenVDB's stream, which then reads
+// uninitialised counts; a metadata value of a fixed-size type whose size field says
+// otherwise is read by OpenVDB at the type's size, so the two readings part. Each is
+// refused by the check, naming what is wrong. The header is
+// the magic number (8 bytes), the version (4), the library version (8), the offsets flag
+// (1) and the UUID (36).
+TEST(VdbGrid, HeadersAndMetadataThatOpenVdbWouldMisreadAreRefused) {
+    const std::string bytes = sphereFileBytes();
+    const std::string bad = tempPath("header.vdb");
+    const auto write = [&](const std::string& b) {
+        std::ofstream(bad, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+    };
+    std::string streamed = bytes;
+    streamed[20] = 0;
+    write(streamed);
+    expectVdbError(bad, "density", "written as a stream");
+    for (const uint32_t old : {0u, 215u, 219u}) {
+        std::string b = bytes;
+        std::memcpy(b.data() + 8, &old, 4);
+        write(b);
+        expectVdbError(bad, "density", {"format version " + std::to_string(old), "older"});
+    }
+    for (const size_t at : {size_t(21), size_t(29), size_t(56)}) {
+        std::string b = bytes;
+        b[at] = 'g';  // not a hex digit, nor (at 29) the dash OpenVDB expects
+        write(b);
+        expectVdbError(bad, "density", "malformed file UUID");
+    }
+    // The grid's bounding-box metadata: its name, type "vec3i", then a size of 12.
+    const std::string vec3i = std::string("\x05\0\0\0vec3i", 9);
+    const size_t typeAt = bytes.find(vec3i);
+    ASSERT_NE(typeAt, std::string::npos);
+    std::string sized = bytes;
+    const uint32_t wrongSize = 152;
+    std::memcpy(sized.data() + typeAt + vec3i.size(), &wrongSize, 4);
+    write(sized);
+    expectVdbError(bad, "density", "vec3i declaring 152 bytes instead of 12");
+    write(bytes);
+    EXPECT_NO_THROW(loadVdbGrid(bad));  // the unmodified file still loads
+    std::remove(bad.c_str());
+}
+
+// OpenVDB's delayed-load metadata (written with every grid) holds a leaf count and
+// Blosc-compressed arrays whose sizes OpenVDB allocates and decompresses by unchecked. A
+// grid of 600 leaves is written (its mask array then compressed), loaded, and then its
+// leaf count and the Blosc header's uncompressed size are each corrupted: both refused.
+TEST(VdbGrid, CorruptDelayedLoadMetadataIsRefused) {
+    openvdb::initialize();
+    const std::string path = tempPath("delayed.vdb");
+    {
+        auto g = openvdb::FloatGrid::create(0.0f);
+        g->setName("density");
+        for (int i = 0; i < 600; ++i) g->tree().setValue(openvdb::Coord(8 * i, 0, 0), 1.0f);
+        openvdb::io::File(path).write({g});
+    }
+    ASSERT_NO_THROW(loadVdbGrid(path));
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const std::string type = "__delayedload";
+    const size_t at = bytes.find(type);
+    ASSERT_NE(at, std::string::npos);
+    // The value's size, the leaf count, the mask's stored size, then the Blosc header.
+    const size_t leaves = at + type.size() + 4, stored = leaves + 4, blosc = stored + 4;
+    uint32_t count = 0, maskBytes = 0;
+    std::memcpy(&count, bytes.data() + leaves, 4);
+    std::memcpy(&maskBytes, bytes.data() + stored, 4);
+    ASSERT_EQ(count, 600u);
+    ASSERT_GT(maskBytes, 0u) << "the mask was expected to be Blosc-compressed";
+    const auto refusedWith = [&](size_t offset, uint32_t value, const std::string& needle) {
+        std::string b = bytes;
+        std::memcpy(b.data() + offset, &value, 4);
+        std::ofstream(path, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+        expectVdbError(path, "density", needle);
+    };
+    refusedWith(leaves, 0xFFFFFF00u, "more leaves than the file has bytes");
+    refusedWith(blosc + 4, 0x7FFFFFF0u, "Blosc block whose sizes disagree");
+    refusedWith(blosc + 12, maskBytes + 100, "Blosc block whose sizes disagree");
+    std::remove(path.c_str());
+}
+
+// The check covers every grid of the file, not only the one asked for: OpenVDB reads the
+// parent of an instanced grid, which may sit under any name.
+TEST(VdbGrid, CorruptRootCountsOfAnotherGridAreRefused) {
+    openvdb::initialize();
+    const std::string path = tempPath("two.vdb");
+    {
+        openvdb::GridPtrVec grids;
+        for (const char* name : {"density", "temperature"}) {
+            auto g = openvdb::FloatGrid::create(0.0f);
+            g->setName(name);
+            g->tree().setValue(openvdb::Coord(1, 2, 3), 1.0f);
+            grids.push_back(g);
+        }
+        openvdb::io::File(path).write(grids);
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    ASSERT_NO_THROW(loadVdbGrid(path, "density"));
+    const std::string map = "UniformScaleMap";  // the second grid's transform
+    const size_t mapAt = b.rfind(map);
+    ASSERT_NE(mapAt, std::string::npos);
+    ASSERT_NE(b.find(map), mapAt);
+    const size_t tiles = mapAt + map.size() + 5 * 24 + 4 + 4;
+    for (int i = 0; i < 4; ++i) b[tiles + size_t(i)] = char(0xFF);
+    std::ofstream(path, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+    expectVdbError(path, "density", std::vector<std::string>{"'temperature'", "root tiles"});
+    std::remove(path.c_str());
 }
 
 TEST(VdbGrid, GridsOfOneFileArePickedByName) {
