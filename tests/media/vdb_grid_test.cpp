@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -301,33 +302,83 @@ TEST(VdbGrid, CorruptDelayedLoadMetadataIsRefused) {
     std::remove(path.c_str());
 }
 
-// The check covers every grid of the file, not only the one asked for: OpenVDB reads the
-// parent of an instanced grid, which may sit under any name.
-TEST(VdbGrid, CorruptRootCountsOfAnotherGridAreRefused) {
+// A file holding the grid `name` (one leaf, all 512 voxels active at 1..512, so that its
+// values are one Blosc chunk of 2048 bytes) and, when `instanceName` is given, a second grid
+// of that name sharing its tree (which OpenVDB writes as an instance: no tree of its own).
+std::string oneLeafFileBytes(const std::string& path, const std::string& name,
+                             const std::string& instanceName = "") {
     openvdb::initialize();
-    const std::string path = tempPath("two.vdb");
-    {
-        openvdb::GridPtrVec grids;
-        for (const char* name : {"density", "temperature"}) {
-            auto g = openvdb::FloatGrid::create(0.0f);
-            g->setName(name);
-            g->tree().setValue(openvdb::Coord(1, 2, 3), 1.0f);
-            grids.push_back(g);
-        }
-        openvdb::io::File(path).write(grids);
+    auto g = openvdb::FloatGrid::create(0.0f);
+    g->setName(name);
+    for (int i = 0; i < 512; ++i)
+        g->tree().setValue(openvdb::Coord(i % 8, i / 8 % 8, i / 64), float(i + 1));
+    openvdb::GridPtrVec grids{g};
+    if (!instanceName.empty()) {
+        openvdb::GridBase::Ptr instance = g->copyGrid();  // shares the tree
+        instance->setName(instanceName);
+        grids.push_back(instance);
     }
+    openvdb::io::File(path).write(grids);
     std::ifstream in(path, std::ios::binary);
-    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
-    ASSERT_NO_THROW(loadVdbGrid(path, "density"));
-    const std::string map = "UniformScaleMap";  // the second grid's transform
-    const size_t mapAt = b.rfind(map);
-    ASSERT_NE(mapAt, std::string::npos);
-    ASSERT_NE(b.find(map), mapAt);
-    const size_t tiles = mapAt + map.size() + 5 * 24 + 4 + 4;
-    for (int i = 0; i < 4; ++i) b[tiles + size_t(i)] = char(0xFF);
-    std::ofstream(path, std::ios::binary).write(b.data(), std::streamsize(b.size()));
-    expectVdbError(path, "density", std::vector<std::string>{"'temperature'", "root tiles"});
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Where the leaf's chunk starts: a 64-bit size n followed by a Blosc header whose
+// uncompressed size is 2048 and whose compressed size is n.
+size_t leafChunkAt(const std::string& bytes) {
+    for (size_t p = 0; p + 24 <= bytes.size(); ++p) {
+        int64_t n = 0;
+        uint32_t uncompressed = 0, compressed = 0;
+        std::memcpy(&n, bytes.data() + p, 8);
+        std::memcpy(&uncompressed, bytes.data() + p + 12, 4);
+        std::memcpy(&compressed, bytes.data() + p + 20, 4);
+        if (n >= 16 && uncompressed == 2048 && int64_t(compressed) == n) return p;
+    }
+    return std::string::npos;
+}
+
+// OpenVDB reads an uncompressed chunk of its declared size into the buffer sized for the
+// expected one before it compares the two, a heap overflow (a fuzz finding), and Blosc
+// decompresses by its own header. A chunk size that is not the expected one, and a Blosc
+// header that disagrees with the chunk, are refused before OpenVDB reads the file.
+TEST(VdbGrid, DataChunksOfTheWrongSizeAreRefused) {
+    const std::string path = tempPath("chunk.vdb");
+    const std::string bytes = oneLeafFileBytes(path, "density");
+    ASSERT_NO_THROW(loadVdbGrid(path));
+    const size_t chunk = leafChunkAt(bytes);
+    ASSERT_NE(chunk, std::string::npos);
+    const auto refusedWith = [&](size_t at, const void* value, size_t n,
+                                 const std::string& needle) {
+        std::string b = bytes;
+        std::memcpy(b.data() + at, value, n);
+        std::ofstream(path, std::ios::binary).write(b.data(), std::streamsize(b.size()));
+        expectVdbError(path, "density", needle);
+    };
+    const int64_t tooLong = -(2048 + 199), huge = std::numeric_limits<int64_t>::min();
+    refusedWith(chunk, &tooLong, 8, "uncompressed chunk of 2247 bytes where 2048 are expected");
+    refusedWith(chunk, &huge, 8, "where 2048 are expected");
+    uint32_t compressed = 0;
+    std::memcpy(&compressed, bytes.data() + chunk + 20, 4);
+    const uint32_t longer = compressed + 1, larger = 4096;
+    refusedWith(chunk + 20, &longer, 4, "Blosc block whose sizes disagree");
+    refusedWith(chunk + 12, &larger, 4, "Blosc block whose sizes disagree");
+    std::remove(path.c_str());
+}
+
+// OpenVDB reads an instanced grid's tree from its parent, which may sit under any name:
+// a corrupt chunk in the parent's tree is refused when the instance is asked for.
+TEST(VdbGrid, TheTreeOfAnInstancedGridsParentIsChecked) {
+    const std::string path = tempPath("instance.vdb");
+    std::string bytes = oneLeafFileBytes(path, "temperature", "density");
+    const VdbGrid density = loadVdbGrid(path, "density");
+    EXPECT_EQ(density.activeVoxels, 512u);
+    const size_t chunk = leafChunkAt(bytes);
+    ASSERT_NE(chunk, std::string::npos);
+    ASSERT_EQ(leafChunkAt(bytes.substr(chunk + 1)), std::string::npos) << "one tree only";
+    const int64_t tooLong = -4096;
+    std::memcpy(bytes.data() + chunk, &tooLong, 8);
+    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    expectVdbError(path, "density", std::vector<std::string>{"'temperature'", "chunk"});
     std::remove(path.c_str());
 }
 
