@@ -2,6 +2,7 @@
 
 #include <openvdb/Metadata.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cctype>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -57,10 +59,15 @@ bool isOn(const std::vector<uint8_t>& mask, size_t bit) { return (mask[bit / 8] 
 class VdbFileCheck {
 public:
     VdbFileCheck(const std::string& path, uint64_t size)
-        : path_(path), size_(size), buffer_(1 << 20), end_(size) {
-        // A large buffer, and small skips read through it rather than seeking: a file holds
-        // a few skips per leaf, and each seek would refill the buffer with a system call.
-        in_.rdbuf()->pubsetbuf(buffer_.data(), std::streamsize(buffer_.size()));
+        : path_(path),
+          size_(size),
+          bufferBytes_(std::clamp<uint64_t>(size, 4096, 1 << 20)),
+          buffer_(new char[bufferBytes_]),
+          end_(size) {
+        // A large buffer (but no larger than the file), and small skips read through it
+        // rather than seeking: a file holds a few skips per leaf, and each seek would refill
+        // the buffer with a system call.
+        in_.rdbuf()->pubsetbuf(buffer_.get(), std::streamsize(bufferBytes_));
         in_.open(path, std::ios::binary);
     }
 
@@ -137,7 +144,7 @@ private:
     }
     void skip(uint64_t n, const std::string& what) {
         ensure(n, what);
-        if (n > buffer_.size() / 2) return seek(pos_ + n);
+        if (n > bufferBytes_ / 2) return seek(pos_ + n);
         in_.ignore(std::streamsize(n));
         if (!in_) fail("cannot read " + what);
         pos_ += n;
@@ -400,7 +407,8 @@ private:
 
     std::string path_;
     uint64_t size_;
-    std::vector<char> buffer_;
+    uint64_t bufferBytes_;
+    std::unique_ptr<char[]> buffer_;
     std::ifstream in_;
     uint64_t pos_ = 0;
     uint64_t end_;

@@ -85,7 +85,18 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
 
     VdbGrid out;
     // Active tiles (constant regions stored above the leaves) become leaves, so that every
-    // non-zero voxel lives in a leaf: the sparse grid copies leaves, one per brick.
+    // non-zero voxel lives in a leaf: the sparse grid copies leaves, one per brick. A tile
+    // is a few bytes in the file and up to 4096^3 voxels in memory (a fuzzed file of 10 KB
+    // took 23 GB before the kernel killed the renderer), so their voxels are bounded first.
+    uint64_t tileVoxels = 0;
+    auto tile = grid->tree().cbeginValueOn();
+    tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);  // above the leaves
+    for (; tile; ++tile) tileVoxels += tile.getVoxelCount();
+    if (tileVoxels > kMaxActiveTileVoxels)
+        throw InputError(path + ": OpenVDB grid '" + gridName + "' has active tiles of " +
+                         std::to_string(tileVoxels) + " voxels; at most " +
+                         std::to_string(kMaxActiveTileVoxels) +
+                         " are supported (tiles are stored as voxels)");
     grid->tree().voxelizeActiveTiles();
     openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
     if (box.empty()) box = openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(0));

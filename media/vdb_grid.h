@@ -4,6 +4,7 @@
 // vdb_grid.cpp.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -22,11 +23,15 @@ struct VdbGrid {
     size_t activeVoxels = 0;                 // as OpenVDB counts them
 };
 
+// Active tiles of a grid are stored as voxels: 2^30 of them take 4 GiB, and more are
+// refused rather than exhausting the machine's memory.
+inline constexpr uint64_t kMaxActiveTileVoxels = uint64_t(1) << 30;
+
 // Loads the FloatGrid `gridName` from `path`. Throws InputError naming the file when it is
 // missing or unreadable, has no grid of that name (listing the grids it has), the grid is
 // not a float grid, its transform is not affine, its active voxels span too large a box
-// to index (beyond 32768^3 voxels), or it holds negative values (level sets are not
-// densities).
+// to index (beyond 32768^3 voxels), its active tiles cover more than kMaxActiveTileVoxels,
+// or it holds negative values (level sets are not densities).
 VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName = "density");
 
 // Writes channel 0 of `grid` as an OpenVDB FloatGrid named `gridName` (only non-zero voxels

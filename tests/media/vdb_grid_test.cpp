@@ -382,6 +382,26 @@ TEST(VdbGrid, TheTreeOfAnInstancedGridsParentIsChecked) {
     std::remove(path.c_str());
 }
 
+// Active tiles become voxels. A tile one level above the leaves' parents (128^3 voxels)
+// loads as its voxels; a root-level tile (4096^3 voxels, 17 bytes in the file; a fuzz
+// finding that took 23 GB) is refused.
+TEST(VdbGrid, ActiveTilesLoadAsVoxelsWithinABound) {
+    openvdb::initialize();
+    const std::string path = tempPath("tiles.vdb");
+    const auto writeTile = [&](openvdb::Index level) {
+        auto g = openvdb::FloatGrid::create(0.0f);
+        g->setName("density");
+        g->tree().addTile(level, openvdb::Coord(0), 0.5f, true);
+        openvdb::io::File(path).write({g});
+    };
+    writeTile(2);  // a tile of the level-2 internal node: 128^3 voxels
+    const VdbGrid g = loadVdbGrid(path);
+    EXPECT_EQ(g.activeVoxels, size_t(128 * 128 * 128));
+    writeTile(3);  // a root tile: 4096^3 voxels
+    expectVdbError(path, "density", std::vector<std::string>{"active tiles of 68719476736 voxels"});
+    std::remove(path.c_str());
+}
+
 TEST(VdbGrid, GridsOfOneFileArePickedByName) {
     openvdb::initialize();
     const std::string path = tempPath("two.vdb");
