@@ -44,7 +44,8 @@ openvdb::FloatGrid::Ptr makeFogGrid(const std::string& name, float voxelSize, co
 
 }  // namespace
 
-VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
+VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName,
+                    uint64_t maxActiveTileVoxels) {
     initializeOpenVdb();
     checkVdbFile(path, gridName);
     openvdb::GridBase::Ptr base;
@@ -92,10 +93,10 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName) {
     auto tile = grid->tree().cbeginValueOn();
     tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);  // above the leaves
     for (; tile; ++tile) tileVoxels += tile.getVoxelCount();
-    if (tileVoxels > kMaxActiveTileVoxels)
+    if (tileVoxels > maxActiveTileVoxels)
         throw InputError(path + ": OpenVDB grid '" + gridName + "' has active tiles of " +
                          std::to_string(tileVoxels) + " voxels; at most " +
-                         std::to_string(kMaxActiveTileVoxels) +
+                         std::to_string(maxActiveTileVoxels) +
                          " are supported (tiles are stored as voxels)");
     grid->tree().voxelizeActiveTiles();
     openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();

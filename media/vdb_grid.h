@@ -32,7 +32,10 @@ inline constexpr uint64_t kMaxActiveTileVoxels = uint64_t(1) << 30;
 // not a float grid, its transform is not affine, its active voxels span too large a box
 // to index (beyond 32768^3 voxels), its active tiles cover more than kMaxActiveTileVoxels,
 // or it holds negative values (level sets are not densities).
-VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName = "density");
+// `maxActiveTileVoxels` lowers the bound (the fuzz target's, so that its inputs stay
+// small and fast).
+VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName = "density",
+                    uint64_t maxActiveTileVoxels = kMaxActiveTileVoxels);
 
 // Writes channel 0 of `grid` as an OpenVDB FloatGrid named `gridName` (only non-zero voxels
 // are stored), voxel (i, j, k) centred at origin + voxelSize * (i, j, k). For generated

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -32,6 +33,14 @@ namespace ears {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Every entry finite and within the float range, where points and directions are placed.
+bool withinFloatRange(const Matrix4& m) {
+    for (const auto& row : m.m)
+        for (double v : row)
+            if (!(std::fabs(v) <= double(std::numeric_limits<float>::max()))) return false;
+    return true;
+}
 
 // One XML file (or string) being read, with what messages need to name positions in it.
 struct Source {
@@ -406,6 +415,10 @@ private:
             }
             // Each operation applies after the ones before it.
             t = step * t;
+            // Points are placed in float: a product beyond the float range (two scales of
+            // 1e20) would place them at infinity, and Embree aborts on such a ray.
+            if (!withinFloatRange(t.matrix()) || !withinFloatRange(t.inverseMatrix()))
+                failAt(src, op, "the transform so far has entries beyond the float range");
         }
         return t;
     }

@@ -381,22 +381,35 @@ std::string Properties::resolvePath(const std::string& filename) const {
     namespace fs = std::filesystem;
     const fs::path name(filename);
     std::string tried;
-    std::error_code ec;
+    // The first candidate that exists but is not a regular file (a folder, a device, a
+    // pipe): said so, rather than "not found", when no candidate is a regular file.
+    std::string notAFile;
+    const auto accept = [&](const fs::path& candidate) {
+        std::error_code ec;
+        const fs::file_status status = fs::status(candidate, ec);
+        if (ec || !fs::exists(status)) return false;
+        if (fs::is_regular_file(status)) return true;
+        if (notAFile.empty())
+            notAFile = candidate.string() +
+                       (fs::is_directory(status) ? " is a folder" : " is not a regular file");
+        return false;
+    };
     if (name.is_absolute()) {
-        if (fs::is_regular_file(name, ec)) return name.lexically_normal().string();
+        if (accept(name)) return name.lexically_normal().string();
         tried = name.string();
     } else {
         for (const std::string& dir : impl_->searchPaths) {
             const fs::path candidate = (fs::path(dir) / name).lexically_normal();
-            if (fs::is_regular_file(candidate, ec)) return candidate.string();
+            if (accept(candidate)) return candidate.string();
             if (!tried.empty()) tried += ", ";
             tried += candidate.string();
         }
         if (impl_->searchPaths.empty()) {
-            if (fs::is_regular_file(name, ec)) return name.string();
+            if (accept(name)) return name.string();
             tried = name.string();
         }
     }
+    if (!notAFile.empty()) fail("file '" + filename + "': " + notAFile + ", expected a file");
     fail("file '" + filename + "' not found (tried: " + tried + ")");
 }
 

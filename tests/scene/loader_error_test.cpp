@@ -21,7 +21,8 @@ TEST_F(LoaderTest, MalformedXmlNamesFileAndLine) {
 // A version whose major number is huge, negative or fractional is refused (a huge one once
 // reached an undefined int conversion: tests/fuzz/crashes/xml_loader/).
 TEST_F(LoaderTest, ImplausibleVersionIsAnError) {
-    for (const std::string version : {"2222222222222222222222.0.0", "1e300.0", "-3.0.0", "1e-3.0"}) {
+    for (const std::string version :
+         {"2222222222222222222222.0.0", "1e300.0", "-3.0.0", "1e-3.0"}) {
         const std::string e = loadError("<scene version=\"" + version + "\">\n</scene>\n");
         EXPECT_TRUE(has(e, "scene.xml:1:")) << version << ": " << e;
         EXPECT_TRUE(has(e, "expected a version like 0.5.0")) << version << ": " << e;
@@ -130,6 +131,49 @@ TEST_F(LoaderTest, NonFiniteNumbersAreErrorsNamingTheParameter) {
         <emitter type="point"><point name="position" x="0" y="inf" z="0"/></emitter>
         <shape type="cube"/></scene>)");
     EXPECT_TRUE(has(point, "position")) << point;
+    // Finite as a double but not as a float (the scene's values are floats), alone and as
+    // a product of two steps that are each in range.
+    const std::string beyondFloat = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <transform name="to_world"><translate x="1e39"/></transform></shape></scene>)");
+    EXPECT_TRUE(has(beyondFloat, "expected a number in translate 'x', got '1e39'")) << beyondFloat;
+    const std::string product = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <transform name="to_world"><scale value="1e20"/><scale value="1e20"/></transform>
+        </shape></scene>)");
+    EXPECT_TRUE(has(product, "beyond the float range")) << product;
+    EXPECT_TRUE(has(product, "<scale")) << product;
+    // A zero scale has no inverse: an error at the element (it was a bare "singular
+    // matrix" with no location).
+    const std::string zero = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <transform name="to_world"><scale x="0"/></transform></shape></scene>)");
+    EXPECT_TRUE(has(zero, "expected non-zero scale factors")) << zero;
+    EXPECT_TRUE(has(zero, "scene.xml:2:")) << zero;
+}
+
+// The other values the issue lists: a NaN or inf in each is an error naming the parameter.
+TEST_F(LoaderTest, NonFiniteValuesOfEveryKindAreErrors) {
+    const std::pair<const char*, const char*> cases[] = {
+        {R"(<shape type="sphere"><point name="center" x="0" y="nan" z="0"/></shape>)", "center"},
+        {R"(<shape type="cube"><bsdf type="diffuse"><rgb name="reflectance" value="0.5, inf, 0.5"/>
+            </bsdf></shape>)",
+         "reflectance"},
+        {R"(<shape type="cube"><bsdf type="diffuse"><spectrum name="reflectance" value="nan"/>
+            </bsdf></shape>)",
+         "reflectance"},
+        {R"(<shape type="cube"><bsdf type="mask"><float name="opacity" value="nan"/>
+            <bsdf type="diffuse"/></bsdf></shape>)",
+         "opacity"},
+        {R"(<shape type="cube"><bsdf type="blendbsdf"><float name="weight" value="-inf"/>
+            <bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf></shape>)",
+         "weight"},
+        {R"(<emitter type="point"><rgb name="intensity" value="1e39"/></emitter><shape type="cube"/>)",
+         "intensity"},
+    };
+    for (const auto& [body, parameter] : cases) {
+        const std::string e =
+            loadError(std::string(R"(<scene version="3.0.0">)") + body + "</scene>");
+        EXPECT_TRUE(has(e, parameter)) << body << "\n" << e;
+        EXPECT_TRUE(has(e, "scene.xml:")) << e;
+    }
 }
 
 TEST_F(LoaderTest, DanglingReferenceNamesTheId) {

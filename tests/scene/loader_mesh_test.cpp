@@ -224,6 +224,31 @@ TEST_F(LoaderTest, NonFinitePlyVerticesAreErrors) {
     EXPECT_NE(e.find("scene.xml:1"), std::string::npos) << e;
 }
 
+// The same check covers serialized meshes (double precision here, where a NaN is raw).
+TEST_F(LoaderTest, NonFiniteSerializedVerticesAreErrors) {
+    MeshData m = triangleAt(0);
+    m.positions[1].y = std::nanf("");
+    std::string file = serializedMesh(4, true, m);
+    put(file, uint64_t(0));
+    put(file, uint32_t(1));
+    write("nan.serialized", file);
+    const std::string e = loadError(R"(<scene version="3.0.0"><shape type="serialized">
+        <string name="filename" value="nan.serialized"/></shape></scene>)");
+    EXPECT_NE(e.find("nan.serialized"), std::string::npos) << e;
+    EXPECT_NE(e.find("position of vertex 1"), std::string::npos) << e;
+}
+
+// A referenced file that is a folder or a device says so (it used to be "not found").
+TEST_F(LoaderTest, ReferencedFoldersAndDevicesAreNamedAsSuch) {
+    const std::string folder = loadError(R"(<scene version="3.0.0"><shape type="obj">
+        <string name="filename" value="/tmp"/></shape></scene>)");
+    EXPECT_NE(folder.find("/tmp is a folder, expected a file"), std::string::npos) << folder;
+    const std::string device = loadError(R"(<scene version="3.0.0"><shape type="cube">
+        <bsdf type="diffuse"><texture type="bitmap" name="reflectance">
+        <string name="filename" value="/dev/null"/></texture></bsdf></shape></scene>)");
+    EXPECT_NE(device.find("/dev/null is not a regular file"), std::string::npos) << device;
+}
+
 TEST_F(LoaderTest, ObjBadIndicesAndCoordinatesAreErrors) {
     const auto error = [&](const std::string& name, const std::string& text) {
         try {

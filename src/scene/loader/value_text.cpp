@@ -1,6 +1,7 @@
 #include "scene/loader/value_text.h"
 
 #include <cmath>
+#include <limits>
 
 #include <cctype>
 #include <cstdlib>
@@ -23,7 +24,10 @@ std::optional<double> parseNumber(std::string_view s) {
     if (end != text.c_str() + text.size()) return std::nullopt;
     // NaN, inf and overflowing literals (1e400) are no usable scene values: the callers
     // report them with the file, line and parameter, like any other malformed number.
-    if (!std::isfinite(v)) return std::nullopt;
+    // Scene values are stored as floats, so a number beyond the float range (1e39) would
+    // become inf there.
+    if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max()))
+        return std::nullopt;
     return v;
 }
 

@@ -10,8 +10,9 @@
 namespace ears {
 
 std::string_view trimText(std::string_view s);
-// The whole (trimmed) text must be one number; "1e3", ".5", "-2", "inf" are accepted.
-// A finite number; nullopt for malformed text and for NaN, inf or overflow.
+// The whole (trimmed) text must be one number, such as "1e3", ".5" or "-2".
+// A finite number within the float range; nullopt for malformed text, NaN, inf and
+// magnitudes above the largest float.
 std::optional<double> parseNumber(std::string_view s);
 // Numbers separated by commas and/or whitespace; empty text gives an empty list.
 std::optional<std::vector<double>> parseNumberList(std::string_view s);
