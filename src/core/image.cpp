@@ -169,6 +169,17 @@ void writePng(const std::string& path, const Image& rgb, float exposureScale) {
     if (!out) throw std::runtime_error(path + ": cannot write PNG");
 }
 
+size_t zeroNonFinite(Image& image) {
+    size_t zeroed = 0;
+    for (Rgb& p : image.pixels())
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(p[c])) {
+                p[c] = 0.0f;
+                ++zeroed;
+            }
+    return zeroed;
+}
+
 size_t repairTexels(Image& image) {
     size_t repaired = 0;
     for (Rgb& p : image.pixels())

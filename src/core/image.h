@@ -57,6 +57,9 @@ std::string encodePng(const Image& rgb, float exposureScale = 1.0f);
 // Sets NaN, infinite and negative texel values to 0 and returns how many there were (image
 // files used as lights or textures may carry them; the loader reports the repair).
 size_t repairTexels(Image& image);
+// Sets NaN and infinite values to 0 (negative ones stay: normals and signed layers hold
+// them) and returns how many there were: the renderer's output never holds either.
+size_t zeroNonFinite(Image& image);
 
 float srgbToLinear(float v);
 float linearToSrgb(float v);

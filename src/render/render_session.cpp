@@ -385,12 +385,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     uint64_t repaired = 0;
     for (Image* image : {&result.images.color, &result.images.albedo, &result.images.normal,
                          &result.images.variance})
-        for (Rgb& p : image->pixels())
-            for (int c = 0; c < 3; ++c)
-                if (!std::isfinite(p[c])) {
-                    p[c] = 0.0f;
-                    ++repaired;
-                }
+        repaired += zeroNonFinite(*image);
     result.stats["non_finite_pixels_repaired"] = repaired;
     if (repaired > 0)
         logWarning(std::to_string(repaired) +

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -41,6 +43,22 @@ TEST(Image, PngPreviewIsWrittenAndReadBack) {
     EXPECT_EQ(back.at(1, 1).g, 0.0f);
     EXPECT_EQ(back.at(1, 1).b, 1.0f);
     std::filesystem::remove(path);
+}
+
+// The output's last guard: NaN and infinities become 0 and are counted; negative values
+// (normals) stay.
+TEST(Image, ZeroNonFiniteCountsAndClearsOnlyNanAndInfinity) {
+    Image image(3, 1);
+    image.at(0, 0) = Rgb(NAN, -0.5f, 1.0f);
+    image.at(1, 0) = Rgb(INFINITY, -INFINITY, 2.0f);
+    image.at(2, 0) = Rgb(-1.0f, 0.0f, 3.0f);
+    EXPECT_EQ(zeroNonFinite(image), 3u);
+    EXPECT_EQ(image.at(0, 0).r, 0.0f);
+    EXPECT_EQ(image.at(0, 0).g, -0.5f);
+    EXPECT_EQ(image.at(1, 0).r, 0.0f);
+    EXPECT_EQ(image.at(1, 0).g, 0.0f);
+    EXPECT_EQ(image.at(2, 0).r, -1.0f);
+    EXPECT_EQ(zeroNonFinite(image), 0u);
 }
 
 TEST(Image, MissingFileNamesThePath) {

@@ -143,6 +143,40 @@ TEST(CommandLine, OutputLocationsAreCheckedBeforeRendering) {
     fs::remove_all(out);
 }
 
+// A write that fails part-way (a full disk; here the shell's file-size limit, with the
+// signal it sends ignored, so that writes fail with EFBIG as they would with ENOSPC) is an
+// error naming the file, not a silent exit 0, and it leaves the files of the earlier render
+// of the same name as they were, with no temporary file behind (issue 12).
+TEST(CommandLine, AFailedWriteIsAnErrorAndKeepsTheEarlierFiles) {
+    const fs::path out = fs::temp_directory_path() / "ears_failed_write_test";
+    fs::remove_all(out);
+    fs::create_directories(out);
+    const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/indirect-room.xml";
+    const fs::path image = out / "image.exr";
+    const auto run = [&](const std::string& limit, std::string* log) {
+        const fs::path logPath = out / "log.txt";
+        const std::string cmd = "bash -c \"trap '' XFSZ; " + limit + std::string(EARS_BINARY) +
+                                " " + scene + " --res 64x64 --spp 1 -o '" + image.string() +
+                                "'\" > '" + logPath.string() + "' 2>&1";
+        const int status = std::system(cmd.c_str());
+        *log = readText(logPath);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    };
+    std::string log;
+    ASSERT_EQ(run("", &log), 0) << log;
+    const std::string exr = readText(image), png = readText(out / "image.png"),
+                      json = readText(out / "image.json");
+    ASSERT_GT(exr.size(), 8192u);                     // larger than the limit below
+    EXPECT_NE(run("ulimit -f 8; ", &log), 0) << log;  // 8 blocks of 512 bytes
+    EXPECT_NE(log.find("image."), std::string::npos) << log;
+    EXPECT_EQ(readText(image), exr);
+    EXPECT_EQ(readText(out / "image.png"), png);
+    EXPECT_EQ(readText(out / "image.json"), json);
+    for (const auto& entry : fs::directory_iterator(out))
+        EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+    fs::remove_all(out);
+}
+
 // A time budget shorter than one pass still renders one whole pass (issue 12: it wrote a
 // black 0-spp image with exit 0).
 TEST(CommandLine, ATinyTimeBudgetRendersOnePass) {

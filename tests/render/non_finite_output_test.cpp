@@ -37,9 +37,11 @@ TEST(NonFiniteOutput, AnEnvmapWithNanTexelsGivesAFiniteImage) {
         options.rrs = method;
         const SessionResult r = runRenderSession(*scene, options, nullptr);
         for (const Rgb& p : r.images.color.pixels()) ASSERT_TRUE(p.isFinite());
-        // Whatever was not finite was counted somewhere: discarded samples or repaired
-        // pixels (or the map's texels were repaired on loading).
-        EXPECT_TRUE(r.stats.contains("non_finite_pixels_repaired"));
+        // The map's texels were repaired on loading, so nothing non-finite reached a
+        // sample or a pixel (both are counted when they do).
+        EXPECT_EQ(r.run.counters.nonFiniteSamples, 0u);
+        ASSERT_TRUE(r.stats.contains("non_finite_pixels_repaired"));
+        EXPECT_EQ(r.stats["non_finite_pixels_repaired"].get<uint64_t>(), 0u);
     }
 }
 

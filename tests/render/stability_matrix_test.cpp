@@ -127,6 +127,8 @@ TEST(StabilityMatrix, ExtremeMediaAndScalesGiveFiniteOutputsAndBoundedWork) {
                 const nlohmann::json& s = r.stats;
                 expectFiniteNumbers(s, "", what);
                 EXPECT_EQ(s["non_finite_samples"].get<uint64_t>(), 0u) << what;
+                // The finite pixels above are the renderer's, not the output guard's.
+                EXPECT_EQ(s["non_finite_pixels_repaired"].get<uint64_t>(), 0u) << what;
                 // The work bounds: the splitting budget (1e5 rays per camera sample) and
                 // the tracking bound (1e6 tentative collisions per segment walk), with
                 // the depth cap of 1000 vertices behind them.

@@ -1,4 +1,5 @@
 // Texture plugins: bitmap lookups (v flip, filtering, wrapping) and checkerboards.
+#include <cmath>
 #include "core/image.h"
 #include "loader_fixture.h"
 #include "scene/textures/bitmap_texture.h"
@@ -72,6 +73,26 @@ TEST_F(LoaderTest, BitmapTextureLoadsFromScene) {
         </texture></bsdf></shape></scene>)");
     EXPECT_FALSE(warned("unused")) << allWarnings();
     EXPECT_EQ(scene->shapes.size(), 1u);
+}
+
+// NaN, infinite and negative texels of a bitmap or an envmap are set to 0 on loading, and
+// the warning counts them (issue 12: they used to reach the image).
+TEST_F(LoaderTest, NonFiniteTexelsAreRepairedAndCounted) {
+    Image img(4, 2);
+    for (Rgb& p : img.pixels()) p = Rgb(0.5f);
+    img.at(1, 0) = Rgb(NAN, 0.5f, 0.5f);
+    img.at(2, 1) = Rgb(0.5f, INFINITY, -1.0f);
+    writeExr(path("bad.exr"), img);
+    load(R"(<scene version="3.0.0"><shape type="cube"><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="bad.exr"/>
+        </texture></bsdf></shape></scene>)");
+    EXPECT_TRUE(warned("bad.exr")) << allWarnings();
+    EXPECT_TRUE(warned("': 3 ")) << allWarnings();
+    warnings_.clear();
+    load(R"(<scene version="3.0.0"><emitter type="envmap"><string name="filename" value="bad.exr"/>
+        </emitter><shape type="cube"/></scene>)");
+    EXPECT_TRUE(warned("envmap")) << allWarnings();
+    EXPECT_TRUE(warned("': 3 ")) << allWarnings();
 }
 
 }  // namespace ears::test
