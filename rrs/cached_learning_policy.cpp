@@ -12,6 +12,7 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     c.memoryCapBytes = params.memoryCapBytes;
     c.historyWeight = params.cacheHistoryWeight;
     c.withinVertexVariance = params.withinVertexVariance;
+    c.minDecisionSamples = params.minDecisionSamples;
     return c;
 }
 

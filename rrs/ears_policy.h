@@ -34,7 +34,8 @@ inline float EarsPolicy::factor(const VertexContext& ctx) const {
     if (pretraining_) return classic_.factor(ctx);
     if (ctx.depth < params_.earsStartDepth || !ctx.smooth) return 1.0f;
     const BinDecision& d = lookupDecision(ctx);
-    // No sample has reached this region yet: nothing to decide from.
+    // No sample, or too few to trust (RrsParams::minDecisionSamples), has reached this
+    // region yet: nothing to decide from.
     if (!d.valid) return 1.0f;
     return earsFactor(ctx.relativeWeight, d.rouletteFactor(), d.splittingFactor(), imageFactor_,
                       allowSplitting_, clamp_);

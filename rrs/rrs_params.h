@@ -35,6 +35,12 @@ struct RrsParams {
     size_t memoryCapBytes = size_t(24) << 20;
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;
+    // EARS decides at a vertex only from a bin of at least this many samples; a thinner
+    // bin (even the coarsest, which is used whatever its count) gives factor 1, as a bin
+    // with no samples does. A second moment from a few hundred heavy-tailed samples can be
+    // off by a large factor, and the roulette it drives then adds variance, not efficiency
+    // (issue 12, heavy tails). --ears-min-samples.
+    uint64_t minDecisionSamples = 256;
     double cacheHistoryWeight = 1.0;  // see CacheParams::historyWeight
     // EARS-RRS' splitting variance: the pooled variance among the continuations of split
     // vertices (true, the default: docs/performance.md measures it 1.28x more efficient on

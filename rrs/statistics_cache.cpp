@@ -433,8 +433,9 @@ void StatisticsCache::rebuild() {
     for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived_);
     if (params_.earsDecisions) {
         decisions_.resize(resolved_.size());
-        parallelFor(resolved_.size(),
-                    [&](size_t i) { decisions_[i] = BinDecision::from(resolved_[i]); });
+        parallelFor(resolved_.size(), [&](size_t i) {
+            decisions_[i] = BinDecision::from(resolved_[i], params_.minDecisionSamples);
+        });
     }
     buildGrid();
 }

@@ -67,6 +67,8 @@ struct CacheParams {
     // Keep the compact EARS decision table (BinDecision) next to the estimates; the EARS
     // policies ask for it, the others pay neither its memory nor its rebuild.
     bool earsDecisions = false;
+    // A decision (BinDecision) is valid only for a bin of at least this many samples.
+    uint64_t minDecisionSamples = 0;
 };
 
 // Sums of one bin (double accumulators), one cache line each so that an add touches one.
@@ -135,12 +137,12 @@ static_assert(sizeof(BinEstimate) == 64, "a bin estimate fills exactly one cache
 // estimator's mean (any q is unbiased).
 struct alignas(16) BinDecision {
     std::array<uint16_t, 3> factorR{}, factorS{};
-    uint16_t valid = 0;  // the bin has samples
+    uint16_t valid = 0;  // the bin has at least the minimum samples for a decision
     uint16_t unused = 0;
 
-    static BinDecision from(const BinEstimate& e) {
+    static BinDecision from(const BinEstimate& e, uint64_t minSamples = 0) {
         BinDecision d;
-        d.valid = e.valid ? 1 : 0;
+        d.valid = e.valid && e.count >= double(minSamples) ? 1 : 0;
         for (int c = 0; c < 3; ++c) {
             d.factorR[c] = toBfloat16(e.factorR[c]);
             d.factorS[c] = toBfloat16(e.factorS[c]);

@@ -109,6 +109,7 @@ struct CommonOptions {
     std::string cost;
     long long minIterationSamples = 0;
     int earsStartDepth = 0;
+    int64_t earsMinSamples = -1;
     std::string checkpoints;  // "5,10,20"
     std::optional<uint64_t> seed;
     bool quiet = false;
@@ -206,6 +207,11 @@ struct CommonOptions {
                         "continues past its first vertex once, as ADRRS does; 1 is the EARS "
                         "authors', deciding at the camera ray's first vertex)")
             ->check(integerIn(1, 1 << 20, "a depth from 1 to 2^20"));
+        app->add_option("--ears-min-samples", earsMinSamples,
+                        "Fewest samples a statistics-cache bin needs before EARS decides from it "
+                        "(default 256; a thinner bin gives factor 1, as an empty one does; 0 "
+                        "decides from any bin with samples)")
+            ->check(integerIn(0, 1LL << 40, "a whole number of samples from 0 to 2^40"));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
                         "stopped then would output is written as <stem>_t<time>.exr (render) or "
@@ -292,6 +298,7 @@ struct CommonOptions {
         if (!cost.empty()) o.cost = cost;
         if (minIterationSamples > 0) o.minIterationSamples = minIterationSamples;
         if (earsStartDepth > 0) o.earsStartDepth = earsStartDepth;
+        if (earsMinSamples >= 0) o.earsMinSamples = uint64_t(earsMinSamples);
         o.seed = seed;
         o.progress = !quiet;
         return o;

@@ -56,6 +56,7 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
                              std::to_string(*options.earsStartDepth));
         p.earsStartDepth = *options.earsStartDepth;
     }
+    if (options.earsMinSamples) p.minDecisionSamples = *options.earsMinSamples;
     p.sceneBounds = scene.bounds();
     p.mediaBounds = scene.mediaBounds();
     // Invalid exactly when no medium is ever entered: no medium vertex can occur.
@@ -282,8 +283,10 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         }
         result.stats["factor_control"] = factorControlName(control);
         if (budget.spp > 0) result.stats["min_iteration_samples"] = lb.minIterationSamples;
-        if (rrsName.find("ears") != std::string::npos)
+        if (rrsName.find("ears") != std::string::npos) {
             result.stats["ears_start_depth"] = params.earsStartDepth;
+            result.stats["ears_min_decision_samples"] = params.minDecisionSamples;
+        }
         nlohmann::json cost = {{"mode", costModeName(ps.costModel.mode)},
                                {"per_lookup", ps.costModel.perLookup},
                                {"per_segment", ps.costModel.perSegment}};
@@ -387,6 +390,11 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                          &result.images.variance})
         repaired += zeroNonFinite(*image);
     result.stats["non_finite_pixels_repaired"] = repaired;
+    // The image's mean (over pixels and channels), for run-to-run studies from the JSON.
+    double sum = 0;
+    for (const Rgb& p : result.images.color.pixels()) sum += double(p.r) + p.g + p.b;
+    const size_t values = 3 * result.images.color.pixels().size();
+    result.stats["image_mean"] = values > 0 ? sum / double(values) : 0.0;
     if (repaired > 0)
         logWarning(std::to_string(repaired) +
                    " pixel values of the output were NaN or infinite and were written as 0");

@@ -46,9 +46,10 @@ struct SessionOptions {
     // --ears-start-depth: the first depth at which EARS decides (default RrsParams' 2; the
     // authors' 1).
     std::optional<int> earsStartDepth;
-    CheckpointRequest checkpoints;  // --checkpoints: images at these times
-    int threads = 0;                // for the report; the caller sets TBB's limit
-    bool auxiliary = false;         // albedo + normal layers
+    std::optional<uint64_t> earsMinSamples;  // RrsParams::minDecisionSamples
+    CheckpointRequest checkpoints;           // --checkpoints: images at these times
+    int threads = 0;                         // for the report; the caller sets TBB's limit
+    bool auxiliary = false;                  // albedo + normal layers
     bool varianceLayer = false;
     bool factorMaps = false;  // false-colour RRS factor maps at depths 1..3
     bool progress = false;    // progress bar on stderr

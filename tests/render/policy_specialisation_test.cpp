@@ -137,6 +137,7 @@ TEST(PolicySpecialisation, LearningRendersMatchThroughEitherIntegrator) {
     RrsParams params;
     params.sceneBounds = scene->bounds();
     params.rrDepth = 2;
+    params.minDecisionSamples = 0;  // decide from the few samples of this small render
     const auto renderWith = [&](RrsPolicy& policy, bool volpath) {
         PathSettings settings;
         settings.maxDepth = 12;

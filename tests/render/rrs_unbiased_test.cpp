@@ -103,6 +103,10 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             options.rrs = method;
             options.withinVertexVariance = variant.withinVertexVariance;
             options.rrDepth = 2;
+            // EARS decides from every bin, however few its samples: at these small
+            // budgets the default threshold would leave most vertices at factor 1, and
+            // the test is of the decisions' unbiasedness.
+            options.earsMinSamples = 0;
             options.seed = uint64_t(k) + 1;
             const SessionResult r = runRenderSession(scene, options, nullptr);
             splitVertices += double(r.run.counters.splitVertices());

@@ -107,6 +107,7 @@ RrsParams testParams() {
     p.sceneBounds = Bounds3{Vec3(0.0f), Vec3(1.0f)};
     p.usableThreshold = 10;
     p.splitThreshold = 1000000;
+    p.minDecisionSamples = 0;  // the tests' bins hold tens of samples
     return p;
 }
 
@@ -199,6 +200,39 @@ TEST(EarsPolicy, CompactDecisionTableMatchesTheFullEstimate) {
     EXPECT_EQ(compared, 160);
     // Only EARS pays for the table.
     EXPECT_GT(StatisticsCache::nodeBytes(false, true), StatisticsCache::nodeBytes(false, false));
+}
+
+// Statistics too thin to trust: a bin with fewer than minDecisionSamples samples gives
+// factor 1, as an empty one does, and the learned factor once it has enough (issue 12,
+// heavy tails). The bin is the one of PretrainsWithClassicThenUsesTheCache below:
+// Lr in {0, 10}, cost 2, so the learned factor splits (sqrt(12.5) * 0.5).
+TEST(EarsPolicy, ThinBinsFallBackToFactorOne) {
+    for (const uint64_t samplesPerIteration : {100u, 200u}) {
+        RrsParams params = testParams();
+        params.minDecisionSamples = 256;
+        EarsPolicy policy(params, true);
+        const VertexContext ctx = vertex(Vec3(0.3f), 6, Rgb(1.0f));
+        const VertexContext dim = vertex(Vec3(0.3f), 6, Rgb(0.01f));
+        for (int iteration = 0; iteration < params.pretrainIterations; ++iteration) {
+            policy.beginIteration(iteration);
+            for (uint64_t i = 0; i < samplesPerIteration / 2; ++i) {
+                policy.record(ctx, Rgb(10.0f), Rgb(100.0f), 2.0, 1);
+                policy.record(ctx, Rgb(0.0f), Rgb(0.0f), 2.0, 1);
+            }
+            policy.endIteration(0.5);
+        }
+        policy.beginIteration(params.pretrainIterations);
+        const uint64_t samples = samplesPerIteration * uint64_t(params.pretrainIterations);
+        ASSERT_EQ(policy.cache().totals(VertexKind::Surface, ctx.position, ctx.direction, 1).count,
+                  double(samples));
+        if (samples < params.minDecisionSamples) {
+            EXPECT_EQ(policy.factor(ctx), 1.0f) << samples;
+            EXPECT_EQ(policy.factor(dim), 1.0f) << samples;  // no roulette either
+        } else {
+            EXPECT_NEAR(policy.factor(ctx), std::sqrt(12.5) * 0.5, 1e-5) << samples;
+            EXPECT_FLOAT_EQ(policy.factor(dim), 0.05f) << samples;
+        }
+    }
 }
 
 TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
