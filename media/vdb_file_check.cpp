@@ -56,6 +56,47 @@ uint64_t countOn(const std::vector<uint8_t>& mask) {
 
 bool isOn(const std::vector<uint8_t>& mask, size_t bit) { return (mask[bit / 8] >> (bit % 8)) & 1; }
 
+// One grid descriptor, with whether the check walked its tree.
+struct Descriptor {
+    std::string uniqueName;  // "name" or "name\x1e<index>" for a repeated name
+    std::string type;
+    std::string instanceParent;
+    bool checked = false;  // its tree (or, for an instance, its header) was walked
+    bool isFloat() const {
+        return type == "Tree_float_5_4_3" || type == "Tree_float_5_4_3_HalfFloat";
+    }
+};
+
+// OpenVDB's spelling of a repeated name for users ("name[2]") and back (GridDescriptor's
+// nameAsString and stringAsUniqueName).
+std::string nameAsString(const std::string& uniqueName) {
+    const size_t at = uniqueName.find('\x1e');
+    if (at == std::string::npos) return uniqueName;
+    return uniqueName.substr(0, at) + "[" + uniqueName.substr(at + 1) + "]";
+}
+std::string stringAsUniqueName(const std::string& name) {
+    if (name.empty() || name.back() != ']') return name;
+    const size_t open = name.rfind('[');
+    if (open == std::string::npos || open + 2 > name.size() - 1) return name;
+    for (size_t i = open + 1; i + 1 < name.size(); ++i)
+        if (!std::isdigit(static_cast<unsigned char>(name[i]))) return name;
+    return name.substr(0, open) + '\x1e' + name.substr(open + 1, name.size() - open - 2);
+}
+
+// The descriptor OpenVDB's File::findDescriptor picks for `name`: the first grid of that
+// name or, for "name[N]", the grid whose unique name is "name\x1eN". Null for none.
+const Descriptor* findDescriptor(const std::vector<Descriptor>& grids, const std::string& name) {
+    const std::string unique = stringAsUniqueName(name);
+    std::string key = name;
+    const auto named = [&](const Descriptor& d) { return strippedGridName(d.uniqueName) == key; };
+    if (std::none_of(grids.begin(), grids.end(), named)) key = strippedGridName(unique);
+    for (const Descriptor& d : grids) {
+        if (!named(d)) continue;
+        if (name == unique || d.uniqueName == unique || d.uniqueName == name) return &d;
+    }
+    return nullptr;
+}
+
 class VdbFileCheck {
 public:
     VdbFileCheck(const std::string& path, uint64_t size)
@@ -77,53 +118,64 @@ public:
         header();
         skipMetadata("the file metadata");
         const uint32_t gridCount = readU32("the grid count");
-        // Types by name (the first of each, as OpenVDB's lookup finds it) and the requested
-        // grid's instance parent: OpenVDB reads the parent's tree for an instance.
-        std::map<std::string, std::string> types;
-        std::string requestedParent;
+        std::vector<Descriptor> grids;
         for (uint32_t i = 0; i < gridCount; ++i) {
-            const std::string name = readString("a grid descriptor");
-            const std::string type = readString("a grid descriptor");
-            const std::string instanceParent = readString("a grid descriptor");
+            Descriptor d;
+            d.uniqueName = readString("a grid descriptor");
+            d.type = readString("a grid descriptor");
+            d.instanceParent = readString("a grid descriptor");
             const int64_t gridPos = readI64("a grid descriptor");
             const int64_t blockPos = readI64("a grid descriptor");
             const int64_t endPos = readI64("a grid descriptor");
+            const std::string& name = d.uniqueName;
             // An instance has no blocks of its own (OpenVDB writes a block position of 0).
             const bool blocksInRange = blockPos >= gridPos && endPos >= blockPos;
             if (gridPos < int64_t(pos_) || endPos < gridPos ||
-                (instanceParent.empty() && !blocksInRange))
+                (d.instanceParent.empty() && !blocksInRange))
                 fail("grid '" + name + "' has inconsistent offsets");
             if (uint64_t(endPos) > size_)
                 fail("grid '" + name + "' ends at byte " + std::to_string(endPos));
-            const bool isFloat = type == "Tree_float_5_4_3" || type == "Tree_float_5_4_3_HalfFloat";
-            const bool first = types.emplace(strippedGridName(name), type).second;
-            if (first && strippedGridName(name) == gridName) requestedParent = instanceParent;
             const uint64_t next = uint64_t(endPos);
             // Every float grid: the one asked for may be an instance of any other.
-            if (isFloat) {
+            if (d.isFloat()) {
                 grid_ = name;
                 end_ = next;
                 seek(uint64_t(gridPos));
-                floatGrid(type != "Tree_float_5_4_3", instanceParent.empty());
+                d.checked = floatGrid(d.type != "Tree_float_5_4_3", d.instanceParent.empty());
                 grid_.clear();
                 end_ = size_;
             }
             seek(next);
+            grids.push_back(std::move(d));
         }
-        const auto requireFloat = [&](const std::string& name, const std::string& role) {
-            const auto it = types.find(name);
-            if (it == types.end()) return;  // no such grid: the loader lists the grids there are
-            if (it->second != "Tree_float_5_4_3" && it->second != "Tree_float_5_4_3_HalfFloat")
-                throw InputError(path_ + ": OpenVDB grid '" + name + "'" + role + " has type " +
-                                 it->second + ", expected a float grid (Tree_float_5_4_3)");
-        };
-        requireFloat(gridName, "");
-        if (!requestedParent.empty())
-            requireFloat(strippedGridName(requestedParent),
-                         " (the instance parent of '" + gridName + "')");
+        // The grids OpenVDB will read: the one asked for and, for an instance, its parent.
+        const Descriptor* requested = findDescriptor(grids, gridName);
+        if (!requested) return;  // no such grid: the loader lists the grids there are
+        requireReadable(*requested, gridName, "");
+        if (!requested->instanceParent.empty()) {
+            const Descriptor* parent =
+                findDescriptor(grids, nameAsString(requested->instanceParent));
+            if (!parent)
+                throw InputError(path_ + ": OpenVDB grid '" + gridName +
+                                 "' is an instance of a grid the file does not have");
+            requireReadable(*parent, nameAsString(requested->instanceParent),
+                            " (the instance parent of '" + gridName + "')");
+        }
     }
 
 private:
+    // A grid OpenVDB will read must be a float grid whose tree the check walked.
+    void requireReadable(const Descriptor& d, const std::string& name,
+                         const std::string& role) const {
+        if (!d.isFloat())
+            throw InputError(path_ + ": OpenVDB grid '" + name + "'" + role + " has type " +
+                             d.type + ", expected a float grid (Tree_float_5_4_3)");
+        if (!d.checked)
+            throw InputError(path_ + ": OpenVDB grid '" + name + "'" + role +
+                             " has a transform other than an affine map (e.g. a frustum), "
+                             "which is not supported");
+    }
+
     [[noreturn]] void fail(const std::string& what) const {
         throw InputError(path_ + ": not a valid OpenVDB file (" + what + " at byte " +
                          std::to_string(pos_) + " of " + std::to_string(size_) +
@@ -246,8 +298,12 @@ private:
 
     // The 16-byte header of a Blosc block of `stored` bytes: its uncompressed size (bytes
     // 4-7) must be `uncompressed` and its compressed size (bytes 12-15, header included)
-    // `stored`, since Blosc decompresses by these fields alone.
-    void skipBloscBlock(uint64_t stored, uint64_t uncompressed, const std::string& what) {
+    // `stored`, since Blosc decompresses by these fields alone. With `padded`, a block of
+    // fewer than 128 bytes may hold them padded to 128 (OpenVDB's points::bloscCompress,
+    // which the delayed-load metadata uses, pads so that Blosc compresses at all).
+    void skipBloscBlock(uint64_t stored, uint64_t uncompressed, const std::string& what,
+                        bool padded = false) {
+        constexpr uint64_t kPadBytes = 128;  // points/StreamCompression.h, BLOSC_PAD_BYTES
         uint8_t header[16];
         if (stored < sizeof header) fail(what + " with a truncated Blosc block");
         read(header, sizeof header, what);
@@ -256,7 +312,9 @@ private:
             std::memcpy(&v, header + at, 4);
             return v;
         };
-        if (field(4) != uncompressed || field(12) != stored)
+        const bool sizeAgrees = field(4) == uncompressed ||
+                                (padded && uncompressed < kPadBytes && field(4) == kPadBytes);
+        if (!sizeAgrees || field(12) != stored)
             fail(what + " with a Blosc block whose sizes disagree");
         skip(stored - sizeof header, what);
     }
@@ -272,7 +330,7 @@ private:
         if (leaves > size_) fail(what + " declaring more leaves than the file has bytes");
         const auto skipArray = [&](uint32_t stored, uint64_t elementBytes) {
             if (stored == 0) return skip(leaves * elementBytes, what);
-            skipBloscBlock(stored, leaves * elementBytes, what);
+            skipBloscBlock(stored, leaves * elementBytes, what, /*padded=*/true);
         };
         skipArray(readU32(what), 1);
         const uint32_t sizes = readU32(what);
@@ -282,8 +340,10 @@ private:
     }
 
     // One float grid from its descriptor's grid position: compression flags, metadata,
-    // transform and, unless it is an instance, its tree.
-    void floatGrid(bool half, bool hasTree) {
+    // transform and, unless it is an instance, its tree. False when its transform is not
+    // one the check can skip (a frustum map): its tree is not walked, and the grid may not
+    // be read.
+    bool floatGrid(bool half, bool hasTree) {
         compression_ = fileCompression_;
         if (version_ >= kFirstNodeMaskCompressionVersion)
             compression_ = readU32("a grid's compression flags");
@@ -291,10 +351,10 @@ private:
         skipMetadata("a grid's metadata");
         const std::string map = readString("a grid transform");
         const uint64_t transform = mapBytes(map);
-        if (transform == 0)
-            fail("grid '" + grid_ + "' has transform '" + map + "', which is not supported");
+        if (transform == 0) return false;
         skip(transform, "a grid transform");
         if (hasTree) tree();
+        return true;
     }
 
     // The tree: its topology (root, two levels of internal nodes, leaf masks), then the

@@ -92,12 +92,12 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName,
     uint64_t tileVoxels = 0;
     auto tile = grid->tree().cbeginValueOn();
     tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);  // above the leaves
-    for (; tile; ++tile) tileVoxels += tile.getVoxelCount();
+    // Stops once past the bound, so the sum cannot wrap (a root tile is 2^36 voxels).
+    for (; tile && tileVoxels <= maxActiveTileVoxels; ++tile) tileVoxels += tile.getVoxelCount();
     if (tileVoxels > maxActiveTileVoxels)
-        throw InputError(path + ": OpenVDB grid '" + gridName + "' has active tiles of " +
-                         std::to_string(tileVoxels) + " voxels; at most " +
+        throw InputError(path + ": OpenVDB grid '" + gridName + "' has active tiles of more than " +
                          std::to_string(maxActiveTileVoxels) +
-                         " are supported (tiles are stored as voxels)");
+                         " voxels, the most supported (tiles are stored as voxels)");
     grid->tree().voxelizeActiveTiles();
     openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
     if (box.empty()) box = openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(0));

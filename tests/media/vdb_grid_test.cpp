@@ -398,7 +398,43 @@ TEST(VdbGrid, ActiveTilesLoadAsVoxelsWithinABound) {
     const VdbGrid g = loadVdbGrid(path);
     EXPECT_EQ(g.activeVoxels, size_t(128 * 128 * 128));
     writeTile(3);  // a root tile: 4096^3 voxels
-    expectVdbError(path, "density", std::vector<std::string>{"active tiles of 68719476736 voxels"});
+    expectVdbError(path, "density",
+                   std::vector<std::string>{"active tiles of more than 1073741824 voxels"});
+    std::remove(path.c_str());
+}
+
+// Half-float grids (stored values of 2 bytes, tile and background values of 4) load, and
+// a repeated name is picked as OpenVDB picks it: "density" is the first, "density[1]" the
+// second. A grid with a frustum transform does not stop another grid of the file from
+// loading; asked for itself, it is refused before OpenVDB reads its tree.
+TEST(VdbGrid, HalfFloatsRepeatedNamesAndFrustumNeighboursLoad) {
+    openvdb::initialize();
+    const std::string path = tempPath("half.vdb");
+    {
+        openvdb::GridPtrVec grids;
+        for (int k = 0; k < 2; ++k) {
+            auto g = openvdb::FloatGrid::create(0.0f);
+            g->setName("density");
+            g->setSaveFloatAsHalf(true);
+            for (int i = 0; i < 100; ++i)
+                g->tree().setValue(openvdb::Coord(i, k, 0), 0.25f * float(k + 1));
+            grids.push_back(g);
+        }
+        auto frustum = openvdb::FloatGrid::create(0.0f);
+        frustum->setName("frustum");
+        frustum->setTransform(openvdb::math::Transform::createFrustumTransform(
+            openvdb::BBoxd(openvdb::Vec3d(0), openvdb::Vec3d(10)), 0.5, 1.0, 1.0));
+        frustum->tree().setValue(openvdb::Coord(1, 1, 1), 1.0f);
+        grids.push_back(frustum);
+        openvdb::io::File(path).write(grids);
+    }
+    const VdbGrid first = loadVdbGrid(path, "density");
+    const VdbGrid second = loadVdbGrid(path, "density[1]");
+    EXPECT_EQ(first.activeVoxels, 100u);
+    EXPECT_EQ(second.activeVoxels, 100u);
+    EXPECT_NEAR(first.grid->maxValue(), 0.25f, 1e-3f);
+    EXPECT_NEAR(second.grid->maxValue(), 0.5f, 1e-3f);
+    expectVdbError(path, "frustum", "other than an affine map");
     std::remove(path.c_str());
 }
 

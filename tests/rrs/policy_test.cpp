@@ -207,7 +207,8 @@ TEST(EarsPolicy, CompactDecisionTableMatchesTheFullEstimate) {
 // heavy tails). The bin is the one of PretrainsWithClassicThenUsesTheCache below:
 // Lr in {0, 10}, cost 2, so the learned factor splits (sqrt(12.5) * 0.5).
 TEST(EarsPolicy, ThinBinsFallBackToFactorOne) {
-    for (const uint64_t samplesPerIteration : {100u, 200u}) {
+    // 150 and 300 samples over the three pre-training iterations: one each side of 256.
+    for (const uint64_t samplesPerIteration : {50u, 100u}) {
         RrsParams params = testParams();
         params.minDecisionSamples = 256;
         EarsPolicy policy(params, true);
@@ -225,6 +226,7 @@ TEST(EarsPolicy, ThinBinsFallBackToFactorOne) {
         const uint64_t samples = samplesPerIteration * uint64_t(params.pretrainIterations);
         ASSERT_EQ(policy.cache().totals(VertexKind::Surface, ctx.position, ctx.direction, 1).count,
                   double(samples));
+        ASSERT_TRUE(samples == 150 || samples == 300) << samples;
         if (samples < params.minDecisionSamples) {
             EXPECT_EQ(policy.factor(ctx), 1.0f) << samples;
             EXPECT_EQ(policy.factor(dim), 1.0f) << samples;  // no roulette either
