@@ -10,6 +10,8 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include "core/error.h"
+
 namespace ears {
 
 namespace {
@@ -79,18 +81,38 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
     // Every render thread keeps its own splat bins, which the memory cap counts.
     threads_ = std::max<int>(
         1, int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+    requestedPresplitDepth_ = params_.presplitDepth;
+    buildInitialTree();
+}
+
+void StatisticsCache::buildInitialTree() {
+    nodes_.clear();
+    tree_.clear();
+    threadBins_.clear();
+    splitTraining_.clear();
+    splitTotals_.clear();
     for (int k = 0; k < kKindCount; ++k) {
         nodes_.emplace_back();
         nodes_.back().bounds = kindBounds_[size_t(k)];
         tree_.push_back({kindBounds_[size_t(k)].center(), -1});
     }
-    // Uniform pre-split: breadth-first so that leaves of one level are contiguous.
-    for (int level = 0; level < params_.presplitDepth; ++level) {
+    if (bytesFor(nodes_.size()) > params_.memoryCapBytes)
+        throw InputError("--memory-cap of " + std::to_string(params_.memoryCapBytes >> 10) +
+                         " KiB is below the statistics cache's minimum of " +
+                         std::to_string((bytesFor(nodes_.size()) + 1023) >> 10) +
+                         " KiB (its two roots, the descent grid and the splat logs of " +
+                         std::to_string(threads_) + " render threads)");
+    // Uniform pre-split: breadth-first so that leaves of one level are contiguous. A level
+    // that would not fit under the cap is left out, so the cap holds from the start.
+    int level = 0;
+    for (; level < requestedPresplitDepth_; ++level) {
         std::vector<int> leaves;
         for (int k = 0; k < kKindCount; ++k)
             if (params_.mediumVertices || k != root(VertexKind::Medium)) collectLeaves(k, leaves);
+        if (bytesFor(nodes_.size() + 8 * leaves.size()) > params_.memoryCapBytes) break;
         for (int leaf : leaves) split(leaf);
     }
+    params_.presplitDepth = level;
     rebuild();
 }
 
@@ -205,11 +227,20 @@ constexpr size_t kSplitValues = 4;  // SplitTotals: degrees, withinSq[3]
 }  // namespace
 
 void StatisticsCache::shareWith(const ProcessGroup* group) {
-    group_ = group;
-    if (!group_ || !group_->distributed()) return;
+    if (!group || !group->distributed()) {
+        group_ = group;
+        return;
+    }
+    group_ = nullptr;  // a second call (two policies sharing this cache) stays local too
     double threads[] = {double(threads_)};
-    group_->maximum(threads);
+    group->maximum(threads);
     threads_ = int(threads[0]);
+    // More threads' splat bins within the same cap may leave room for fewer pre-split
+    // levels, and every process must start from the same tree: all of them build it again
+    // (nothing has been splatted yet), before group_ is set, so that the rebuild inside
+    // stays local.
+    buildInitialTree();
+    group_ = group;
 }
 
 size_t StatisticsCache::exchangeBytes() const {
@@ -370,11 +401,13 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
     for (int i = 0; i < 8; ++i) collectLeaves(tree_[node].firstChild + i, leaves);
 }
 
+size_t StatisticsCache::bytesFor(size_t nodes) const {
+    return nodes * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_) +
+           gridBytes() + splatLogBytes(threads_);
+}
+
 bool StatisticsCache::canSplit() const {
-    return (nodes_.size() + 8) *
-                   nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_) +
-               gridBytes() + splatLogBytes(threads_) <=
-           params_.memoryCapBytes;
+    return bytesFor(nodes_.size() + 8) <= params_.memoryCapBytes;
 }
 
 void StatisticsCache::split(int node) {

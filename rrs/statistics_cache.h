@@ -48,7 +48,9 @@ struct CacheParams {
     uint64_t usableThreshold = 40000;          // samples before a bin is used for decisions
     uint64_t splitThreshold = 20000;           // a leaf splits when one of its bins has this many
     size_t memoryCapBytes = size_t(24) << 20;  // no split beyond it
-    int presplitDepth = 3;                     // initial uniform 8^3 grid of leaves
+    // Initial uniform 8^3 grid of leaves; fewer levels when the memory cap cannot hold them
+    // (params() reports the depth used).
+    int presplitDepth = 3;
     // False when the scene has no media: the medium root stays one leaf, so the 584 nodes
     // its pre-split would add (a fifth of what the cap holds with two threads) go to surfaces.
     bool mediumVertices = true;
@@ -240,6 +242,9 @@ public:
     // Everything the cache allocates: the nodes, the derived tables, the descent grid and
     // every render thread's splat bins.
     size_t memoryBytes() const;
+    // What the memory cap reserves for a tree of `nodes` nodes (the splat bins and logs of
+    // threads() render threads and the largest descent grid included).
+    size_t bytesFor(size_t nodes) const;
     // Bytes per node counted against the memory cap (the within-vertex sums add to it),
     // including one set of splat bins per render thread.
     static size_t nodeBytes(bool withinVertexVariance = false, bool earsDecisions = false,
@@ -315,6 +320,8 @@ private:
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
                  const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived);
     void collectLeaves(int node, std::vector<int>& leaves) const;
+    // The roots and the uniform pre-split that fits under the memory cap.
+    void buildInitialTree();
     bool canSplit() const;
 
     CacheParams params_;
@@ -326,6 +333,7 @@ private:
     std::array<Bounds3, kKindCount> kindBounds_;
     std::array<Vec3, kKindCount> gridScale_;  // cells per unit length along each axis
     int threads_ = 1;                      // render threads whose splat bins the memory cap counts
+    int requestedPresplitDepth_ = 3;       // params_.presplitDepth is the depth that fitted
     const ProcessGroup* group_ = nullptr;  // shareWith(); null: this process alone
     // kind * gridResolution_^3 + cell -> the leaf containing the cell, or ~node for the
     // interior node at the grid's depth whose subtree the lookup descends.

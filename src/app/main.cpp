@@ -402,7 +402,9 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
             const std::filesystem::path dir = std::filesystem::path(name.str()).parent_path();
             if (!dir.empty()) std::filesystem::create_directories(dir);
             ears::OutputFileSet files;
-            ears::writeExr(files.temporaryFor(name.str() + ".exr"), c.image);
+            files.writeWith(name.str() + ".exr", [&](const std::string& temporary) {
+                ears::writeExr(temporary, c.image);
+            });
             const nlohmann::json j = {
                 {"target_seconds", c.target}, {"seconds", c.seconds}, {"spp", c.spp}};
             files.write(name.str() + ".json", j.dump(2) + "\n");

@@ -60,6 +60,20 @@ void OutputFileSet::write(const std::string& path, const std::string& bytes) {
     if (!out) throw std::runtime_error(path + ": cannot write the file (disk full?)");
 }
 
+void OutputFileSet::writeWith(const std::string& path,
+                              const std::function<void(const std::string&)>& writer) {
+    const std::string temporary = temporaryFor(path);
+    try {
+        writer(temporary);
+    } catch (const std::exception& e) {
+        std::string message = e.what();
+        for (size_t at = message.find(temporary); at != std::string::npos;
+             at = message.find(temporary, at + path.size()))
+            message.replace(at, temporary.size(), path);
+        throw std::runtime_error(message);
+    }
+}
+
 void OutputFileSet::commit() {
     for (const auto& [temporary, final] : files_) {
         std::error_code ec;

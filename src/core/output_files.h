@@ -5,6 +5,7 @@
 // unwritable folder does not throw away a finished image.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ public:
     // Writes `bytes` to the temporary file of `path`, checked; throws std::runtime_error
     // naming `path` when it cannot be written completely.
     void write(const std::string& path, const std::string& bytes);
+    // Calls `writer` with the temporary name of `path`. An exception it throws is rethrown
+    // as std::runtime_error with the temporary name replaced by `path`: the user asked for
+    // `path` and never sees the temporary file, which is removed.
+    void writeWith(const std::string& path, const std::function<void(const std::string&)>& writer);
     // Renames every file into place; throws std::runtime_error on failure.
     void commit();
 

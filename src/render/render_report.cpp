@@ -172,7 +172,9 @@ void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
     // All files under temporary names first, then renamed together: a failure (a full
     // disk) is reported and leaves the previous set of files as it was.
     OutputFileSet files;
-    writeExr(files.temporaryFor(paths.exr), images.color, layers);
+    files.writeWith(paths.exr, [&](const std::string& temporary) {
+        writeExr(temporary, images.color, layers);
+    });
     files.write(paths.png, encodePng(images.color));
     for (size_t d = 0; d < images.factorMaps.size(); ++d)
         files.write(paths.stem + "_rrs_d" + std::to_string(d + 1) + ".png",

@@ -170,6 +170,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     const std::string rrsName = sessionRrsName(options, is.rrsStrategy);
     const RrsParams params = rrsParamsFor(scene, options);
     std::unique_ptr<RrsPolicy> policy = createRrsPolicy(rrsName, params);
+    if (const StatisticsCache* cache = policy->statisticsCache();
+        cache && cache->params().presplitDepth < CacheParams{}.presplitDepth)
+        logWarning("--memory-cap of " + std::to_string(cache->params().memoryCapBytes >> 10) +
+                   " KiB holds " + std::to_string(cache->params().presplitDepth) + " of the " +
+                   std::to_string(CacheParams{}.presplitDepth) +
+                   " levels of the statistics cache's initial grid; it starts coarser");
 
     PathSettings ps;
     ps.maxDepth = options.maxDepth.value_or(is.maxDepth);
@@ -297,15 +303,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         }
         result.stats["cost_model"] = cost;
         if (const StatisticsCache* cache = policy->statisticsCache()) {
-            // The pre-split grid is built whatever the cap; a cap below it cannot hold.
-            if (cache->memoryBytes() > cache->params().memoryCapBytes)
-                logWarning("the statistics cache takes " +
-                           std::to_string(cache->memoryBytes() >> 10) +
-                           " KiB, more than --memory-cap (" +
-                           std::to_string(cache->params().memoryCapBytes >> 10) +
-                           " KiB): its initial grid alone exceeds the cap, so it never split");
             result.stats["cache"] = {{"memory_bytes", cache->memoryBytes()},
                                      {"memory_cap_bytes", cache->params().memoryCapBytes},
+                                     {"presplit_depth", cache->params().presplitDepth},
                                      {"nodes", cache->nodeCount()},
                                      {"surface_leaves", cache->leafCount(VertexKind::Surface)},
                                      {"medium_leaves", cache->leafCount(VertexKind::Medium)}};

@@ -168,7 +168,9 @@ TEST(CommandLine, AFailedWriteIsAnErrorAndKeepsTheEarlierFiles) {
                       json = readText(out / "image.json");
     ASSERT_GT(exr.size(), 8192u);                     // larger than the limit below
     EXPECT_NE(run("ulimit -f 8; ", &log), 0) << log;  // 8 blocks of 512 bytes
-    EXPECT_NE(log.find("image."), std::string::npos) << log;
+    // The message names the file asked for, not the temporary one it was written under.
+    EXPECT_NE(log.find(image.string() + ": cannot write"), std::string::npos) << log;
+    EXPECT_EQ(log.find(".partial"), std::string::npos) << log;
     EXPECT_EQ(readText(image), exr);
     EXPECT_EQ(readText(out / "image.png"), png);
     EXPECT_EQ(readText(out / "image.json"), json);
@@ -272,6 +274,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     const std::vector<Case> cases = {
         {scene + " --time nan", "finite positive number of seconds"},
         {scene + " --memory-cap nan", "MiB"},
+        {scene + " --rrs ears-rrs --memory-cap 0.01", "below the statistics cache's minimum"},
         {scene + " --splitting-max nan", "factor from 1 to 1e6"},
         {scene + " --splitting-min inf", "factor from 1e-6 to 1"},
         {scene + " --seed -1", "whole number from 0 to 2^64 - 1"},
@@ -291,9 +294,17 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         EXPECT_LT(text.size(), 400u) << "a message, not a dump: " << text;
         EXPECT_FALSE(fs::exists(dir / "x.exr")) << c.args;
     }
-    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rrs --memory-cap 0.01"), 0)
+    // A cap below the cache's initial grid: fewer pre-split levels, said before the render,
+    // and the cap holds.
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rrs --memory-cap 1"), 0) << readText(log);
+    EXPECT_NE(readText(log).find("levels of the statistics cache's initial grid"),
+              std::string::npos)
         << readText(log);
-    EXPECT_NE(readText(log).find("more than --memory-cap"), std::string::npos) << readText(log);
+    const nlohmann::json capped = nlohmann::json::parse(readText(dir / "x.json"));
+    EXPECT_LT(capped["cache"]["presplit_depth"].get<int>(), 3) << capped["cache"].dump();
+    EXPECT_LE(capped["cache"]["memory_bytes"].get<double>(),
+              capped["cache"]["memory_cap_bytes"].get<double>())
+        << capped["cache"].dump();
     // A reference with a NaN pixel is refused rather than judged against (relMSE read 1e30).
     Image nanReference(8, 8);
     nanReference.at(3, 4) = Rgb(std::nanf(""), 0.5f, 0.5f);

@@ -7,9 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <span>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "core/error.h"
+#include "core/process_group.h"
 #include "core/rng.h"
 #include "core/warp.h"
 #include "rrs/statistics_cache.h"
@@ -488,6 +492,77 @@ TEST(StatisticsCache, GrowingTreeStaysWithinTheCap) {
         EXPECT_LE(cache.memoryBytes(), params.memoryCapBytes) << "round " << round;
     }
     EXPECT_EQ(cache.nodeCount(), presplitNodes + 10 * 8);
+}
+
+// A cap below the uniform pre-split leaves out the levels it cannot hold, so the cache is
+// within the cap from its first pass; a cap below the bare roots is an input error.
+TEST(StatisticsCache, ACapBelowThePreSplitGridPreSplitsFewerLevels) {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+    CacheParams params = noSplitParams();
+    const size_t node = StatisticsCache::nodeBytes(false, false, 2);
+    const size_t fixed = StatisticsCache::gridBytes() + StatisticsCache::splatLogBytes(2);
+    // Room for the roots and one level of both kinds (18 nodes), not for the second (146).
+    params.memoryCapBytes = fixed + 100 * node;
+    StatisticsCache oneLevel(params);
+    EXPECT_EQ(oneLevel.params().presplitDepth, 1);
+    EXPECT_EQ(oneLevel.leafCount(VertexKind::Surface), 8u);
+    EXPECT_EQ(oneLevel.leafCount(VertexKind::Medium), 8u);
+    EXPECT_LE(oneLevel.memoryBytes(), params.memoryCapBytes);
+    // Exactly the full pre-split's 1170 nodes: all three levels.
+    params.memoryCapBytes = fixed + 1170 * node;
+    StatisticsCache full(params);
+    EXPECT_EQ(full.params().presplitDepth, 3);
+    EXPECT_EQ(full.nodeCount(), 1170u);
+    params.memoryCapBytes = fixed + 1169 * node;
+    EXPECT_EQ(StatisticsCache(params).params().presplitDepth, 2);
+    // Below the two roots nothing can hold.
+    params.memoryCapBytes = fixed + node;
+    try {
+        StatisticsCache tooSmall(params);
+        ADD_FAILURE() << "a cap below the roots was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("--memory-cap"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("minimum"), std::string::npos) << e.what();
+    }
+}
+
+namespace {
+// Two processes, the other of which runs `otherThreads` render threads.
+class TwoProcesses final : public ProcessGroup {
+public:
+    explicit TwoProcesses(double otherThreads) : other_(otherThreads) {}
+    int rank() const override { return 0; }
+    int size() const override { return 2; }
+    void sum(std::span<double>) const override {}
+    void maximum(std::span<double> values) const override {
+        for (double& v : values) v = std::max(v, other_);
+    }
+    void broadcast(std::span<double>) const override {}
+    std::vector<double> gather(std::span<const double> values) const override {
+        return {values.begin(), values.end()};
+    }
+
+private:
+    double other_;
+};
+}  // namespace
+
+// Processes agree on the most threads any of them runs; the splat bins of the extra threads
+// leave room for fewer pre-split levels, and every process must start from that tree.
+TEST(StatisticsCache, SharingWithMoreThreadsRedoesThePreSplitWithinTheCap) {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+    CacheParams params = noSplitParams();
+    // The full pre-split fits with one thread's splat bins, not with eight threads'.
+    params.memoryCapBytes = StatisticsCache::gridBytes() + StatisticsCache::splatLogBytes(1) +
+                            1170 * StatisticsCache::nodeBytes(false, false, 1);
+    StatisticsCache cache(params);
+    ASSERT_EQ(cache.params().presplitDepth, 3);
+    const TwoProcesses group(8);
+    cache.shareWith(&group);
+    EXPECT_EQ(cache.threads(), 8);
+    EXPECT_EQ(cache.params().presplitDepth, 2);
+    EXPECT_EQ(cache.nodeCount(), 2u * (1 + 8 + 64));
+    EXPECT_LE(cache.bytesFor(cache.nodeCount()), params.memoryCapBytes);
 }
 
 TEST(StatisticsCache, DefaultCapAllowsThousandsOfNodes) {
