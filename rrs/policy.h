@@ -95,6 +95,9 @@ public:
     virtual const StatisticsCache* statisticsCache() const { return nullptr; }
     // Renders on several processes: learning policies pool their statistics over `group`
     // at every endIteration() (StatisticsCache::shareWith), so all take the same decisions.
+    // Collective, before the first pass: it may rebuild the cache's initial tree for the
+    // processes' largest thread count, and throws InputError if the memory cap cannot
+    // hold it.
     virtual void shareStatistics(const ProcessGroup* group) { (void)group; }
 
 protected:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -86,22 +87,32 @@ StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
 }
 
 void StatisticsCache::buildInitialTree() {
-    nodes_.clear();
-    tree_.clear();
+    const size_t minimum = bytesFor(kKindCount);
+    if (minimum > params_.memoryCapBytes) {
+        std::ostringstream message;
+        message.setf(std::ios::fixed);
+        message.precision(2);
+        message << "--memory-cap of " << double(params_.memoryCapBytes) / double(1 << 20)
+                << " MiB is below the statistics cache's minimum of "
+                << double(minimum) / double(1 << 20) << " MiB (its two roots, the descent grid "
+                << "and the splat logs of " << threads_ << " render threads)";
+        throw InputError(message.str());
+    }
+    // Everything sized by the node count starts again, memory released, so that what a
+    // larger earlier tree allocated is not kept outside the cap.
+    decltype(nodes_)().swap(nodes_);
+    decltype(tree_)().swap(tree_);
     threadBins_.clear();
-    splitTraining_.clear();
-    splitTotals_.clear();
+    decltype(splitTraining_)().swap(splitTraining_);
+    decltype(splitTotals_)().swap(splitTotals_);
+    decltype(derived_)().swap(derived_);
+    decltype(resolved_)().swap(resolved_);
+    decltype(decisions_)().swap(decisions_);
     for (int k = 0; k < kKindCount; ++k) {
         nodes_.emplace_back();
         nodes_.back().bounds = kindBounds_[size_t(k)];
         tree_.push_back({kindBounds_[size_t(k)].center(), -1});
     }
-    if (bytesFor(nodes_.size()) > params_.memoryCapBytes)
-        throw InputError("--memory-cap of " + std::to_string(params_.memoryCapBytes >> 10) +
-                         " KiB is below the statistics cache's minimum of " +
-                         std::to_string((bytesFor(nodes_.size()) + 1023) >> 10) +
-                         " KiB (its two roots, the descent grid and the splat logs of " +
-                         std::to_string(threads_) + " render threads)");
     // Uniform pre-split: breadth-first so that leaves of one level are contiguous. A level
     // that would not fit under the cap is left out, so the cap holds from the start.
     int level = 0;
@@ -110,6 +121,7 @@ void StatisticsCache::buildInitialTree() {
         for (int k = 0; k < kKindCount; ++k)
             if (params_.mediumVertices || k != root(VertexKind::Medium)) collectLeaves(k, leaves);
         if (bytesFor(nodes_.size() + 8 * leaves.size()) > params_.memoryCapBytes) break;
+        tree_.reserve(tree_.size() + 8 * leaves.size());
         for (int leaf : leaves) split(leaf);
     }
     params_.presplitDepth = level;
@@ -227,11 +239,11 @@ constexpr size_t kSplitValues = 4;  // SplitTotals: degrees, withinSq[3]
 }  // namespace
 
 void StatisticsCache::shareWith(const ProcessGroup* group) {
+    if (group == group_) return;  // two policies sharing this cache each pass it on
     if (!group || !group->distributed()) {
         group_ = group;
         return;
     }
-    group_ = nullptr;  // a second call (two policies sharing this cache) stays local too
     double threads[] = {double(threads_)};
     group->maximum(threads);
     threads_ = int(threads[0]);
@@ -427,8 +439,8 @@ void StatisticsCache::split(int node) {
 void StatisticsCache::rebuild() {
     if (params_.withinVertexVariance) {
         // Nodes added by the last rebuild's splits get their (empty) within-vertex sums.
-        splitTraining_.resize(nodes_.size() * kBinCount);
-        splitTotals_.resize(nodes_.size() * kBinCount);
+        growExactly(splitTraining_, nodes_.size() * kBinCount);
+        growExactly(splitTotals_, nodes_.size() * kBinCount);
     }
     flushThreadBins();
     for (int k = 0; k < kKindCount; ++k) accumulate(k);
@@ -446,13 +458,20 @@ void StatisticsCache::rebuild() {
     }
     std::sort(candidates.begin(), candidates.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
+    // The traversal nodes this rebuild adds, allocated at once: a vector's geometric growth
+    // would take up to twice what the cap counts (nodes_, a deque, grows by blocks).
+    size_t splits = 0;
+    while (splits < candidates.size() &&
+           bytesFor(nodes_.size() + 8 * (splits + 1)) <= params_.memoryCapBytes)
+        ++splits;
+    tree_.reserve(tree_.size() + 8 * splits);
     for (const auto& [count, leaf] : candidates) {
         if (!canSplit()) break;
         split(leaf);
     }
 
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
-    derived_.resize(nodes_.size() * kBinCount);
+    growExactly(derived_, nodes_.size() * kBinCount);
     parallelFor(nodes_.size(), [&](size_t i) {
         for (int b = 0; b < kBinCount; ++b) {
             // Children split off in this rebuild have no within-vertex sums yet.
@@ -462,10 +481,10 @@ void StatisticsCache::rebuild() {
         }
     });
     // resolve() writes every leaf's entries; interior entries are never read.
-    resolved_.resize(nodes_.size() * kBinCount);
+    growExactly(resolved_, nodes_.size() * kBinCount);
     for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived_);
     if (params_.earsDecisions) {
-        decisions_.resize(resolved_.size());
+        growExactly(decisions_, resolved_.size());
         parallelFor(resolved_.size(), [&](size_t i) {
             decisions_[i] = BinDecision::from(resolved_[i], params_.minDecisionSamples);
         });

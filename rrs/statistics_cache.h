@@ -220,7 +220,11 @@ public:
     // splits the same leaves (decided from the pooled counts) and derives the same decision
     // tables. All processes must rebuild together. Null (or one process): local only.
     // Collective: the processes also agree on the render threads the memory cap reserves
-    // splat bins for (the most any of them has), since the cap decides which leaves split.
+    // splat bins for (the most any of them has), since the cap decides which leaves split,
+    // and build the initial tree again for that count (throwing InputError, on every
+    // process alike, when the cap cannot hold its minimum). So it must come before the
+    // first splat: statistics gathered before it are dropped. A second call with the same
+    // group does nothing.
     void shareWith(const ProcessGroup* group);
     // A hash of everything a decision or a later rebuild reads: the tree, every node's
     // training sums and subtree totals, the resolved estimates and the decision table.
@@ -260,6 +264,8 @@ public:
         return kKindCount * (size_t(1) << (3 * kMaxGridDepth)) * sizeof(int32_t);
     }
     const CacheParams& params() const { return params_; }
+    // The pre-split depth the parameters asked for; params().presplitDepth is what fitted.
+    int requestedPresplitDepth() const { return requestedPresplitDepth_; }
 
 private:
     // A splat waiting to be added to its bin. Splats are logged and added in batches: the

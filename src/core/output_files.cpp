@@ -65,11 +65,13 @@ void OutputFileSet::writeWith(const std::string& path,
     const std::string temporary = temporaryFor(path);
     try {
         writer(temporary);
-    } catch (const std::exception& e) {
+    } catch (const std::runtime_error& e) {
         std::string message = e.what();
+        if (message.find(temporary) == std::string::npos) throw;
         for (size_t at = message.find(temporary); at != std::string::npos;
              at = message.find(temporary, at + path.size()))
             message.replace(at, temporary.size(), path);
+        if (dynamic_cast<const InputError*>(&e)) throw InputError(message);
         throw std::runtime_error(message);
     }
 }

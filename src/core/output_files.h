@@ -30,9 +30,10 @@ public:
     // Writes `bytes` to the temporary file of `path`, checked; throws std::runtime_error
     // naming `path` when it cannot be written completely.
     void write(const std::string& path, const std::string& bytes);
-    // Calls `writer` with the temporary name of `path`. An exception it throws is rethrown
-    // as std::runtime_error with the temporary name replaced by `path`: the user asked for
-    // `path` and never sees the temporary file, which is removed.
+    // Calls `writer` with the temporary name of `path`. A std::runtime_error (or InputError)
+    // it throws whose message names the temporary file is rethrown, of the same of those
+    // two types, with `path` in its place: the user asked for `path`, and the temporary file
+    // is removed when the set is destroyed uncommitted. Other exceptions pass unchanged.
     void writeWith(const std::string& path, const std::function<void(const std::string&)>& writer);
     // Renames every file into place; throws std::runtime_error on failure.
     void commit();

@@ -170,11 +170,14 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
     const std::string rrsName = sessionRrsName(options, is.rrsStrategy);
     const RrsParams params = rrsParamsFor(scene, options);
     std::unique_ptr<RrsPolicy> policy = createRrsPolicy(rrsName, params);
+    // Sharing may rebuild the cache's initial tree for more threads, so the warning below
+    // reads the tree every process starts from (renderLearning's own call then does nothing).
+    if (group.distributed()) policy->shareStatistics(&group);
     if (const StatisticsCache* cache = policy->statisticsCache();
-        cache && cache->params().presplitDepth < CacheParams{}.presplitDepth)
+        cache && cache->params().presplitDepth < cache->requestedPresplitDepth())
         logWarning("--memory-cap of " + std::to_string(cache->params().memoryCapBytes >> 10) +
                    " KiB holds " + std::to_string(cache->params().presplitDepth) + " of the " +
-                   std::to_string(CacheParams{}.presplitDepth) +
+                   std::to_string(cache->requestedPresplitDepth()) +
                    " levels of the statistics cache's initial grid; it starts coarser");
 
     PathSettings ps;

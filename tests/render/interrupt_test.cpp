@@ -274,7 +274,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     const std::vector<Case> cases = {
         {scene + " --time nan", "finite positive number of seconds"},
         {scene + " --memory-cap nan", "MiB"},
-        {scene + " --rrs ears-rrs --memory-cap 0.01", "below the statistics cache's minimum"},
+        {scene + " --rrs ears-rrs --memory-cap 0.01", "below the statistics cache's minimum of"},
         {scene + " --splitting-max nan", "factor from 1 to 1e6"},
         {scene + " --splitting-min inf", "factor from 1e-6 to 1"},
         {scene + " --seed -1", "whole number from 0 to 2^64 - 1"},
@@ -296,7 +296,8 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     }
     // A cap below the cache's initial grid: fewer pre-split levels, said before the render,
     // and the cap holds.
-    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rrs --memory-cap 1"), 0) << readText(log);
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --threads 2 --rrs ears-rrs --memory-cap 1"), 0)
+        << readText(log);
     EXPECT_NE(readText(log).find("levels of the statistics cache's initial grid"),
               std::string::npos)
         << readText(log);
