@@ -418,10 +418,6 @@ size_t StatisticsCache::bytesFor(size_t nodes) const {
            gridBytes() + splatLogBytes(threads_);
 }
 
-bool StatisticsCache::canSplit() const {
-    return bytesFor(nodes_.size() + 8) <= params_.memoryCapBytes;
-}
-
 void StatisticsCache::split(int node) {
     const Bounds3 b = nodes_[node].bounds;
     const Vec3 c = b.center();
@@ -458,17 +454,15 @@ void StatisticsCache::rebuild() {
     }
     std::sort(candidates.begin(), candidates.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
-    // The traversal nodes this rebuild adds, allocated at once: a vector's geometric growth
-    // would take up to twice what the cap counts (nodes_, a deque, grows by blocks).
+    // As many as the cap holds. Their traversal nodes are allocated at once: a vector's
+    // geometric growth would take up to twice what the cap counts (nodes_, a deque, grows
+    // by blocks).
     size_t splits = 0;
     while (splits < candidates.size() &&
            bytesFor(nodes_.size() + 8 * (splits + 1)) <= params_.memoryCapBytes)
         ++splits;
     tree_.reserve(tree_.size() + 8 * splits);
-    for (const auto& [count, leaf] : candidates) {
-        if (!canSplit()) break;
-        split(leaf);
-    }
+    for (size_t i = 0; i < splits; ++i) split(candidates[i].second);
 
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
     growExactly(derived_, nodes_.size() * kBinCount);

@@ -328,7 +328,6 @@ private:
     void collectLeaves(int node, std::vector<int>& leaves) const;
     // The roots and the uniform pre-split that fits under the memory cap.
     void buildInitialTree();
-    bool canSplit() const;
 
     CacheParams params_;
     // Node storage never relocates (deque), so concurrent splats may hold references.
