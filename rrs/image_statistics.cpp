@@ -5,12 +5,16 @@
 #include <functional>
 #include <stdexcept>
 
+#include "core/error.h"
+
 namespace ears {
 
 namespace {
-// Offset of the relative error's denominator (the authors' 0.01), so black pixels of the
-// estimate do not give infinite errors.
+// Offset of the authors' relative error's denominator, so black pixels of the estimate do
+// not give infinite errors.
 constexpr double kRelativeOffset = 0.01;
+// The epsilon of the relative MSE, (I - R)^2 / (R^2 + epsilon) (render/image_metrics.h).
+constexpr double kRelmseEpsilon = 1e-2;
 // Floor of V in the image factor: an image that matches its estimate exactly (e.g. black)
 // still yields a finite factor.
 constexpr double kMinVariance = 1e-12;
@@ -20,11 +24,23 @@ using Entry = std::pair<double, double>;
 constexpr auto kHeapOrder = std::greater<Entry>();
 }  // namespace
 
-Rgb relativeErrorScale(const Rgb& pixelEstimate) {
-    const auto scale = [](float e) {
-        return float(1.0 / (std::max(double(e), 0.0) + kRelativeOffset));
+Rgb relativeErrorScale(const Rgb& pixelEstimate, RelativeError form) {
+    const auto scale = [form](float e) {
+        const double v = std::max(double(e), 0.0);
+        return float(form == RelativeError::Offset ? 1.0 / (v + kRelativeOffset)
+                                                   : 1.0 / std::sqrt(v * v + kRelmseEpsilon));
     };
     return Rgb(scale(pixelEstimate.r), scale(pixelEstimate.g), scale(pixelEstimate.b));
+}
+
+RelativeError parseRelativeError(const std::string& name) {
+    if (name == "relmse") return RelativeError::Relmse;
+    if (name == "offset") return RelativeError::Offset;
+    throw InputError("--relative-error: expected relmse or offset, got '" + name + "'");
+}
+
+const char* relativeErrorName(RelativeError form) {
+    return form == RelativeError::Offset ? "offset" : "relmse";
 }
 
 void ImageStatistics::Accumulator::push(double squaredError, double cost) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <mutex>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -15,12 +16,27 @@
 
 namespace ears {
 
-// Per channel 1 / (max(I~_c, 0) + 0.01): the relative error's scale of a pixel estimate
-// I~, and also the factor of EARS' relative prefix weight. Constant over an iteration, so
-// the render loop computes it once per pixel rather than once per sample.
-Rgb relativeErrorScale(const Rgb& pixelEstimate);
-// Squared relative error of one camera sample: mean_c ((L_c - I~_c) / (I~_c + 0.01))^2,
-// with `scale` = relativeErrorScale(I~).
+// How a camera sample's error is made relative to its pixel, per channel, for EARS'
+// relative variance V and relative prefix weight T (the objective the fixed point
+// minimises):
+//  * Relmse (the default): 1 / sqrt(I~_c^2 + 0.01), the weight of the relative MSE the
+//    renderer reports and the benchmarks evaluate (render/image_metrics.h), so that the
+//    learning methods minimise the error they are measured by;
+//  * Offset: 1 / (I~_c + 0.01), the EARS authors' form. For a pixel of value 0.05 it weighs
+//    a squared error 3.9x more than the relative MSE does (both agree for bright pixels),
+//    so it spends samples on dark pixels that the reported error hardly rewards.
+// Negative estimates (a denoiser may undershoot) count as black in both.
+enum class RelativeError { Relmse, Offset };
+// "relmse" or "offset"; throws InputError naming both otherwise.
+RelativeError parseRelativeError(const std::string& name);
+const char* relativeErrorName(RelativeError form);
+
+// Per channel, the relative error's scale of a pixel estimate I~ (see RelativeError), which
+// is also the factor of EARS' relative prefix weight. Constant over an iteration, so the
+// render loop computes it once per pixel rather than once per sample.
+Rgb relativeErrorScale(const Rgb& pixelEstimate, RelativeError form = RelativeError::Relmse);
+// Squared relative error of one camera sample: mean_c ((L_c - I~_c) * scale_c)^2, with
+// `scale` = relativeErrorScale(I~).
 // Inline, as the accumulator below: both run once per camera sample.
 inline double squaredRelativeError(const Rgb& value, const Rgb& pixelEstimate, const Rgb& scale) {
     double e = 0;

@@ -105,6 +105,7 @@ struct CommonOptions {
     std::string splitVariance;
     std::string lightSampling;
     std::string factorControl;
+    std::string relativeError;
     int mediumBins = 0;
     std::string cost;
     long long minIterationSamples = 0;
@@ -189,6 +190,11 @@ struct CommonOptions {
                         "iteration; the default) or 'paper' (each iteration's sqrt(C/V), as "
                         "the EARS authors)")
             ->check(CLI::IsMember({"guarded", "paper"}));
+        app->add_option("--relative-error", relativeError,
+                        "How the learning methods weigh a sample's error against its pixel "
+                        "estimate I: 'relmse' (1/(I^2+0.01), the relative MSE the renderer "
+                        "reports; the default) or 'offset' (1/(I+0.01)^2, as the EARS authors)")
+            ->check(CLI::IsMember({"relmse", "offset"}));
         app->add_option("--cost", cost,
                         "Cost model of the learning methods: 'rays' (every ray costs 1, as the "
                         "EARS authors; the default) or 'work' (rays plus density lookups and "
@@ -294,6 +300,7 @@ struct CommonOptions {
         if (!splitVariance.empty()) o.withinVertexVariance = splitVariance == "within";
         if (!lightSampling.empty()) o.lightSampling = lightSampling;
         if (!factorControl.empty()) o.factorControl = factorControl;
+        if (!relativeError.empty()) o.relativeError = relativeError;
         if (mediumBins > 0) o.mediumBins = mediumBins;
         if (!cost.empty()) o.cost = cost;
         if (minIterationSamples > 0) o.minIterationSamples = minIterationSamples;

@@ -50,9 +50,9 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x)
                 relativeScales[size_t(y) * size_t(width) + size_t(x)] =
-                    relativeErrorScale(options.pixelEstimate->at(x, y));
+                    relativeErrorScale(options.pixelEstimate->at(x, y), options.relativeError);
     }
-    const Rgb defaultScale = relativeErrorScale(kDefaultPixelEstimate);
+    const Rgb defaultScale = relativeErrorScale(kDefaultPixelEstimate, options.relativeError);
 
     tbb::enumerable_thread_specific<TileCounters> perThread;
     const auto start = Clock::now();

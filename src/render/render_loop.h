@@ -45,6 +45,8 @@ struct PassOptions {
     // Learning renders: per-sample relative errors and costs for the image variance V and
     // cost C (null: not collected, nothing is paid for it).
     ImageStatistics* statistics = nullptr;
+    // How V and the relative prefix weight measure a sample's error against its pixel.
+    RelativeError relativeError = RelativeError::Relmse;
     // Learning renders with `--cost time`: every meter->stride()-th camera sample is timed
     // for the fixed cost per sample (render/sample_overhead.h; null: nothing is timed).
     SampleOverheadMeter* sampleOverhead = nullptr;

@@ -148,6 +148,7 @@ void checkSessionOptions(const Scene& scene, const SessionOptions& options) {
     if (options.lightSampling) (void)parseLightSampling(*options.lightSampling);
     if (options.cost) (void)parseCostMode(*options.cost);
     if (options.factorControl) (void)parseFactorControl(*options.factorControl);
+    if (options.relativeError) (void)parseRelativeError(*options.relativeError);
     if (options.mediumBins) {
         const int bins = *options.mediumBins;
         if (bins != 1 && bins != 4 && bins != 16)
@@ -263,6 +264,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         // `--cost time`: the fixed cost of a camera sample, timed while rendering.
         std::optional<SampleOverheadMeter> overhead;
         PassOptions learningPass = pass;
+        learningPass.relativeError = options.relativeError
+                                         ? parseRelativeError(*options.relativeError)
+                                         : RelativeError::Relmse;
         if (costMode == CostMode::Time) learningPass.sampleOverhead = &overhead.emplace();
         LearningResult lr =
             renderLearning(scene, *integrator, *policy, lb, learningPass, params.outlierRejection,
@@ -291,6 +295,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             result.stats["processes"] = processStatistics(lr.run, options.threads, group);
         }
         result.stats["factor_control"] = factorControlName(control);
+        result.stats["relative_error"] = relativeErrorName(learningPass.relativeError);
         if (budget.spp > 0) result.stats["min_iteration_samples"] = lb.minIterationSamples;
         if (rrsName.find("ears") != std::string::npos) {
             result.stats["ears_start_depth"] = params.earsStartDepth;

@@ -38,6 +38,7 @@ struct SessionOptions {
     std::optional<uint64_t> seed;              // default: the scene's sampler seed
     std::optional<std::string> lightSampling;  // --light-sampling mis | nee | bsdf
     std::optional<std::string> factorControl;  // --factor-control guarded | paper
+    std::optional<std::string> relativeError;  // --relative-error relmse | offset
     std::optional<int> mediumBins;             // --medium-bins 1 | 4 | 16 (default: by phase)
     std::optional<std::string> cost;           // --cost rays | work
     // --min-iteration-samples: the fewest camera samples of a learning iteration under an

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/rng.h"
 #include "render/image_metrics.h"
+#include "rrs/image_statistics.h"
 
 namespace ears {
 namespace {
@@ -35,6 +37,25 @@ TEST(ImageMetrics, MeanSquaredErrorOverEveryPixelAndChannel) {
     img.pixels()[1] = Rgb(0.0f, 0.0f, 2.0f);  // 4
     EXPECT_DOUBLE_EQ(meanSquaredError(img, ref), (1.0 + 4.0) / 6.0);
     EXPECT_THROW(meanSquaredError(Image(1, 1), ref), std::invalid_argument);
+}
+
+// What the learning methods minimise is what the renderer reports: with the reference as
+// the pixel estimate, the mean squared relative error of one sample per pixel is the
+// relative MSE of that image (render/image_metrics.h, nothing discarded).
+TEST(ImageMetrics, TheLearningMethodsRelativeErrorIsTheReportedRelativeMse) {
+    Pcg32 rng(5, 1);
+    const int w = 23, h = 17;
+    Image image(w, h), reference(w, h);
+    double sum = 0;
+    for (size_t i = 0; i < image.pixels().size(); ++i) {
+        // Dark to bright pixels, where the two forms differ most and least.
+        const auto value = [&] { return float(std::pow(10.0, -3.0 + 3.5 * rng.nextDouble())); };
+        reference.pixels()[i] = Rgb(value(), value(), value());
+        image.pixels()[i] = Rgb(value(), value(), value());
+        sum += squaredRelativeError(image.pixels()[i], reference.pixels()[i]);
+    }
+    const double relmse = relativeMse(image, reference, 0.0);
+    EXPECT_NEAR(sum / double(image.pixels().size()), relmse, 1e-6 * relmse);
 }
 
 }  // namespace

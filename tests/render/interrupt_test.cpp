@@ -283,6 +283,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --max-depth 0", "-1 (unlimited)"},
         {scene + " --spp 0", "whole number of samples from 1 to 2^30"},
         {scene + " --spp 2.5", "whole number of samples"},
+        {scene + " --relative-error mse", "relmse"},
         {scene + " --res 100000x100000", "2^28"},
         {"/dev/zero", "not a regular file"},
         {dir.string(), "directory"},
@@ -306,6 +307,11 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     EXPECT_LE(capped["cache"]["memory_bytes"].get<double>(),
               capped["cache"]["memory_cap_bytes"].get<double>())
         << capped["cache"].dump();
+    // The learning methods' relative error is recorded, the relative MSE's form by default.
+    EXPECT_EQ(capped["relative_error"], "relmse") << capped.dump();
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs adrrs --relative-error offset"), 0)
+        << readText(log);
+    EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["relative_error"], "offset");
     // A reference with a NaN pixel is refused rather than judged against (relMSE read 1e30).
     Image nanReference(8, 8);
     nanReference.at(3, 4) = Rgb(std::nanf(""), 0.5f, 0.5f);

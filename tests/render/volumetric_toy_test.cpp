@@ -28,6 +28,7 @@
 #include "render_test_util.h"
 #include "rrs/ears_policy.h"
 #include "rrs/fixed_point.h"
+#include "rrs/image_statistics.h"
 #include "scene/scene.h"
 
 namespace ears {
@@ -110,7 +111,8 @@ TEST(VolumetricToy, LearnedMediumFactorsConvergeToTheFixedPoint) {
 
     // The known optimum: the toy model's fixed point with roulette only.
     const double pixel = kPhase * kIrradiance * kSigma * kDepth * std::exp(-kSigma * kDepth);
-    const double relative = 1.0 / (pixel + 0.01);  // EARS' relative prefix weight T
+    // EARS' relative prefix weight T, the pixel's relative-error scale.
+    const double relative = relativeErrorScale(Rgb(float(pixel))).r;
     ToyProblem toy;
     // Every camera sample traces its camera ray and crosses the top face; those that pass
     // through without scattering also cross the bottom face.
@@ -177,7 +179,7 @@ TEST(VolumetricToy, LearnedMediumFactorsConvergeToTheFixedPoint) {
         ctx.direction = Vec3(0, 0, -1);
         ctx.directionResolution = 1;
         ctx.throughput = Rgb(1.0f);
-        ctx.relativeWeight = Rgb(float(1.0 / (merged + 0.01)));
+        ctx.relativeWeight = relativeErrorScale(Rgb(float(merged)));
         const float learned = policy.factor(ctx);
         const BinEstimate e =
             policy.cache().lookup(VertexKind::Medium, ctx.position, ctx.direction, 1);

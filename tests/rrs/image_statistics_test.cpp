@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "rrs/image_statistics.h"
 
@@ -15,22 +16,40 @@ namespace ears {
 namespace {
 
 TEST(ImageStatistics, SquaredRelativeError) {
-    // d = (L - I) / (I + 0.01) per channel, averaged over RGB after squaring.
+    // The default form: d = (L - I) / sqrt(I^2 + 0.01) per channel, averaged over RGB after
+    // squaring.
     const double e = squaredRelativeError(Rgb(1.0f, 0.0f, 2.0f), Rgb(0.99f, 0.0f, 0.99f));
-    const double d0 = (1.0 - 0.99f) / (0.99f + 0.01), d2 = (2.0 - 0.99f) / (0.99f + 0.01);
+    const double s = std::sqrt(double(0.99f) * 0.99f + 0.01);
+    const double d0 = (1.0 - 0.99f) / s, d2 = (2.0 - 0.99f) / s;
     EXPECT_NEAR(e, (d0 * d0 + d2 * d2) / 3.0, 1e-7);
     EXPECT_EQ(squaredRelativeError(Rgb(0.0f), Rgb(0.0f)), 0.0);
     // The render loop's form, with the per-pixel scale computed once, agrees; a negative
-    // estimate (a denoiser may undershoot) is treated as black rather than dividing by
-    // a vanishing offset.
+    // estimate (a denoiser may undershoot) is treated as black rather than as a smaller
+    // denominator.
     const Rgb estimate(0.99f, 0.0f, 0.3f);
     const Rgb scale = relativeErrorScale(estimate);
-    EXPECT_NEAR(scale.r, 1.0 / (0.99f + 0.01), 1e-6);
-    EXPECT_NEAR(scale.g, 100.0, 1e-4);
+    EXPECT_NEAR(scale.r, 1.0 / s, 1e-6);
+    EXPECT_NEAR(scale.g, 10.0, 1e-5);
     EXPECT_NEAR(squaredRelativeError(Rgb(1.0f, 0.5f, 2.0f), estimate, scale),
                 squaredRelativeError(Rgb(1.0f, 0.5f, 2.0f), estimate), 1e-9);
-    EXPECT_NEAR(relativeErrorScale(Rgb(-0.01f)).r, 100.0, 1e-4);
+    EXPECT_NEAR(relativeErrorScale(Rgb(-0.01f)).r, 10.0, 1e-5);
     EXPECT_TRUE(std::isfinite(squaredRelativeError(Rgb(1.0f), Rgb(-0.01f))));
+}
+
+TEST(ImageStatistics, TheAuthorsOffsetForm) {
+    const Rgb scale = relativeErrorScale(Rgb(0.99f, 0.0f, -0.01f), RelativeError::Offset);
+    EXPECT_NEAR(scale.r, 1.0 / (0.99f + 0.01), 1e-6);
+    EXPECT_NEAR(scale.g, 100.0, 1e-4);
+    EXPECT_NEAR(scale.b, 100.0, 1e-4);
+    // Both forms agree where the pixel is bright and part where it is dark: at 0.05 the
+    // offset form weighs a squared error (0.0025 + 0.01) / 0.06^2 = 3.47x more.
+    const double dark = relativeErrorScale(Rgb(0.05f), RelativeError::Offset).r /
+                        relativeErrorScale(Rgb(0.05f), RelativeError::Relmse).r;
+    EXPECT_NEAR(dark * dark, (0.0025 + 0.01) / (0.06 * 0.06), 1e-4);
+    EXPECT_EQ(parseRelativeError("offset"), RelativeError::Offset);
+    EXPECT_EQ(parseRelativeError("relmse"), RelativeError::Relmse);
+    EXPECT_STREQ(relativeErrorName(RelativeError::Offset), "offset");
+    EXPECT_THROW(parseRelativeError("mse"), InputError);
 }
 
 struct Pass {
