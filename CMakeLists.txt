@@ -31,14 +31,23 @@ if(EARS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
-  # UBSan stays off inside OpenVDB's own reader templates (tests/fuzz/openvdb-ignorelist.txt).
-  set_source_files_properties(
-    media/vdb_grid.cpp PROPERTIES COMPILE_OPTIONS
-    "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/openvdb-ignorelist.txt")
 endif()
 if(EARS_SANITIZE)
   add_compile_options(-fsanitize=${EARS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${EARS_SANITIZE})
+endif()
+# UBSan stays off inside OpenVDB's own reader templates, which media/vdb_grid.cpp
+# instantiates (tests/fuzz/openvdb-ignorelist.txt says why): clang takes the ignorelist;
+# GCC has none, so there the one check those templates fail on a corrupt file (a byte read
+# into a bool) is off for that file alone.
+if(EARS_FUZZ OR EARS_SANITIZE MATCHES "undefined")
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set_source_files_properties(
+      media/vdb_grid.cpp PROPERTIES COMPILE_OPTIONS
+      "-fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/openvdb-ignorelist.txt")
+  else()
+    set_source_files_properties(media/vdb_grid.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+  endif()
 endif()
 
 # --- dependencies (Debian 12 packages; see scripts/install-deps.sh) ---------------------

@@ -23,7 +23,7 @@ namespace ears {
 //    renderer reports and the benchmarks evaluate (render/image_metrics.h), so that the
 //    learning methods minimise the error they are measured by;
 //  * Offset: 1 / (I~_c + 0.01), the EARS authors' form. For a pixel of value 0.05 it weighs
-//    a squared error 3.9x more than the relative MSE does (both agree for bright pixels),
+//    a squared error 3.5x more than the relative MSE does (both agree for bright pixels),
 //    so it spends samples on dark pixels that the reported error hardly rewards.
 // Negative estimates (a denoiser may undershoot) count as black in both.
 enum class RelativeError { Relmse, Offset };
