@@ -38,7 +38,7 @@ inline float EarsPolicy::factor(const VertexContext& ctx) const {
     // region yet: nothing to decide from.
     if (!d.valid) return 1.0f;
     return earsFactor(ctx.relativeWeight, d.rouletteFactor(), d.splittingFactor(), imageFactor_,
-                      allowSplitting_, clamp_);
+                      allowSplitting_, clamp_, params_.splitRounding);
 }
 
 }  // namespace ears

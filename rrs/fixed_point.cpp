@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ears {
 
@@ -33,10 +34,16 @@ double toyVariance(const ToyProblem& problem, const std::vector<double>& factors
     double v = prefixVariance(problem);
     for (size_t k = 0; k < problem.strata.size(); ++k) {
         const ToyStratum& s = problem.strata[k];
-        const bool split = mode == RrsMode::Splitting || (mode == RrsMode::Joint && factors[k] > 1);
-        if (split)
+        const bool joint = mode == RrsMode::Joint || mode == RrsMode::JointWithRounding;
+        const bool split = mode == RrsMode::Splitting || (joint && factors[k] > 1);
+        if (split) {
             v += s.probability * splitTerm(s) / factors[k];
-        else
+            if (mode == RrsMode::JointWithRounding) {
+                const double f = factors[k] - std::floor(factors[k]);
+                v += s.probability * sqr(s.prefixWeight * s.suffixMean) * f * (1 - f) /
+                     sqr(factors[k]);
+            }
+        } else
             v +=
                 s.probability * (rouletteTerm(s) / factors[k] - sqr(s.prefixWeight * s.suffixMean));
     }
@@ -68,6 +75,11 @@ std::vector<double> toyFixedPointStep(const ToyProblem& problem, const std::vect
                 break;
             case RrsMode::Joint:
                 next[k] = combineRrs(gammaS, gammaR, true);
+                break;
+            case RrsMode::JointWithRounding:
+                next[k] = gammaS > 1 ? roundingAwareSplit(gammaS * gammaS, gammaR * gammaR, 0.0,
+                                                          std::numeric_limits<double>::infinity())
+                                     : combineRrs(gammaS, gammaR, true);
                 break;
         }
     }

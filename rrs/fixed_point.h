@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/rgb.h"
+#include "rrs/rrs_params.h"
 
 namespace ears {
 
@@ -26,17 +27,47 @@ inline double combineRrs(double gammaSplit, double gammaRoulette, bool allowSpli
     return gammaRoulette < 1.0 ? gammaRoulette : 1.0;
 }
 
+// The splitting factor under SplitRounding::Modelled. EARS' factor minimises, to first order
+// in the vertex's share of the image's variance V and cost C, V(q) / V + C(q) / C, i.e.
+// (divided by the cost term) G(q) = qS^2 / q + q. With the rounding term that is
+//   G(q) = qS^2 / q + K f (1 - f) / q^2 + q,  K = qR^2 - qS^2 (T^2 E[Lr]^2 / cost scaled as
+// qS^2 is; with the within-vertex variance, E over the bin of each vertex's mean squared),
+// which is zero at integers and penalises fractional q in between, the more the less
+// Lr varies about its mean. Candidates: qS and the integers either side of it; over random
+// (qS, K) their best is within 0.7 % of G's minimum on a fine grid, where qS alone is 48 %
+// above it at the 90th percentile (docs/rrs.md). Called when qS^2 > 1; lo <= 1 <= hi not
+// required (candidates are clamped into [max(lo, 1), hi]).
+template <class Real>
+inline Real roundingAwareSplit(Real qS2, Real qR2, Real lo, Real hi) {
+    const Real K = std::max(qR2 - qS2, Real(0));
+    const Real lower = std::max(lo, Real(1));
+    const auto objective = [&](Real q) {
+        const Real f = q - std::floor(q);
+        return qS2 / q + K * f * (Real(1) - f) / (q * q) + q;
+    };
+    const Real qS = std::sqrt(qS2);
+    Real best = std::clamp(qS, lower, hi), bestG = objective(best);
+    for (const Real q : {std::floor(qS), std::floor(qS) + Real(1)}) {
+        const Real c = std::clamp(q, lower, hi);
+        const Real g = objective(c);
+        if (g < bestG) best = c, bestG = g;
+    }
+    return best;
+}
+
 // Eq. 32 with the authors' per-bin factors: factorS_c = Var[Lr_c] / E[cost] and
 // factorR_c = E[Lr_c^2] / E[cost] (per continuation), T_c the relative prefix weight
 // throughput_c / (pixel estimate_c + 0.01), imageFactor = sqrt(C / V) of the image.
 //   qS = sqrt(mean_c T_c^2 factorS_c) * imageFactor, qR the same with factorR,
-//   q = qS if qS > 1 (and splitting allowed), else min(qR, 1); then clamped.
+//   q = qS if qS > 1 (and splitting allowed), else min(qR, 1); then clamped. With
+//   SplitRounding::Modelled a splitting q is roundingAwareSplit()'s instead of qS.
 // Inputs that carry no decision (NaN anywhere, or 0 * inf) give the neutral factor 1
 // clamped to the range.
 //
 // The reference evaluation, in double so that huge prefix weights do not overflow.
 inline float earsFactorInDouble(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
-                                double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
+                                double imageFactor, bool allowSplitting, const RrsClamp& clamp,
+                                SplitRounding rounding = SplitRounding::Ignored) {
     const double hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
     const double lo = std::min<double>(clamp.minFactor, hi);
     const auto clamped = [&](double q) { return static_cast<float>(std::clamp(q, lo, hi)); };
@@ -55,7 +86,11 @@ inline float earsFactorInDouble(const Rgb& relativeWeight, const Rgb& factorR, c
     const double qS2 = sumS * scale, qR2 = sumR * scale;
     if (std::isnan(qS2) || std::isnan(qR2)) return clamped(1.0);
     // combineRrs() on the squares: qS if qS > 1 (splitting allowed), else min(qR, 1).
-    if (allowSplitting && qS2 > 1.0) return clamped(std::sqrt(qS2));
+    if (allowSplitting && qS2 > 1.0) {
+        if (rounding == SplitRounding::Modelled && std::isfinite(qR2))
+            return clamped(roundingAwareSplit(qS2, qR2, lo, hi));
+        return clamped(std::sqrt(qS2));
+    }
     return clamped(qR2 < 1.0 ? std::sqrt(std::max(qR2, 0.0)) : 1.0);
 }
 
@@ -69,7 +104,8 @@ inline float earsFactorInDouble(const Rgb& relativeWeight, const Rgb& factorR, c
 // earsFactorInDouble(). The two agree to float rounding (tests/rrs/policy_test.cpp,
 // FloatEvaluationAgreesWithTheDoubleReference).
 inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb& factorS,
-                        double imageFactor, bool allowSplitting, const RrsClamp& clamp) {
+                        double imageFactor, bool allowSplitting, const RrsClamp& clamp,
+                        SplitRounding rounding = SplitRounding::Ignored) {
     const auto representable = [](float t) { return t == 0.0f || (t >= 1e-15f && t <= 1e15f); };
     const float t0 = relativeWeight[0] * relativeWeight[0],
                 t1 = relativeWeight[1] * relativeWeight[1],
@@ -81,9 +117,11 @@ inline float earsFactor(const Rgb& relativeWeight, const Rgb& factorR, const Rgb
           representable(relativeWeight[2]) && imageFactor >= 0 && scale >= FLT_MIN &&
           scale <= 1e20f && qS2 <= 1e30f && qR2 <= 1e30f))
         return earsFactorInDouble(relativeWeight, factorR, factorS, imageFactor, allowSplitting,
-                                  clamp);
+                                  clamp, rounding);
     const float hi = allowSplitting ? clamp.maxFactor : std::min(clamp.maxFactor, 1.0f);
     const float lo = std::min(clamp.minFactor, hi);
+    if (rounding == SplitRounding::Modelled && allowSplitting && qS2 > 1.0f)
+        return std::clamp(roundingAwareSplit(qS2, qR2, lo, hi), lo, hi);
     const float q2 = allowSplitting && qS2 > 1.0f ? qS2 : std::min(qR2, 1.0f);  // Eq. 27
     return std::clamp(std::sqrt(std::max(q2, 0.0f)), lo, hi);
 }
@@ -106,13 +144,17 @@ struct ToyProblem {
     double prefixCost = 1;
 };
 
-enum class RrsMode { Splitting, RussianRoulette, Joint };
+// JointWithRounding: joint RRS whose variance includes that of stochastically rounding a
+// splitting factor (SplitRounding::Modelled), and whose fixed point splits by
+// roundingAwareSplit(); the other modes treat every splitting factor as exact (the paper).
+enum class RrsMode { Splitting, RussianRoulette, Joint, JointWithRounding };
 
 // The integral sum_k p_k w_k H_k.
 double toyIntegral(const ToyProblem& problem);
 // Variance of the estimator with real factors s_k (Eqs. 16, 22, 25-26): splitting
 // V_X + E[w^2 sigma^2 / s]; roulette V_X + E[w^2 (sigma^2 + H^2) / s - (w H)^2]; joint
-// uses the splitting branch where s > 1 and the roulette branch elsewhere.
+// uses the splitting branch where s > 1 and the roulette branch elsewhere; joint with
+// rounding adds E[w^2 H^2 f (1 - f) / s^2] (f = s - floor(s)) to the splitting branch.
 double toyVariance(const ToyProblem& problem, const std::vector<double>& factors, RrsMode mode);
 // Expected cost c0 + E[s c] (Eq. 19).
 double toyCost(const ToyProblem& problem, const std::vector<double>& factors);

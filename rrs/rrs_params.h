@@ -9,6 +9,16 @@
 
 namespace ears {
 
+// How a splitting factor accounts for the stochastic rounding of q to an integer number n
+// of continuations (rrs/stochastic_rounding.h). Rounding makes n random, and the estimate
+// (1 / q) sum_{i <= n} Lr_i then has variance Var[Lr] / q + f (1 - f) E[Lr]^2 / q^2 with
+// f = q - floor(q): the paper's splitting model keeps only the first term (exact for integer
+// q), although for q < 1 the same formula is its roulette model (f = q).
+//   Ignored: the paper's factor, qS whenever it exceeds 1 (--split-rounding ignore).
+//   Modelled: the q >= 1 that minimises the whole local objective (roundingAwareSplit in
+//   rrs/fixed_point.h).
+enum class SplitRounding { Ignored, Modelled };
+
 struct RrsParams {
     // Start depth of classic RR, both for the `classic` method and for the classic RR that
     // the learning methods use while pre-training (Mitsuba's rrDepth; the paper uses 5).
@@ -47,6 +57,11 @@ struct RrsParams {
     // indirect-room and 1.5 % less on the EARS Cornell box) or the authors' bin variance
     // (false, --split-variance bin); see CacheParams::withinVertexVariance.
     bool withinVertexVariance = true;
+    // Whether EARS-RRS' splitting factor accounts for the variance of rounding it to an
+    // integer (SplitRounding above; --split-rounding). The paper's rule is the default:
+    // modelling the rounding was no more efficient in equal-cost renders of three scenes
+    // (docs/performance.md).
+    SplitRounding splitRounding = SplitRounding::Ignored;
 };
 
 }  // namespace ears

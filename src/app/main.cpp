@@ -103,6 +103,7 @@ struct CommonOptions {
     double memoryCapMiB = 0;
     double cacheHistory = -1;
     std::string splitVariance;
+    std::string splitRounding;
     std::string lightSampling;
     std::string factorControl;
     std::string relativeError;
@@ -180,6 +181,11 @@ struct CommonOptions {
                "Variance behind EARS-RRS' splitting factor: 'within' (among the continuations "
                "of split vertices; the default) or 'bin' (the whole cache bin, as the authors)")
             ->check(CLI::IsMember({"within", "bin"}));
+        app->add_option("--split-rounding", splitRounding,
+                        "How EARS-RRS' splitting factor treats the rounding of a factor to a "
+                        "whole number of continuations: 'ignore' (as the paper; the default) or "
+                        "'model' (counts the variance it adds)")
+            ->check(CLI::IsMember({"model", "ignore"}));
         app->add_option(
             "--integrator", integrator,
             "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
@@ -298,6 +304,7 @@ struct CommonOptions {
         if (memoryCapMiB > 0) o.memoryCapMiB = memoryCapMiB;
         if (cacheHistory >= 0) o.cacheHistory = cacheHistory;
         if (!splitVariance.empty()) o.withinVertexVariance = splitVariance == "within";
+        if (!splitRounding.empty()) o.splitRoundingModelled = splitRounding == "model";
         if (!lightSampling.empty()) o.lightSampling = lightSampling;
         if (!factorControl.empty()) o.factorControl = factorControl;
         if (!relativeError.empty()) o.relativeError = relativeError;

@@ -50,6 +50,9 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     if (options.memoryCapMiB) p.memoryCapBytes = size_t(*options.memoryCapMiB * 1024.0 * 1024.0);
     if (options.cacheHistory) p.cacheHistoryWeight = *options.cacheHistory;
     if (options.withinVertexVariance) p.withinVertexVariance = *options.withinVertexVariance;
+    if (options.splitRoundingModelled)
+        p.splitRounding =
+            *options.splitRoundingModelled ? SplitRounding::Modelled : SplitRounding::Ignored;
     if (options.earsStartDepth) {
         if (*options.earsStartDepth < 1)
             throw InputError("--ears-start-depth: expected a depth >= 1, got " +
@@ -333,9 +336,12 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
             result.stats["cache"]["medium_direction_bins"] = bins;
             // What EARS-RRS' splitting factor read (--split-variance); no other method has
             // a splitting factor that reads a variance.
-            if (policy->name().find("ears-rrs") != std::string::npos)
+            if (policy->name().find("ears-rrs") != std::string::npos) {
                 result.stats["split_variance"] =
                     cache->params().withinVertexVariance ? "within" : "bin";
+                result.stats["split_rounding"] =
+                    params.splitRounding == SplitRounding::Modelled ? "model" : "ignore";
+            }
         }
     } else {
         result.film = std::make_unique<Film>(width, height, options.auxiliary);

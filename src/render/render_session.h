@@ -33,14 +33,15 @@ struct SessionOptions {
     std::optional<float> splittingMin, splittingMax;
     std::optional<int> outlierRejection;
     std::optional<double> memoryCapMiB;
-    std::optional<double> cacheHistory;        // weight of earlier iterations' cache statistics
-    std::optional<bool> withinVertexVariance;  // --split-variance within (true) / bin (false)
-    std::optional<uint64_t> seed;              // default: the scene's sampler seed
-    std::optional<std::string> lightSampling;  // --light-sampling mis | nee | bsdf
-    std::optional<std::string> factorControl;  // --factor-control guarded | paper
-    std::optional<std::string> relativeError;  // --relative-error relmse | offset
-    std::optional<int> mediumBins;             // --medium-bins 1 | 4 | 16 (default: by phase)
-    std::optional<std::string> cost;           // --cost rays | work
+    std::optional<double> cacheHistory;         // weight of earlier iterations' cache statistics
+    std::optional<bool> withinVertexVariance;   // --split-variance within (true) / bin (false)
+    std::optional<bool> splitRoundingModelled;  // --split-rounding model (true) / ignore (false)
+    std::optional<uint64_t> seed;               // default: the scene's sampler seed
+    std::optional<std::string> lightSampling;   // --light-sampling mis | nee | bsdf
+    std::optional<std::string> factorControl;   // --factor-control guarded | paper
+    std::optional<std::string> relativeError;   // --relative-error relmse | offset
+    std::optional<int> mediumBins;              // --medium-bins 1 | 4 | 16 (default: by phase)
+    std::optional<std::string> cost;            // --cost rays | work
     // --min-iteration-samples: the fewest camera samples of a learning iteration under an
     // spp budget (default kMinIterationSamples, render/learning_render.h).
     std::optional<long long> minIterationSamples;

@@ -284,6 +284,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --spp 0", "whole number of samples from 1 to 2^30"},
         {scene + " --spp 2.5", "whole number of samples"},
         {scene + " --relative-error mse", "relmse"},
+        {scene + " --split-rounding exact", "model"},
         {scene + " --res 100000x100000", "2^28"},
         {"/dev/zero", "not a regular file"},
         {dir.string(), "directory"},
@@ -312,6 +313,11 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs adrrs --relative-error offset"), 0)
         << readText(log);
     EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["relative_error"], "offset");
+    // EARS-RRS records how its splitting factor treats rounding, the paper's way by default.
+    EXPECT_EQ(capped["split_rounding"], "ignore") << capped.dump();
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rrs --split-rounding model"), 0)
+        << readText(log);
+    EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["split_rounding"], "model");
     // A reference with a NaN pixel is refused rather than judged against (relMSE read 1e30).
     Image nanReference(8, 8);
     nanReference.at(3, 4) = Rgb(std::nanf(""), 0.5f, 0.5f);

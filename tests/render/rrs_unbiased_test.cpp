@@ -73,6 +73,7 @@ struct Variant {
     const char* method;
     bool withinVertexVariance;            // --split-variance within
     const char* relativeError = nullptr;  // --relative-error (null: the default)
+    bool splitRoundingModelled = false;   // --split-rounding model
 };
 
 // What the variants did at each kind of vertex, summed over their runs.
@@ -97,7 +98,8 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
                      (variant.withinVertexVariance ? " (within-vertex variance)" : "") +
                      (variant.relativeError
                           ? std::string(" (relative error ") + variant.relativeError + ")"
-                          : std::string()));
+                          : std::string()) +
+                     (variant.splitRoundingModelled ? " (rounding modelled)" : ""));
         std::vector<double> sum(size_t(pixels), 0.0), sumSq(size_t(pixels), 0.0);
         double splitVertices = 0, killedVertices = 0;
         KindActivity kinds;
@@ -107,6 +109,7 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             options.rrs = method;
             options.withinVertexVariance = variant.withinVertexVariance;
             if (variant.relativeError) options.relativeError = variant.relativeError;
+            options.splitRoundingModelled = variant.splitRoundingModelled;
             options.rrDepth = 2;
             // EARS decides from every bin, however few its samples: at these small
             // budgets the default threshold would leave most vertices at factor 1, and
@@ -165,19 +168,22 @@ TEST(RrsUnbiased, EveryPolicyAgreesWithTheReference) {
     // weights up to 20x per vertex), so a run's pixel mean is heavy-tailed at low spp and a
     // t-test on 24 runs would be invalid (at 48 spp the corner pixel's rare bright paths
     // are simply not seen yet). At 256 spp the run means are close enough to normal.
-    const std::vector<double> splits = expectAgreesWithReference(*scene, 20000,
-                                                                 {{"classic", false},
-                                                                  {"adrrs", false},
-                                                                  {"ears-rrs", false, "offset"},
-                                                                  {"ears-rrs", true, "offset"},
-                                                                  {"ears-rrs", true}},
-                                                                 24, 256);
+    const std::vector<double> splits =
+        expectAgreesWithReference(*scene, 20000,
+                                  {{"classic", false},
+                                   {"adrrs", false},
+                                   {"ears-rrs", false, "offset"},
+                                   {"ears-rrs", true, "offset"},
+                                   {"ears-rrs", true},
+                                   {"ears-rrs", true, nullptr, true}},
+                                  24, 256);
     // Same seeds as the variant before each: unless the within-vertex variance (with the
     // authors' relative error, which splits more in this dark box) and then the default
-    // relative error changed some factor, the runs would be identical and that variant
-    // would test nothing new.
+    // relative error and then the modelled rounding changed some factor, the runs would be
+    // identical and that variant would test nothing new.
     EXPECT_NE(splits[3], splits[2]);
     EXPECT_NE(splits[4], splits[3]);
+    EXPECT_NE(splits[5], splits[4]);
 }
 
 // A method's name per kind: "S/M" or one name for both.

@@ -105,7 +105,8 @@ TEST(ToyProblem, ModelIsConsistent) {
         second += s.probability * s.prefixWeight * s.prefixWeight *
                   (s.suffixVariance + s.suffixMean * s.suffixMean);
     const double plain = second - std::pow(toyIntegral(p), 2);
-    for (RrsMode m : {RrsMode::Splitting, RrsMode::RussianRoulette, RrsMode::Joint})
+    for (RrsMode m :
+         {RrsMode::Splitting, RrsMode::RussianRoulette, RrsMode::Joint, RrsMode::JointWithRounding})
         EXPECT_NEAR(toyVariance(p, ones, m), plain, 1e-12 * plain);
     EXPECT_DOUBLE_EQ(toyCost(p, ones), 1.0 + 0.2 + 0.5 + 0.3 * 3.0);
 }
@@ -159,6 +160,52 @@ TEST(ToyProblem, NeutralOptimumWhenNothingPays) {
     ASSERT_TRUE(r.converged);
     EXPECT_DOUBLE_EQ(r.factors[0], 1.0);
     EXPECT_DOUBLE_EQ(r.factors[1], 1.0);
+}
+
+// A stratum whose suffix barely varies about its mean is where rounding a fractional
+// splitting factor costs most: f (1 - f) H^2 / s^2 against sigma^2 / s.
+ToyProblem smoothSplittingProblem() {
+    ToyProblem p = fig2Problem();
+    // Bright, cheap and smooth (relative variance 1/9): the paper's model splits it by about
+    // 1.6, where the rounding variance is largest relative to what splitting saves.
+    p.strata[1] = bernoulliStratum(0.5, 2.0, 1.0, 0.9, 0.08);
+    return p;
+}
+
+// With the rounding variance in the model (SplitRounding::Modelled), the fixed point is
+// checked against the brute-force minimum of the estimator's true variance x cost. That
+// objective is not smooth (its rounding term is zero at integers), and roundingAwareSplit()
+// picks among qS and its neighbouring integers rather than solving exactly, so the fixed
+// point need only come within 1 % of the brute force (roundingAwareSplit's own worst case
+// over random inputs is 0.7 %, docs/rrs.md) and must beat the paper's fixed point, judged
+// by the same true objective.
+TEST(ToyProblem, RoundingAwareSplittingMinimisesTheTrueVariance) {
+    const ToyProblem problems[] = {fig2Problem(), smoothSplittingProblem()};
+    for (const ToyProblem& p : problems) {
+        const std::vector<double> brute =
+            bruteForceMinimum(p, RrsMode::JointWithRounding, std::log(1e-3), std::log(1e3));
+        const double best = objective(p, brute, RrsMode::JointWithRounding);
+        const ToyIterationResult paper = iterateToyFixedPoint(p, {1, 1, 1}, RrsMode::Joint);
+        const double paperTrue = objective(p, paper.factors, RrsMode::JointWithRounding);
+        for (const auto& guess :
+             std::vector<std::vector<double>>{{1, 1, 1}, {0.05, 20, 1}, {3, 0.2, 7}}) {
+            const ToyIterationResult r =
+                iterateToyFixedPoint(p, guess, RrsMode::JointWithRounding, 1000, 1e-13);
+            const double value = objective(p, r.factors, RrsMode::JointWithRounding);
+            EXPECT_TRUE(r.converged);
+            EXPECT_LE(value, best * 1.01);
+            EXPECT_LE(value, paperTrue);
+        }
+        if (&p == &problems[1]) {
+            // Here the paper's fractional factor costs measurably more than the integer one.
+            const ToyIterationResult r =
+                iterateToyFixedPoint(p, {1, 1, 1}, RrsMode::JointWithRounding);
+            EXPECT_GT(paper.factors[1], 1.2);
+            EXPECT_LT(paper.factors[1], 1.8);
+            EXPECT_EQ(r.factors[1], 2.0);
+            EXPECT_LT(objective(p, r.factors, RrsMode::JointWithRounding), 0.99 * paperTrue);
+        }
+    }
 }
 
 }  // namespace

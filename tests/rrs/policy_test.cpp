@@ -42,17 +42,19 @@ TEST(EarsFactor, FiniteAndClampedForExtremeInputs) {
                                         1e20f, FLT_MAX, inf,    NAN,   -1};
     const std::vector<float> locals = {0, 1e-38f, 1e-12f, 1, 1e12f, FLT_MAX, inf};
     const std::vector<double> globals = {0, 1e-12, 1, 1e12, 1e300, INFINITY, NAN};
-    for (bool split : {true, false})
-        for (float t : weights)
-            for (float fr : locals)
-                for (float fs : locals)
-                    for (double g : globals) {
-                        const float q =
-                            earsFactor(Rgb(t, 1, 0), Rgb(fr), Rgb(fs), g, split, kClamp);
-                        ASSERT_TRUE(std::isfinite(q)) << t << " " << fr << " " << fs << " " << g;
-                        ASSERT_GE(q, kClamp.minFactor);
-                        ASSERT_LE(q, split ? kClamp.maxFactor : 1.0f);
-                    }
+    for (SplitRounding rounding : {SplitRounding::Ignored, SplitRounding::Modelled})
+        for (bool split : {true, false})
+            for (float t : weights)
+                for (float fr : locals)
+                    for (float fs : locals)
+                        for (double g : globals) {
+                            const float q = earsFactor(Rgb(t, 1, 0), Rgb(fr), Rgb(fs), g, split,
+                                                       kClamp, rounding);
+                            ASSERT_TRUE(std::isfinite(q))
+                                << t << " " << fr << " " << fs << " " << g;
+                            ASSERT_GE(q, kClamp.minFactor);
+                            ASSERT_LE(q, split ? kClamp.maxFactor : 1.0f);
+                        }
 }
 
 TEST(EarsFactor, FloatEvaluationAgreesWithTheDoubleReference) {
@@ -88,6 +90,81 @@ TEST(EarsFactor, FloatEvaluationAgreesWithTheDoubleReference) {
                     << " min " << clamp.minFactor;
             }
     }
+}
+
+// G(q) of roundingAwareSplit(): the local objective with the rounding variance.
+double roundingObjective(double q, double qS2, double qR2) {
+    const double f = q - std::floor(q), K = std::max(qR2 - qS2, 0.0);
+    return qS2 / q + K * f * (1 - f) / (q * q) + q;
+}
+
+TEST(EarsFactor, RoundingAwareSplitting) {
+    const auto modelled = [](const Rgb& fr, const Rgb& fs, const RrsClamp& clamp) {
+        return earsFactor(Rgb(1.0f), fr, fs, 1.0, true, clamp, SplitRounding::Modelled);
+    };
+    // qS = 1.5 with K = qR^2 - qS^2 = 9: G(1.5) = 4, G(1) = 3.25, G(2) = 3.125.
+    EXPECT_FLOAT_EQ(earsFactor(Rgb(1.0f), Rgb(11.25f), Rgb(2.25f), 1.0, true, kClamp), 1.5f);
+    EXPECT_FLOAT_EQ(modelled(Rgb(11.25f), Rgb(2.25f), kClamp), 2.0f);
+    // Capped at 1.5, the candidates are 1 and 1.5: 1 wins.
+    EXPECT_FLOAT_EQ(modelled(Rgb(11.25f), Rgb(2.25f), RrsClamp{0.05f, 1.5f}), 1.0f);
+    // No mean (K = 0): nothing to round away, the paper's factor.
+    EXPECT_FLOAT_EQ(modelled(Rgb(2.25f), Rgb(2.25f), kClamp), 1.5f);
+    // Roulette is unchanged (its model already has the rounding term).
+    EXPECT_FLOAT_EQ(modelled(Rgb(0.25f), Rgb(0.01f), kClamp), 0.5f);
+    EXPECT_FLOAT_EQ(
+        earsFactor(Rgb(1.0f), Rgb(11.25f), Rgb(2.25f), 1.0, false, kClamp, SplitRounding::Modelled),
+        1.0f);
+
+    // Over random (qS, K), log-uniform: the choice is within 1 % of G's minimum over a
+    // grid of step 0.001 on [1, 20] and never worse than qS itself.
+    Pcg32 rng(31, 7);
+    for (int i = 0; i < 2000; ++i) {
+        const double qS = std::exp(std::log(20.0) * rng.nextDouble());
+        const double qS2 = qS * qS, qR2 = qS2 * (1 + std::exp(-4 + 8 * rng.nextDouble()));
+        const double q = roundingAwareSplit(qS2, qR2, 0.05, 20.0);
+        ASSERT_GE(q, 1.0);
+        ASSERT_LE(q, 20.0);
+        double best = INFINITY;
+        for (int j = 0; j <= 19000; ++j)
+            best = std::min(best, roundingObjective(1.0 + 0.001 * j, qS2, qR2));
+        const double g = roundingObjective(q, qS2, qR2);
+        ASSERT_LE(g, 1.01 * best) << "qS " << qS << " qR^2 " << qR2;
+        ASSERT_LE(g, roundingObjective(std::min(qS, 20.0), qS2, qR2)) << "qS " << qS;
+    }
+}
+
+TEST(EarsFactor, RoundingAwareFloatEvaluationAgreesWithTheDoubleReference) {
+    // As FloatEvaluationAgreesWithTheDoubleReference, for splitting factors: where the two
+    // candidates' objectives are almost tied the float and double paths may pick different
+    // ones, so agreement is in the objective G (rrs/fixed_point.h), evaluated in double.
+    Pcg32 rng(19, 3);
+    const auto logUniform = [&](float lo, float hi) {
+        return std::pow(10.0f, lo + (hi - lo) * rng.nextFloat());
+    };
+    int splits = 0;
+    for (int i = 0; i < 100000; ++i) {
+        const Rgb t(logUniform(-3, 3), logUniform(-3, 3), logUniform(-3, 3));
+        const Rgb fs(logUniform(-6, 6), logUniform(-6, 6), logUniform(-6, 6));
+        const Rgb fr = fs * Rgb(logUniform(0, 2), logUniform(0, 2), logUniform(0, 2));
+        const double g = std::pow(10.0, -3.0 + 6.0 * rng.nextFloat());
+        const float fast = earsFactor(t, fr, fs, g, true, kClamp, SplitRounding::Modelled);
+        const float reference =
+            earsFactorInDouble(t, fr, fs, g, true, kClamp, SplitRounding::Modelled);
+        double qS2 = 0, qR2 = 0;
+        for (int c = 0; c < 3; ++c) {
+            qS2 += double(t[c]) * t[c] * fs[c] * g * g / 3;
+            qR2 += double(t[c]) * t[c] * fr[c] * g * g / 3;
+        }
+        if (!(qS2 > 1.0) || reference >= kClamp.maxFactor) {
+            ASSERT_NEAR(fast, reference, 1e-6f * reference) << i;
+            continue;
+        }
+        ++splits;
+        ASSERT_NEAR(roundingObjective(fast, qS2, qR2), roundingObjective(reference, qS2, qR2),
+                    1e-5 * roundingObjective(reference, qS2, qR2))
+            << i << " fast " << fast << " reference " << reference;
+    }
+    EXPECT_GT(splits, 10000);
 }
 
 TEST(AdrrsFactor, WeightWindow) {
@@ -169,35 +246,42 @@ TEST(EarsPolicy, PreparedSlotGivesTheSameDecisionsAndSplats) {
 // float estimate gives, up to the table's rounding (relative 2^-8 in the bin factors,
 // so at most 2^-9 in q).
 TEST(EarsPolicy, CompactDecisionTableMatchesTheFullEstimate) {
-    const RrsParams params = testParams();
-    EarsPolicy policy(params, true);
-    Pcg32 rng(21, 4);
-    std::vector<Vec3> points;
-    for (int i = 0; i < 40; ++i)
-        points.push_back(Vec3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()));
-    for (int iteration = 0; iteration <= params.pretrainIterations; ++iteration) {
-        policy.beginIteration(iteration);
-        for (const Vec3& p : points)
-            for (int i = 0; i < 30; ++i) {
-                // Values that bfloat16 cannot hold exactly.
-                const float lr = 0.37f * rng.nextFloat() + (i % 3 == 0 ? 1.113f : 0.0f);
-                policy.record(vertex(p, 6, Rgb(1.0f)), Rgb(lr, 0.7f * lr, 0.3f * lr),
-                              Rgb(lr * lr, 0.49f * lr * lr, 0.09f * lr * lr), 1.7, 1);
-            }
-        policy.endIteration(2.3);
-    }
-    int compared = 0;
-    for (const Vec3& p : points)
-        for (float w : {0.05f, 0.3f, 1.0f, 4.0f}) {
-            const VertexContext ctx = vertex(p, 6, Rgb(w, 1.3f * w, 0.6f * w));
-            const BinEstimate e = policy.cache().lookup(VertexKind::Surface, p, ctx.direction);
-            ASSERT_TRUE(e.valid);
-            const float full = earsFactor(ctx.relativeWeight, e.factorR, e.factorS,
-                                          policy.imageFactor(), true, kClamp);
-            EXPECT_NEAR(policy.factor(ctx), full, std::ldexp(full, -9) + 1e-7f) << w;
-            ++compared;
+    for (const SplitRounding rounding : {SplitRounding::Ignored, SplitRounding::Modelled}) {
+        RrsParams params = testParams();
+        params.splitRounding = rounding;  // --split-rounding reaches the policy's factor
+        EarsPolicy policy(params, true);
+        Pcg32 rng(21, 4);
+        std::vector<Vec3> points;
+        for (int i = 0; i < 40; ++i)
+            points.push_back(Vec3(rng.nextFloat(), rng.nextFloat(), rng.nextFloat()));
+        for (int iteration = 0; iteration <= params.pretrainIterations; ++iteration) {
+            policy.beginIteration(iteration);
+            for (const Vec3& p : points)
+                for (int i = 0; i < 30; ++i) {
+                    // Values that bfloat16 cannot hold exactly.
+                    const float lr = 0.37f * rng.nextFloat() + (i % 3 == 0 ? 1.113f : 0.0f);
+                    policy.record(vertex(p, 6, Rgb(1.0f)), Rgb(lr, 0.7f * lr, 0.3f * lr),
+                                  Rgb(lr * lr, 0.49f * lr * lr, 0.09f * lr * lr), 1.7, 1);
+                }
+            policy.endIteration(2.3);
         }
-    EXPECT_EQ(compared, 160);
+        int compared = 0, differsFromThePaper = 0;
+        for (const Vec3& p : points)
+            for (float w : {0.05f, 0.3f, 1.0f, 4.0f}) {
+                const VertexContext ctx = vertex(p, 6, Rgb(w, 1.3f * w, 0.6f * w));
+                const BinEstimate e = policy.cache().lookup(VertexKind::Surface, p, ctx.direction);
+                ASSERT_TRUE(e.valid);
+                const float full = earsFactor(ctx.relativeWeight, e.factorR, e.factorS,
+                                              policy.imageFactor(), true, kClamp, rounding);
+                EXPECT_NEAR(policy.factor(ctx), full, std::ldexp(full, -9) + 1e-7f) << w;
+                ++compared;
+                differsFromThePaper +=
+                    full != earsFactor(ctx.relativeWeight, e.factorR, e.factorS,
+                                       policy.imageFactor(), true, kClamp, SplitRounding::Ignored);
+            }
+        EXPECT_EQ(compared, 160);
+        EXPECT_EQ(differsFromThePaper > 0, rounding == SplitRounding::Modelled);
+    }
     // Only EARS pays for the table.
     EXPECT_GT(StatisticsCache::nodeBytes(false, true), StatisticsCache::nodeBytes(false, false));
 }

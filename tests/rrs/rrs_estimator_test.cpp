@@ -1,5 +1,6 @@
 // Stochastic rounding and the RRS estimator (paper Eqs. 9-10) are unbiased; the toy
-// problem's variance model matches the simulated estimator where it is exact.
+// problem's variance model matches the simulated estimator where it is exact, and with the
+// rounding term (RrsMode::JointWithRounding) also for fractional splitting factors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +15,7 @@ namespace ears {
 namespace {
 
 // Family-wise level 1e-4 over all z-tests in this file.
-constexpr int kTestCount = 16;
+constexpr int kTestCount = 19;
 const double kLevel = test::sidakLevel(1e-4, kTestCount);
 
 TEST(StochasticRounding, MeanIsTheRealFactor) {
@@ -127,6 +128,45 @@ TEST(RrsEstimator, VarianceModelMatchesSimulation) {
         EXPECT_GT(test::twoSidedNormalP(z), kLevel)
             << "factors " << s[0] << "," << s[1] << "," << s[2] << ": variance " << m2
             << " vs model " << predicted << ", z = " << z;
+    }
+}
+
+// Fractional splitting factors: the estimator's variance is the paper's model plus the
+// variance of the random number of continuations, E[w^2 H^2 f (1 - f) / s^2]
+// (RrsMode::JointWithRounding). The paper's model alone is rejected for the same samples,
+// so the comparison can tell the two apart.
+TEST(RrsEstimator, RoundingVarianceOfFractionalSplitting) {
+    // One prefix stratum (no prefix variance) with a smooth suffix (mean 0.9, relative
+    // variance 1/9), where the rounding term is of the order of the splitting term.
+    Toy t;
+    t.a = {1.0};
+    t.b = {0.9};
+    t.problem.strata = {bernoulli(1.0, 1.0, 1.0, 0.9, 1.0)};
+    const std::vector<std::vector<double>> configs = {{1.5}, {2.3}, {4.75}};
+    Pcg32 rng(23, 29);
+    for (const auto& s : configs) {
+        const int n = 400000;
+        std::vector<double> values(n);
+        double sum = 0;
+        for (int i = 0; i < n; ++i) sum += values[i] = sampleEstimator(t, s, rng);
+        const double mean = sum / n;
+        double m2 = 0, m4 = 0;
+        for (double v : values) {
+            const double d2 = (v - mean) * (v - mean);
+            m2 += d2;
+            m4 += d2 * d2;
+        }
+        m2 /= n;
+        m4 /= n;
+        const double se = std::sqrt((m4 - m2 * m2) / n);
+        const double withRounding = toyVariance(t.problem, s, RrsMode::JointWithRounding);
+        const double z = (m2 - withRounding) / se;
+        EXPECT_GT(test::twoSidedNormalP(z), kLevel)
+            << "factor " << s[0] << ": variance " << m2 << " vs model with rounding "
+            << withRounding << ", z = " << z;
+        const double paper = toyVariance(t.problem, s, RrsMode::Joint);
+        EXPECT_GT(std::fabs(m2 - paper) / se, 10.0)
+            << "the paper's model " << paper << " is not told apart from " << m2;
     }
 }
 
