@@ -33,10 +33,10 @@ inline double combineRrs(double gammaSplit, double gammaRoulette, bool allowSpli
 //   G(q) = qS^2 / q + K f (1 - f) / q^2 + q,  K = qR^2 - qS^2 (T^2 E[Lr]^2 / cost scaled as
 // qS^2 is; with the within-vertex variance, E over the bin of each vertex's mean squared),
 // which is zero at integers and penalises fractional q in between, the more the less
-// Lr varies about its mean. Candidates: qS and the integers either side of it; over random
-// (qS, K) their best is within 0.7 % of G's minimum on a fine grid, where qS alone is 48 %
-// above it at the 90th percentile (docs/rrs.md). Called when qS^2 > 1; lo <= 1 <= hi not
-// required (candidates are clamped into [max(lo, 1), hi]).
+// Lr varies about its mean. Candidates: qS and the integers either side of it, whose best
+// comes within 1 % of G's minimum where qS alone can be far above it (EarsFactor.
+// RoundingAwareSplitting; docs/rrs.md). Called when qS^2 > 1; lo <= 1 <= hi not required
+// (candidates are clamped into [max(lo, 1), hi]).
 template <class Real>
 inline Real roundingAwareSplit(Real qS2, Real qR2, Real lo, Real hi) {
     const Real K = std::max(qR2 - qS2, Real(0));
