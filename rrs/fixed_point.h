@@ -57,7 +57,8 @@ inline Real roundingAwareSplit(Real qS2, Real qR2, Real lo, Real hi) {
 
 // Eq. 32 with the authors' per-bin factors: factorS_c = Var[Lr_c] / E[cost] and
 // factorR_c = E[Lr_c^2] / E[cost] (per continuation), T_c the relative prefix weight
-// throughput_c / (pixel estimate_c + 0.01), imageFactor = sqrt(C / V) of the image.
+// throughput_c x the pixel's relative-error scale (relativeErrorScale, rrs/image_statistics.h),
+// imageFactor = sqrt(C / V) of the image.
 //   qS = sqrt(mean_c T_c^2 factorS_c) * imageFactor, qR the same with factorR,
 //   q = qS if qS > 1 (and splitting allowed), else min(qR, 1); then clamped. With
 //   SplitRounding::Modelled a splitting q is roundingAwareSplit()'s instead of qS.

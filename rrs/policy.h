@@ -15,7 +15,7 @@
 //       stats.beginIteration();
 //       for each 1-spp pass of the iteration:
 //           parallel over tiles, one ImageStatistics::Accumulator per tile/thread:
-//               per camera sample: ctx.relativeWeight = throughput / (pixelEstimate + 0.01);
+//               per camera sample: ctx.relativeWeight = throughput * relativeErrorScale(I~);
 //                   at every scattering vertex: q = policy->factor(ctx) (const, thread-safe);
 //                   n = stochasticRound(q, xi); trace n atomic continuations (NEE + BSDF),
 //                   each continuation's prefix divided by q; if policy->learns():

@@ -41,7 +41,7 @@ struct VertexContext {
     int depth = 1;       // 1 = first vertex seen from the camera
     Rgb throughput;      // absolute path weight from the camera to this vertex, already
                          // divided by the RRS factors of earlier vertices
-    Rgb relativeWeight;  // throughput / (pixel estimate + 0.01): EARS' and ADRRS' T
+    Rgb relativeWeight;  // throughput x relativeErrorScale(pixel estimate): EARS' and ADRRS' T
     Rgb albedo;          // diffuse + specular reflectance (surface) or single-scattering
                          // albedo (medium), for classic RR
     bool smooth = true;  // the vertex has a non-delta component (RRS applies only then)

@@ -19,7 +19,8 @@ class RrsPolicy;
 
 struct CameraSampleInput {
     Ray ray;
-    // Per-channel 1 / (pixel estimate + 0.01): turns absolute throughput into the relative
+    // Per-channel relativeErrorScale(pixel estimate) (rrs/image_statistics.h, by default
+    // 1 / sqrt(I^2 + 0.01)): turns absolute throughput into the relative
     // prefix weight T that EARS and ADRRS use. Unused by other policies.
     Rgb relativeScale{1.0f};
     bool wantAuxiliary = false;  // fill albedo/normal of the first non-null surface hit

@@ -98,6 +98,27 @@ TEST(RrsEstimator, UnbiasedForRealFactors) {
     }
 }
 
+// The sample variance of n draws of the estimator, and its standard error
+// sqrt((m4 - m2^2) / n) from the fourth central moment.
+struct VarianceEstimate {
+    double variance, standardError;
+};
+VarianceEstimate simulatedVariance(const Toy& t, const std::vector<double>& s, int n, Pcg32& rng) {
+    std::vector<double> values(static_cast<size_t>(n));
+    double sum = 0;
+    for (double& v : values) sum += v = sampleEstimator(t, s, rng);
+    const double mean = sum / n;
+    double m2 = 0, m4 = 0;
+    for (double v : values) {
+        const double d2 = (v - mean) * (v - mean);
+        m2 += d2;
+        m4 += d2 * d2;
+    }
+    m2 /= n;
+    m4 /= n;
+    return {m2, std::sqrt((m4 - m2 * m2) / n)};
+}
+
 // Where the rounding is exact (integer splitting factors, survival probabilities <= 1) the
 // joint variance model of Eqs. 25-26 is the estimator's true variance.
 TEST(RrsEstimator, VarianceModelMatchesSimulation) {
@@ -105,25 +126,8 @@ TEST(RrsEstimator, VarianceModelMatchesSimulation) {
     const std::vector<std::vector<double>> configs = {{3, 0.4, 0.1}, {1, 1, 1}, {2, 5, 0.25}};
     Pcg32 rng(17, 19);
     for (const auto& s : configs) {
-        const int n = 400000;
-        double sum = 0;
-        std::vector<double> values(n);
-        for (int i = 0; i < n; ++i) {
-            values[i] = sampleEstimator(t, s, rng);
-            sum += values[i];
-        }
-        const double mean = sum / n;
-        double m2 = 0, m4 = 0;
-        for (double v : values) {
-            const double d2 = (v - mean) * (v - mean);
-            m2 += d2;
-            m4 += d2 * d2;
-        }
-        m2 /= n;
-        m4 /= n;
+        const auto [m2, se] = simulatedVariance(t, s, 400000, rng);
         const double predicted = toyVariance(t.problem, s, RrsMode::Joint);
-        // Standard error of the sample variance: sqrt((m4 - m2^2) / n).
-        const double se = std::sqrt((m4 - m2 * m2) / n);
         const double z = (m2 - predicted) / se;
         EXPECT_GT(test::twoSidedNormalP(z), kLevel)
             << "factors " << s[0] << "," << s[1] << "," << s[2] << ": variance " << m2
@@ -145,20 +149,7 @@ TEST(RrsEstimator, RoundingVarianceOfFractionalSplitting) {
     const std::vector<std::vector<double>> configs = {{1.5}, {2.3}, {4.75}};
     Pcg32 rng(23, 29);
     for (const auto& s : configs) {
-        const int n = 400000;
-        std::vector<double> values(n);
-        double sum = 0;
-        for (int i = 0; i < n; ++i) sum += values[i] = sampleEstimator(t, s, rng);
-        const double mean = sum / n;
-        double m2 = 0, m4 = 0;
-        for (double v : values) {
-            const double d2 = (v - mean) * (v - mean);
-            m2 += d2;
-            m4 += d2 * d2;
-        }
-        m2 /= n;
-        m4 /= n;
-        const double se = std::sqrt((m4 - m2 * m2) / n);
+        const auto [m2, se] = simulatedVariance(t, s, 400000, rng);
         const double withRounding = toyVariance(t.problem, s, RrsMode::JointWithRounding);
         const double z = (m2 - withRounding) / se;
         EXPECT_GT(test::twoSidedNormalP(z), kLevel)
