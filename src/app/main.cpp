@@ -166,7 +166,8 @@ struct CommonOptions {
         app->add_option(
                "--outlier-rejection", outlierRejection,
                "Camera samples with the largest error dropped per pass from V and C "
-               "(default: 0.001 % of the pixels, i.e. 10 at 1 Mpx and 0 below 50,000 pixels)")
+               "(default: 0.001 % of the pixels, i.e. 10 at 1 Mpx; kept fractional on small "
+               "images, 0.16 a pass at 128x128)")
             ->check(integerIn(0, 1 << 30, "a whole number of samples >= 0"));
         app->add_option("--memory-cap", memoryCapMiB,
                         "Statistics cache memory cap in MiB (default 24)")
