@@ -334,8 +334,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                                 {"direction_bins", r * r}});
             }
             result.stats["cache"]["medium_direction_bins"] = bins;
-            // What EARS-RRS' splitting factor read (--split-variance); no other method has
-            // a splitting factor that reads a variance.
+            // How EARS-RRS' splitting factor was made (--split-variance, --split-rounding); no
+            // other method has a splitting factor that reads a variance.
             if (policy->name().find("ears-rrs") != std::string::npos) {
                 result.stats["split_variance"] =
                     cache->params().withinVertexVariance ? "within" : "bin";
