@@ -22,8 +22,10 @@ public:
     // From earsStartDepth, at smooth vertices; 1 where the bin holds no samples yet.
     // Inline (below) so that integrators specialised on this class inline it.
     float factor(const VertexContext& ctx) const override;
-    // Rebuilds the cache and takes the image factor sqrt(C / V) of the finished iteration.
+    // Rebuilds the cache and takes the image factor sqrt(C / V) of the finished iteration,
+    // times RrsParams::imageFactorScale.
     void endIteration(double imageFactor) override;
+    // The factor the decisions use (scaled).
     double imageFactor() const { return imageFactor_; }
 
 private:

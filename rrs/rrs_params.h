@@ -62,6 +62,12 @@ struct RrsParams {
     // modelling the rounding was no more efficient in equal-cost renders of three scenes
     // (docs/performance.md).
     SplitRounding splitRounding = SplitRounding::Ignored;
+    // A constant multiplying EARS' image factor sqrt(C / V) in every decision
+    // (--image-factor-scale), for sensitivity studies: 1 is the fixed point of the paper;
+    // s scales every learned factor's q by s before clamping. The efficiency as a function of
+    // s tells whether EARS' global trade of variance against cost is where the fixed point
+    // puts it (docs/performance.md measures it).
+    double imageFactorScale = 1.0;
 };
 
 }  // namespace ears

@@ -104,6 +104,7 @@ struct CommonOptions {
     double cacheHistory = -1;
     std::string splitVariance;
     std::string splitRounding;
+    double imageFactorScale = 0;
     std::string lightSampling;
     std::string factorControl;
     std::string relativeError;
@@ -187,6 +188,10 @@ struct CommonOptions {
                         "whole number of continuations: 'ignore' (as the paper; the default) or "
                         "'model' (counts the variance it adds)")
             ->check(CLI::IsMember({"model", "ignore"}));
+        app->add_option("--image-factor-scale", imageFactorScale,
+                        "Multiplies the EARS methods' image factor sqrt(C/V) in every decision, "
+                        "for sensitivity studies (default 1, the paper's fixed point)")
+            ->check(finiteIn(1e-3, 1e3, "a factor from 0.001 to 1000"));
         app->add_option(
             "--integrator", integrator,
             "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
@@ -306,6 +311,7 @@ struct CommonOptions {
         if (cacheHistory >= 0) o.cacheHistory = cacheHistory;
         if (!splitVariance.empty()) o.withinVertexVariance = splitVariance == "within";
         if (!splitRounding.empty()) o.splitRoundingModelled = splitRounding == "model";
+        if (imageFactorScale > 0) o.imageFactorScale = imageFactorScale;
         if (!lightSampling.empty()) o.lightSampling = lightSampling;
         if (!factorControl.empty()) o.factorControl = factorControl;
         if (!relativeError.empty()) o.relativeError = relativeError;

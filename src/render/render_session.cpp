@@ -53,6 +53,13 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     if (options.splitRoundingModelled)
         p.splitRounding =
             *options.splitRoundingModelled ? SplitRounding::Modelled : SplitRounding::Ignored;
+    if (options.imageFactorScale) {
+        const double s = *options.imageFactorScale;
+        if (!(std::isfinite(s) && s > 0))
+            throw InputError("--image-factor-scale: expected a finite number > 0, got " +
+                             std::to_string(s));
+        p.imageFactorScale = s;
+    }
     if (options.earsStartDepth) {
         if (*options.earsStartDepth < 1)
             throw InputError("--ears-start-depth: expected a depth >= 1, got " +
@@ -303,6 +310,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         if (rrsName.find("ears") != std::string::npos) {
             result.stats["ears_start_depth"] = params.earsStartDepth;
             result.stats["ears_min_decision_samples"] = params.minDecisionSamples;
+            result.stats["image_factor_scale"] = params.imageFactorScale;
         }
         nlohmann::json cost = {{"mode", costModeName(ps.costModel.mode)},
                                {"per_lookup", ps.costModel.perLookup},

@@ -36,6 +36,7 @@ struct SessionOptions {
     std::optional<double> cacheHistory;         // weight of earlier iterations' cache statistics
     std::optional<bool> withinVertexVariance;   // --split-variance within (true) / bin (false)
     std::optional<bool> splitRoundingModelled;  // --split-rounding model (true) / ignore (false)
+    std::optional<double> imageFactorScale;     // --image-factor-scale (RrsParams)
     std::optional<uint64_t> seed;               // default: the scene's sampler seed
     std::optional<std::string> lightSampling;   // --light-sampling mis | nee | bsdf
     std::optional<std::string> factorControl;   // --factor-control guarded | paper

@@ -285,6 +285,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --spp 2.5", "whole number of samples"},
         {scene + " --relative-error mse", "relmse"},
         {scene + " --split-rounding exact", "model"},
+        {scene + " --image-factor-scale 0", "factor from 0.001 to 1000"},
         {scene + " --res 100000x100000", "2^28"},
         {"/dev/zero", "not a regular file"},
         {dir.string(), "directory"},
@@ -318,6 +319,11 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rrs --split-rounding model"), 0)
         << readText(log);
     EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["split_rounding"], "model");
+    // The EARS methods record the image factor's scale, 1 unless given.
+    EXPECT_EQ(capped["image_factor_scale"], 1.0) << capped.dump();
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rr --image-factor-scale 0.5"), 0)
+        << readText(log);
+    EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["image_factor_scale"], 0.5);
     // A reference with a NaN pixel is refused rather than judged against (relMSE read 1e30).
     Image nanReference(8, 8);
     nanReference.at(3, 4) = Rgb(std::nanf(""), 0.5f, 0.5f);

@@ -286,6 +286,42 @@ TEST(EarsPolicy, CompactDecisionTableMatchesTheFullEstimate) {
     EXPECT_GT(StatisticsCache::nodeBytes(false, true), StatisticsCache::nodeBytes(false, false));
 }
 
+// --image-factor-scale: the decisions use s times the image factor the iteration measured,
+// so every vertex's factor is the one the fixed point gives with that product.
+TEST(EarsPolicy, ImageFactorScaleMultipliesTheMeasuredFactor) {
+    RrsParams params = testParams();
+    params.imageFactorScale = 2.5;
+    EarsPolicy scaled(params, true);
+    EarsPolicy plain(testParams(), true);
+    Pcg32 rng(5, 9);
+    const Vec3 p(0.3f, 0.6f, 0.2f);
+    for (int iteration = 0; iteration <= params.pretrainIterations; ++iteration) {
+        for (EarsPolicy* policy : {&scaled, &plain}) {
+            policy->beginIteration(iteration);
+            Pcg32 values = rng;  // the same samples for both
+            for (int i = 0; i < 400; ++i) {
+                const float lr = 0.2f + values.nextFloat();
+                policy->record(vertex(p, 6, Rgb(1.0f)), Rgb(lr), Rgb(lr * lr), 1.5, 1);
+            }
+            policy->endIteration(1.9);
+        }
+        rng.nextFloat();
+    }
+    EXPECT_DOUBLE_EQ(plain.imageFactor(), 1.9);
+    EXPECT_DOUBLE_EQ(scaled.imageFactor(), 2.5 * 1.9);
+    int differ = 0;
+    for (float w : {0.02f, 0.1f, 0.5f, 2.0f}) {
+        const VertexContext ctx = vertex(p, 6, Rgb(w));
+        const BinEstimate e = plain.cache().lookup(VertexKind::Surface, p, ctx.direction);
+        ASSERT_TRUE(e.valid);
+        const float expected =
+            earsFactor(ctx.relativeWeight, e.factorR, e.factorS, 2.5 * 1.9, true, kClamp);
+        EXPECT_NEAR(scaled.factor(ctx), expected, std::ldexp(expected, -9) + 1e-7f) << w;
+        differ += scaled.factor(ctx) != plain.factor(ctx);
+    }
+    EXPECT_GT(differ, 0);
+}
+
 // Statistics too thin to trust: a bin with fewer than minDecisionSamples samples gives
 // factor 1, as an empty one does, and the learned factor once it has enough (issue 12,
 // heavy tails). The bin is the one of PretrainsWithClassicThenUsesTheCache below:
