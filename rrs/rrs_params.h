@@ -64,9 +64,10 @@ struct RrsParams {
     SplitRounding splitRounding = SplitRounding::Ignored;
     // A constant multiplying EARS' image factor sqrt(C / V) in every decision
     // (--image-factor-scale), for sensitivity studies: 1 is the fixed point of the paper;
-    // s scales every learned factor's q by s before clamping. The efficiency as a function of
-    // s tells whether EARS' global trade of variance against cost is where the fixed point
-    // puts it (docs/performance.md measures it).
+    // s multiplies both candidates of the fixed-point step, qS and qR (before the choice
+    // between them and the clamp). The efficiency as a function of s tells whether EARS'
+    // global trade of variance against cost is where the fixed point puts it
+    // (docs/performance.md measures it).
     double imageFactorScale = 1.0;
 };
 
