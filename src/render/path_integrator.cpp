@@ -6,6 +6,7 @@
 #include "render/integrator.h"
 #include "render/policy_specialisation.h"
 #include "render/rrs_vertex.h"
+#include "render/surface_bin_direction.h"
 #include "render/surface_lighting.h"
 #include "rrs/policy.h"
 #include "scene/scene.h"
@@ -63,10 +64,11 @@ public:
             return result;
         }
         // The first vertex's decision data load while the emission and auxiliaries are read.
-        const int64_t slot = learns_ && maxDepth_ > 1
-                                 ? policy_.prepareVertex(VertexKind::Surface, si.p, -si.wo,
-                                                         kSurfaceDirectionResolution)
-                                 : -1;
+        const int64_t slot =
+            learns_ && maxDepth_ > 1
+                ? policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
+                                        kSurfaceDirectionResolution)
+                : -1;
         if (si.shape->emitter && !settings_.hideEmitters)
             result.radiance += si.shape->emitter->radianceSurface(si, si.wo);
         if (in.wantAuxiliary) {
@@ -100,7 +102,7 @@ private:
 
         VertexContext ctx;
         ctx.position = si.p;
-        ctx.direction = -si.wo;
+        ctx.direction = surfaceBinDirection(si);
         ctx.kind = VertexKind::Surface;
         ctx.depth = prefix.depth;
         ctx.throughput = prefix.throughput;
@@ -154,10 +156,11 @@ private:
             return contribution;
         }
         // The next vertex's decision data load while its emission is evaluated.
-        const int64_t nextSlot = learns_ && scattersAgain
-                                     ? policy_.prepareVertex(VertexKind::Surface, next.p, wi,
-                                                             kSurfaceDirectionResolution)
-                                     : -1;
+        const int64_t nextSlot =
+            learns_ && scattersAgain
+                ? policy_.prepareVertex(VertexKind::Surface, next.p, surfaceBinDirection(next),
+                                        kSurfaceDirectionResolution)
+                : -1;
         if (next.shape->emitter)
             contribution += bs->weight * lighting_.hitRadianceMis(si.p, next, bs->pdf, useMis);
 

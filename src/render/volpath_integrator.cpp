@@ -16,6 +16,7 @@
 #include "render/integrator.h"
 #include "render/policy_specialisation.h"
 #include "render/rrs_vertex.h"
+#include "render/surface_bin_direction.h"
 #include "render/volume_lighting.h"
 #include "rrs/direction_bins.h"
 #include "rrs/policy.h"
@@ -115,9 +116,10 @@ private:
             // The surface vertex's decision data load during the medium walk (wasted, and
             // cheap, when the path scatters in the medium or crosses a null boundary).
             const int64_t surfaceSlot =
-                learns_ && hit ? policy_.prepareVertex(VertexKind::Surface, si.p, ray.d,
-                                                       kSurfaceDirectionResolution)
-                               : -1;
+                learns_ && hit
+                    ? policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
+                                            kSurfaceDirectionResolution)
+                    : -1;
             if (st.medium) {
                 const Medium& medium = *st.medium;
                 // Emission found on this segment belongs to a path of length depth + 1,
@@ -277,7 +279,7 @@ private:
         const bool smooth = bsdf.hasSmoothComponent();
         VertexContext ctx;
         ctx.position = si.p;
-        ctx.direction = -si.wo;
+        ctx.direction = surfaceBinDirection(si);
         ctx.kind = VertexKind::Surface;
         ctx.depth = vertexDepth;
         ctx.throughput = st.weights.beta / st.weights.rU.average();
