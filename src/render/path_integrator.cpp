@@ -102,7 +102,8 @@ private:
 
         VertexContext ctx;
         ctx.position = si.p;
-        ctx.direction = surfaceBinDirection(si);
+        // Only the statistics cache reads it (a virtual call the other methods skip).
+        ctx.direction = learns_ ? surfaceBinDirection(si) : -si.wo;
         ctx.kind = VertexKind::Surface;
         ctx.depth = prefix.depth;
         ctx.throughput = prefix.throughput;

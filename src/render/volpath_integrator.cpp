@@ -279,7 +279,8 @@ private:
         const bool smooth = bsdf.hasSmoothComponent();
         VertexContext ctx;
         ctx.position = si.p;
-        ctx.direction = surfaceBinDirection(si);
+        // Only the statistics cache reads it (a virtual call the other methods skip).
+        ctx.direction = learns_ ? surfaceBinDirection(si) : -si.wo;
         ctx.kind = VertexKind::Surface;
         ctx.depth = vertexDepth;
         ctx.throughput = st.weights.beta / st.weights.rU.average();
