@@ -17,7 +17,8 @@
 
 namespace ears {
 
-// Surface vertices: 4 x 4 bins, as the EARS authors.
+// Surface vertices: 4 x 4 bins, as the EARS authors (of the arriving direction, or of a
+// diffuse surface's side normal: render/surface_bin_direction.h).
 inline constexpr int kSurfaceDirectionResolution = 4;
 
 inline constexpr float kOneBinMaxAbsG = 0.2f;

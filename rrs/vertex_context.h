@@ -36,7 +36,9 @@ private:
 
 struct VertexContext {
     Vec3 position;
-    Vec3 direction;  // world direction of the ray arriving at the vertex (travel direction)
+    // What the direction bins bin by: the world direction of the ray arriving at the vertex
+    // (travel direction), or a diffuse surface's side normal (render/surface_bin_direction.h).
+    Vec3 direction;
     VertexKind kind = VertexKind::Surface;
     int depth = 1;       // 1 = first vertex seen from the camera
     Rgb throughput;      // absolute path weight from the camera to this vertex, already
