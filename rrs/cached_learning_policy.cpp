@@ -13,6 +13,7 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     c.historyWeight = params.cacheHistoryWeight;
     c.withinVertexVariance = params.withinVertexVariance;
     c.minDecisionSamples = params.minDecisionSamples;
+    c.adaptiveMediumPooling = params.adaptiveMediumPooling;
     return c;
 }
 

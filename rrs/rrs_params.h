@@ -52,6 +52,10 @@ struct RrsParams {
     // (issue 12, heavy tails). --ears-min-samples.
     uint64_t minDecisionSamples = 256;
     double cacheHistoryWeight = 1.0;  // see CacheParams::historyWeight
+    // Medium nodes choose between their direction bins and all directions pooled by which
+    // predicted their samples better (CacheParams::adaptiveMediumPooling;
+    // --medium-bin-pooling adaptive|off). docs/performance.md measures it.
+    bool adaptiveMediumPooling = true;
     // EARS-RRS' splitting variance: the pooled variance among the continuations of split
     // vertices (true, the default: docs/performance.md measures it 1.28x more efficient on
     // indirect-room and 1.5 % less on the EARS Cornell box) or the authors' bin variance

@@ -70,6 +70,12 @@ BinEstimate deriveEstimate(const BinTotals& t, const SplitTotals* split, int dep
 
 namespace {
 bool usable(const Bounds3& b) { return b.valid() && isFinite(b.lo) && isFinite(b.hi); }
+
+// E[Lr^2] of an estimate, the mean over the colour channels (what a pooling score compares).
+float secondMomentOf(const BinEstimate& e) {
+    if (!e.valid) return NAN;
+    return (e.factorR[0] + e.factorR[1] + e.factorR[2]) / 3.0f * e.meanCost;
+}
 }  // namespace
 
 StatisticsCache::StatisticsCache(const CacheParams& params) : params_(params) {
@@ -108,7 +114,15 @@ void StatisticsCache::buildInitialTree() {
     decltype(derived_)().swap(derived_);
     decltype(resolved_)().swap(resolved_);
     decltype(decisions_)().swap(decisions_);
+    decltype(pooling_)().swap(pooling_);
+    decltype(pooledEstimates_)().swap(pooledEstimates_);
     for (int k = 0; k < kKindCount; ++k) {
+        if (params_.adaptiveMediumPooling) {
+            PoolingState state;
+            state.directional.fill(NAN);
+            state.pooled = NAN;
+            pooling_.push_back(state);
+        }
         nodes_.emplace_back();
         nodes_.back().bounds = kindBounds_[size_t(k)];
         tree_.push_back({kindBounds_[size_t(k)].center(), -1});
@@ -122,6 +136,7 @@ void StatisticsCache::buildInitialTree() {
             if (params_.mediumVertices || k != root(VertexKind::Medium)) collectLeaves(k, leaves);
         if (bytesFor(nodes_.size() + 8 * leaves.size()) > params_.memoryCapBytes) break;
         tree_.reserve(tree_.size() + 8 * leaves.size());
+        if (params_.adaptiveMediumPooling) pooling_.reserve(pooling_.size() + 8 * leaves.size());
         for (int leaf : leaves) split(leaf);
     }
     params_.presplitDepth = level;
@@ -355,6 +370,12 @@ uint64_t StatisticsCache::contentHash() const {
         f.add(e.depth);
     }
     for (const BinDecision& d : decisions_) f.add(d);
+    for (const PoolingState& p : pooling_) {
+        for (float d : p.directional) f.add(d);
+        f.add(p.pooled);
+        f.add(p.score);
+        f.add(uint8_t(p.pooling));
+    }
     return f.h;
 }
 
@@ -365,7 +386,7 @@ BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position, const
 
 void StatisticsCache::resolve(
     int node, std::array<const BinEstimate*, kBinCount> best,
-    const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived) {
+    const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived, bool choosePooling) {
     const Node& n = nodes_[node];
     const double usable = double(params_.usableThreshold);
     // The root itself is never used; its children are the coarsest level used, whatever
@@ -375,15 +396,34 @@ void StatisticsCache::resolve(
             const BinEstimate& e = derived[size_t(node) * kBinCount + b];
             if (n.depth == 1 || (e.valid && e.count >= usable)) best[b] = &e;
         }
+        if (choosePooling) {
+            // What each choice would decide from in the next iteration, for its score; the
+            // pooled estimate is a candidate once it is usable.
+            PoolingState& state = pooling_[size_t(node)];
+            const BinEstimate& pooled = pooledEstimates_[size_t(node)];
+            const bool pooledUsable = pooled.valid && pooled.count >= usable;
+            for (int b = 0; b < kBinCount; ++b)
+                state.directional[size_t(b)] = best[b] ? secondMomentOf(*best[b]) : NAN;
+            state.pooled = pooledUsable ? secondMomentOf(pooled) : NAN;
+            // Without evidence (a score of zero) the bins decide, as at surfaces.
+            state.pooling = pooledUsable && state.score < 0;
+            if (state.pooling) best.fill(&pooled);
+        }
     }
     const int first = tree_[node].firstChild;
     if (first < 0) {
         for (int b = 0; b < kBinCount; ++b)
             resolved_[size_t(node) * kBinCount + b] =
                 best[b] != nullptr ? *best[b] : derived[size_t(node) * kBinCount + b];
+        if (choosePooling) {
+            const BinEstimate* pooledFirst = pooledEstimates_.data();
+            const BinEstimate* pooledEnd = pooledFirst + pooledEstimates_.size();
+            for (int b = 0; b < kBinCount; ++b)
+                if (best[b] >= pooledFirst && best[b] < pooledEnd) ++pooledLeafBins_;
+        }
         return;
     }
-    for (int i = 0; i < 8; ++i) resolve(first + i, best, derived);
+    for (int i = 0; i < 8; ++i) resolve(first + i, best, derived, choosePooling);
 }
 
 void StatisticsCache::accumulate(int node) {
@@ -414,7 +454,8 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 }
 
 size_t StatisticsCache::bytesFor(size_t nodes) const {
-    return nodes * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_) +
+    return nodes * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_,
+                             params_.adaptiveMediumPooling) +
            gridBytes() + splatLogBytes(threads_);
 }
 
@@ -429,6 +470,13 @@ void StatisticsCache::split(int node) {
         child.bounds.lo = Vec3(i & 1 ? c.x : b.lo.x, i & 2 ? c.y : b.lo.y, i & 4 ? c.z : b.lo.z);
         child.bounds.hi = Vec3(i & 1 ? b.hi.x : c.x, i & 2 ? b.hi.y : c.y, i & 4 ? b.hi.z : c.z);
         tree_.push_back({child.bounds.center(), -1});
+        if (params_.adaptiveMediumPooling) {
+            PoolingState state;
+            state.directional.fill(NAN);
+            state.pooled = NAN;
+            state.pooling = pooling_[size_t(node)].pooling;
+            pooling_.push_back(state);
+        }
     }
 }
 
@@ -438,19 +486,39 @@ void StatisticsCache::rebuild() {
         growExactly(splitTraining_, nodes_.size() * kBinCount);
         growExactly(splitTotals_, nodes_.size() * kBinCount);
     }
+    // The medium nodes' totals before this iteration, for the pooling scores.
+    const bool pooling = params_.adaptiveMediumPooling && params_.mediumVertices;
+    std::vector<int> mediumNodes;
+    std::vector<std::array<BinSecondMoment, kBinCount>> before;
+    if (pooling) {
+        collectSubtree(root(VertexKind::Medium), mediumNodes);
+        before.resize(mediumNodes.size());
+        // flushThreadBins() scales the earlier samples by the history weight.
+        for (size_t i = 0; i < mediumNodes.size(); ++i)
+            before[i] = secondMoments(mediumNodes[i], params_.historyWeight);
+    }
     flushThreadBins();
     for (int k = 0; k < kKindCount; ++k) accumulate(k);
+    if (pooling) scorePooling(mediumNodes, before);
 
     // Leaves whose busiest bin passed the split threshold; the busiest split first, so that
     // the memory cap, when it bites, keeps the resolution where the samples are.
+    // A pooling medium leaf decides from all its samples: they count as one bin.
     std::vector<std::pair<double, int>> candidates;
-    std::vector<int> leaves;
-    for (int k = 0; k < kKindCount; ++k) collectLeaves(k, leaves);
-    for (int leaf : leaves) {
-        if (nodes_[leaf].depth >= params_.maxDepth) continue;
-        double busiest = 0;
-        for (const BinTotals& t : nodes_[leaf].totals) busiest = std::max(busiest, t.count);
-        if (busiest >= double(params_.splitThreshold)) candidates.emplace_back(busiest, leaf);
+    for (int k = 0; k < kKindCount; ++k) {
+        std::vector<int> leaves;
+        collectLeaves(k, leaves);
+        for (int leaf : leaves) {
+            if (nodes_[leaf].depth >= params_.maxDepth) continue;
+            double busiest = 0, all = 0;
+            for (const BinTotals& t : nodes_[leaf].totals) {
+                busiest = std::max(busiest, t.count);
+                all += t.count;
+            }
+            if (pooling && k == root(VertexKind::Medium) && pooling_[size_t(leaf)].pooling)
+                busiest = all;
+            if (busiest >= double(params_.splitThreshold)) candidates.emplace_back(busiest, leaf);
+        }
     }
     std::sort(candidates.begin(), candidates.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -462,10 +530,26 @@ void StatisticsCache::rebuild() {
            bytesFor(nodes_.size() + 8 * (splits + 1)) <= params_.memoryCapBytes)
         ++splits;
     tree_.reserve(tree_.size() + 8 * splits);
+    if (params_.adaptiveMediumPooling) pooling_.reserve(pooling_.size() + 8 * splits);
     for (size_t i = 0; i < splits; ++i) split(candidates[i].second);
 
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
     growExactly(derived_, nodes_.size() * kBinCount);
+    if (pooling) {
+        growExactly(pooledEstimates_, nodes_.size());
+        parallelFor(nodes_.size(), [&](size_t i) {
+            BinTotals all;
+            SplitTotals allWithin;
+            for (int b = 0; b < kBinCount; ++b) {
+                all.add(nodes_[i].totals[b]);
+                const size_t slot = i * kBinCount + size_t(b);
+                if (slot < splitTotals_.size()) allWithin.add(splitTotals_[slot]);
+            }
+            const bool within = (i + 1) * kBinCount <= splitTotals_.size();
+            pooledEstimates_[i] =
+                deriveEstimate(all, within ? &allWithin : nullptr, nodes_[i].depth, params_);
+        });
+    }
     parallelFor(nodes_.size(), [&](size_t i) {
         for (int b = 0; b < kBinCount; ++b) {
             // Children split off in this rebuild have no within-vertex sums yet.
@@ -476,7 +560,12 @@ void StatisticsCache::rebuild() {
     });
     // resolve() writes every leaf's entries; interior entries are never read.
     growExactly(resolved_, nodes_.size() * kBinCount);
-    for (int k = 0; k < kKindCount; ++k) resolve(k, {}, derived_);
+    pooledLeafBins_ = 0;
+    for (int k = 0; k < kKindCount; ++k)
+        resolve(k, {}, derived_, pooling && k == root(VertexKind::Medium));
+    if (pooling)
+        pooledMediumBinFraction_ =
+            double(pooledLeafBins_) / double(leafCount(VertexKind::Medium) * kBinCount);
     if (params_.earsDecisions) {
         growExactly(decisions_, resolved_.size());
         parallelFor(resolved_.size(), [&](size_t i) {
@@ -502,18 +591,52 @@ Bounds3 StatisticsCache::leafBounds(VertexKind kind, const Vec3& position) const
     return nodes_[findLeaf(kind, position)].bounds;
 }
 
+void StatisticsCache::collectSubtree(int node, std::vector<int>& nodes) const {
+    nodes.push_back(node);
+    if (tree_[node].firstChild < 0) return;
+    for (int i = 0; i < 8; ++i) collectSubtree(tree_[node].firstChild + i, nodes);
+}
+
+std::array<BinSecondMoment, StatisticsCache::kBinCount> StatisticsCache::secondMoments(
+    int node, double weight) const {
+    std::array<BinSecondMoment, kBinCount> moments;
+    for (int b = 0; b < kBinCount; ++b) {
+        const BinTotals& t = nodes_[size_t(node)].totals[size_t(b)];
+        moments[size_t(b)] = {t.count * weight,
+                              (t.sumSq[0] + t.sumSq[1] + t.sumSq[2]) / 3.0 * weight};
+    }
+    return moments;
+}
+
+void StatisticsCache::scorePooling(
+    const std::vector<int>& nodes,
+    const std::vector<std::array<BinSecondMoment, kBinCount>>& before) {
+    parallelFor(nodes.size(), [&](size_t i) {
+        PoolingState& state = pooling_[size_t(nodes[i])];
+        std::array<BinSecondMoment, kBinCount> iteration = secondMoments(nodes[i]);
+        for (int b = 0; b < kBinCount; ++b) {
+            iteration[size_t(b)].count -= before[i][size_t(b)].count;
+            iteration[size_t(b)].sumSq -= before[i][size_t(b)].sumSq;
+        }
+        state.score = state.score * params_.historyWeight +
+                      poolingScoreChange(state.directional, state.pooled, iteration);
+    });
+}
+
 size_t StatisticsCache::leafCount(VertexKind kind) const {
     std::vector<int> leaves;
     collectLeaves(root(kind), leaves);
     return leaves.size();
 }
 
-size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions, int threads) {
+size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions, int threads,
+                                  bool adaptiveMediumPooling) {
     const size_t within = withinVertexVariance ? 2 * kBinCount * sizeof(SplitTotals) : 0;
+    const size_t pooling = adaptiveMediumPooling ? sizeof(PoolingState) + sizeof(BinEstimate) : 0;
     const size_t decisions = earsDecisions ? kBinCount * sizeof(BinDecision) : 0;
     // resolved_ and derived_ hold one estimate per bin each.
     const size_t estimates = 2 * kBinCount * sizeof(BinEstimate);
-    return sizeof(Node) + sizeof(TraversalNode) + estimates + within + decisions +
+    return sizeof(Node) + sizeof(TraversalNode) + estimates + within + decisions + pooling +
            size_t(std::max(threads, 0)) * threadBinBytes(withinVertexVariance);
 }
 
@@ -527,8 +650,8 @@ size_t StatisticsCache::threadBinBytes(bool withinVertexVariance) {
 }
 
 size_t StatisticsCache::memoryBytes() const {
-    size_t bytes =
-        nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, 0);
+    size_t bytes = nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, 0,
+                                             params_.adaptiveMediumPooling);
     // The splat bins as allocated (each thread grows its own on demand).
     for (const ThreadSplats& t : threadBins_)
         bytes += t.bins.capacity() * sizeof(BinTotals) +

@@ -20,7 +20,9 @@
 // equal-area bins of the arriving direction, at a resolution that suits the medium's
 // phase function (rrs/direction_bins.h): an isotropic medium's in-scattered radiance does
 // not depend on the arriving direction, so one bin pools all its samples (16x the samples
-// per bin); a forward- or back-scattering one needs more bins as its lobe narrows.
+// per bin); a forward- or back-scattering one needs more bins as its lobe narrows. With
+// CacheParams::adaptiveMediumPooling each medium node also chooses, by how well each
+// predicted its samples, between its bins and all its directions pooled.
 #pragma once
 
 #include <array>
@@ -38,6 +40,7 @@
 #include "core/process_group.h"
 #include "core/rgb.h"
 #include "core/vec.h"
+#include "rrs/direction_pooling.h"
 #include "rrs/vertex_context.h"
 
 namespace ears {
@@ -71,6 +74,11 @@ struct CacheParams {
     bool earsDecisions = false;
     // A decision (BinDecision) is valid only for a bin of at least this many samples.
     uint64_t minDecisionSamples = 0;
+    // Medium nodes choose, from how well each predicted their next samples, between their
+    // direction bins (with the coarser nodes' bins where theirs are thin) and the estimate
+    // of all directions pooled (rrs/direction_pooling.h). False: every bin decides from
+    // its own samples or a coarser node's, as at surfaces.
+    bool adaptiveMediumPooling = false;
 };
 
 // Sums of one bin (double accumulators), one cache line each so that an add touches one.
@@ -243,6 +251,10 @@ public:
     Bounds3 leafBounds(VertexKind kind, const Vec3& position) const;
     size_t nodeCount() const { return nodes_.size(); }
     size_t leafCount(VertexKind kind) const;
+    // The fraction of the medium leaves' direction bins whose decisions read a pooled
+    // estimate, their leaf's or a coarser node's (CacheParams::adaptiveMediumPooling), as of
+    // the last rebuild.
+    double pooledMediumBinFraction() const { return pooledMediumBinFraction_; }
     // Everything the cache allocates: the nodes, the derived tables, the descent grid and
     // every render thread's splat bins.
     size_t memoryBytes() const;
@@ -252,7 +264,7 @@ public:
     // Bytes per node counted against the memory cap (the within-vertex sums add to it),
     // including one set of splat bins per render thread.
     static size_t nodeBytes(bool withinVertexVariance = false, bool earsDecisions = false,
-                            int threads = 1);
+                            int threads = 1, bool adaptiveMediumPooling = false);
     // One render thread's splat bins of one node.
     static size_t threadBinBytes(bool withinVertexVariance);
     // The logs of pending splats of `threads` render threads (one batch each).
@@ -324,8 +336,16 @@ private:
     void split(int node);
     void accumulate(int node);
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
-                 const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived);
+                 const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived,
+                 bool choosePooling);
     void collectLeaves(int node, std::vector<int>& leaves) const;
+    void collectSubtree(int node, std::vector<int>& nodes) const;
+    // adaptiveMediumPooling: adds the iteration's samples of the medium nodes `nodes`
+    // (their totals now, minus `before`, the totals they had, as decayed) to their scores.
+    void scorePooling(const std::vector<int>& nodes,
+                      const std::vector<std::array<BinSecondMoment, kBinCount>>& before);
+    // A node's totals as second moments (the mean of Lr^2 over the colour channels).
+    std::array<BinSecondMoment, kBinCount> secondMoments(int node, double weight = 1.0) const;
     // The roots and the uniform pre-split that fits under the memory cap.
     void buildInitialTree();
 
@@ -355,6 +375,19 @@ private:
     // node * kBinCount + bin; empty unless params_.withinVertexVariance, so that the default
     // cache pays neither their memory nor their adds.
     std::vector<SplitTotals> splitTraining_, splitTotals_;
+    // With adaptiveMediumPooling, per node (only medium nodes use them): the choice between
+    // its direction bins and its pooled estimate (rrs/direction_pooling.h), and that
+    // pooled estimate. A new child starts with its parent's choice and a score of zero.
+    struct PoolingState {
+        std::array<float, kBinCount> directional;  // what each bin decided from: E[Lr^2]
+        float pooled;                              // the pooled E[Lr^2]; NaN: not usable
+        double score = 0;                          // > 0: the bins predicted better
+        bool pooling = false;                      // decisions read the pooled estimate
+    };
+    std::vector<PoolingState> pooling_;
+    std::vector<BinEstimate, HugePageAllocator<BinEstimate>> pooledEstimates_;
+    double pooledMediumBinFraction_ = 0;
+    size_t pooledLeafBins_ = 0;  // resolve()'s count for pooledMediumBinFraction_
     // Per-thread splat buffers; native thread-local storage keys (ets_key_per_instance)
     // make local() a TLS read rather than a hash lookup, since it runs once per vertex.
     tbb::enumerable_thread_specific<ThreadSplats, tbb::cache_aligned_allocator<ThreadSplats>,

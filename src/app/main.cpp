@@ -109,6 +109,7 @@ struct CommonOptions {
     std::string factorControl;
     std::string relativeError;
     int mediumBins = 0;
+    std::string mediumBinPooling;
     std::string cost;
     long long minIterationSamples = 0;
     int earsStartDepth = 0;
@@ -239,6 +240,12 @@ struct CommonOptions {
                         "(default: by the medium's phase function, 1 for |g| <= 0.2, 4 up to "
                         "0.3, 16 beyond)")
             ->check(CLI::IsMember({1, 4, 16}));
+        app->add_option("--medium-bin-pooling", mediumBinPooling,
+                        "'adaptive' (the default): each medium node of the statistics cache "
+                        "decides from its direction bins or from all its directions pooled, "
+                        "whichever predicted its samples better; 'off': from its bins (or a "
+                        "coarser node's), as at surfaces")
+            ->check(CLI::IsMember({"adaptive", "off"}));
         app->add_option("--light-sampling", lightSampling,
                         "Direct-light estimators: 'mis' (the default), or one strategy alone "
                         "as a self-check: 'nee' (light sampling) or 'bsdf' (BSDF and phase "
@@ -316,6 +323,7 @@ struct CommonOptions {
         if (!factorControl.empty()) o.factorControl = factorControl;
         if (!relativeError.empty()) o.relativeError = relativeError;
         if (mediumBins > 0) o.mediumBins = mediumBins;
+        if (!mediumBinPooling.empty()) o.adaptiveMediumPooling = mediumBinPooling == "adaptive";
         if (!cost.empty()) o.cost = cost;
         if (minIterationSamples > 0) o.minIterationSamples = minIterationSamples;
         if (earsStartDepth > 0) o.earsStartDepth = earsStartDepth;

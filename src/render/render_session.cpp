@@ -67,6 +67,8 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
         p.earsStartDepth = *options.earsStartDepth;
     }
     if (options.earsMinSamples) p.minDecisionSamples = *options.earsMinSamples;
+    if (options.adaptiveMediumPooling) p.adaptiveMediumPooling = *options.adaptiveMediumPooling;
+    if (options.cacheUsableThreshold) p.usableThreshold = *options.cacheUsableThreshold;
     p.sceneBounds = scene.bounds();
     p.mediaBounds = scene.mediaBounds();
     // Invalid exactly when no medium is ever entered: no medium vertex can occur.
@@ -342,6 +344,9 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                                 {"direction_bins", r * r}});
             }
             result.stats["cache"]["medium_direction_bins"] = bins;
+            result.stats["cache"]["medium_bin_pooling"] =
+                cache->params().adaptiveMediumPooling ? "adaptive" : "off";
+            result.stats["cache"]["pooled_medium_bin_fraction"] = cache->pooledMediumBinFraction();
             // How EARS-RRS' splitting factor was made (--split-variance, --split-rounding); no
             // other method has a splitting factor that reads a variance.
             if (policy->name().find("ears-rrs") != std::string::npos) {

@@ -42,6 +42,7 @@ struct SessionOptions {
     std::optional<std::string> factorControl;   // --factor-control guarded | paper
     std::optional<std::string> relativeError;   // --relative-error relmse | offset
     std::optional<int> mediumBins;              // --medium-bins 1 | 4 | 16 (default: by phase)
+    std::optional<bool> adaptiveMediumPooling;  // --medium-bin-pooling adaptive | off
     std::optional<std::string> cost;            // --cost rays | work
     // --min-iteration-samples: the fewest camera samples of a learning iteration under an
     // spp budget (default kMinIterationSamples, render/learning_render.h).
@@ -50,9 +51,12 @@ struct SessionOptions {
     // authors' 1).
     std::optional<int> earsStartDepth;
     std::optional<uint64_t> earsMinSamples;  // RrsParams::minDecisionSamples
-    CheckpointRequest checkpoints;           // --checkpoints: images at these times
-    int threads = 0;                         // for the report; the caller sets TBB's limit
-    bool auxiliary = false;                  // albedo + normal layers
+    // The samples a statistics-cache bin needs to be used (RrsParams::usableThreshold): for
+    // tests, whose small renders would otherwise decide from the coarsest nodes only.
+    std::optional<uint64_t> cacheUsableThreshold;
+    CheckpointRequest checkpoints;  // --checkpoints: images at these times
+    int threads = 0;                // for the report; the caller sets TBB's limit
+    bool auxiliary = false;         // albedo + normal layers
     bool varianceLayer = false;
     bool factorMaps = false;  // false-colour RRS factor maps at depths 1..3
     bool progress = false;    // progress bar on stderr

@@ -286,6 +286,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --relative-error mse", "relmse"},
         {scene + " --split-rounding exact", "model"},
         {scene + " --image-factor-scale 0", "factor from 0.001 to 1000"},
+        {scene + " --medium-bin-pooling sometimes", "adaptive"},
         {scene + " --res 100000x100000", "2^28"},
         {"/dev/zero", "not a regular file"},
         {dir.string(), "directory"},
@@ -324,6 +325,13 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rr --image-factor-scale 0.5"), 0)
         << readText(log);
     EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["image_factor_scale"], 0.5);
+    // The cache records whether its medium nodes choose their pooling, adaptively by default.
+    EXPECT_EQ(capped["cache"]["medium_bin_pooling"], "adaptive") << capped.dump();
+    EXPECT_EQ(capped["cache"]["pooled_medium_bin_fraction"], 0.0) << "a scene without media";
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs adrrs --medium-bin-pooling off"), 0)
+        << readText(log);
+    EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["cache"]["medium_bin_pooling"],
+              "off");
     // A reference with a NaN pixel is refused rather than judged against (relMSE read 1e30).
     Image nanReference(8, 8);
     nanReference.at(3, 4) = Rgb(std::nanf(""), 0.5f, 0.5f);

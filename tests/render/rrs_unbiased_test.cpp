@@ -74,11 +74,13 @@ struct Variant {
     bool withinVertexVariance;            // --split-variance within
     const char* relativeError = nullptr;  // --relative-error (null: the default)
     bool splitRoundingModelled = false;   // --split-rounding model
+    uint64_t usableThreshold = 0;         // the cache's (0: the default)
 };
 
 // What the variants did at each kind of vertex, summed over their runs.
 struct KindActivity {
     double split[2] = {0, 0}, killed[2] = {0, 0};
+    double pooledBinFraction = 0;  // of the cache's medium leaves, summed over the runs
 };
 
 // Renders `runs` independent images per variant and t-tests every pixel and channel
@@ -99,7 +101,10 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
                      (variant.relativeError
                           ? std::string(" (relative error ") + variant.relativeError + ")"
                           : std::string()) +
-                     (variant.splitRoundingModelled ? " (rounding modelled)" : ""));
+                     (variant.splitRoundingModelled ? " (rounding modelled)" : "") +
+                     (variant.usableThreshold > 0
+                          ? " (usable at " + std::to_string(variant.usableThreshold) + " samples)"
+                          : std::string()));
         std::vector<double> sum(size_t(pixels), 0.0), sumSq(size_t(pixels), 0.0);
         double splitVertices = 0, killedVertices = 0;
         KindActivity kinds;
@@ -115,8 +120,12 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             // budgets the default threshold would leave most vertices at factor 1, and
             // the test is of the decisions' unbiasedness.
             options.earsMinSamples = 0;
+            if (variant.usableThreshold > 0) options.cacheUsableThreshold = variant.usableThreshold;
             options.seed = uint64_t(k) + 1;
             const SessionResult r = runRenderSession(scene, options, nullptr);
+            if (r.stats.contains("cache"))
+                kinds.pooledBinFraction +=
+                    r.stats["cache"].value("pooled_medium_bin_fraction", 0.0);
             splitVertices += double(r.run.counters.splitVertices());
             killedVertices += double(r.run.counters.killedVertices());
             for (int kind = 0; kind < 2; ++kind) {
@@ -266,14 +275,25 @@ TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
   </medium>
   <shape type="sphere"><point name="center" x="0" y="-0.4" z="0"/><float name="radius" value="0.5"/>
     <bsdf type="null"/><ref name="interior" id="glow"/></shape>)");
-    const std::vector<Variant> variants = {
-        {"ears-rrs", false}, {"classic/ears-rrs", false}, {"ears-rrs/classic", false}};
+    // The last variant makes bins usable at 50 samples: at this budget the grid's medium
+    // nodes then choose between their bins and all directions pooled
+    // (rrs/direction_pooling.h), and most of them pool, so its images test pooled decisions.
+    const std::vector<Variant> variants = {{"ears-rrs", false},
+                                           {"classic/ears-rrs", false},
+                                           {"ears-rrs/classic", false},
+                                           {"ears-rrs", true, nullptr, false, 50}};
     for (const std::string& xml : {grid, glow}) {
         auto scene = test::sceneFromXml(xml);
         ASSERT_TRUE(scene->hasMedia());
         std::vector<KindActivity> activity;
         expectAgreesWithReference(*scene, 20000, variants, 16, 256, &activity);
         expectMediumVerticesWereDecided(variants, activity);
+        // No node of these small renders has a usable pooled estimate at the default
+        // threshold; the isotropic glow has one bin, which pooling would not change.
+        EXPECT_EQ(activity.front().pooledBinFraction, 0);
+        if (xml == grid) {
+            EXPECT_GT(activity.back().pooledBinFraction / 16, 0.1) << "mean over the runs";
+        }
     }
 }
 

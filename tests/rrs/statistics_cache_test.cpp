@@ -659,6 +659,106 @@ TEST(StatisticsCache, TheMediumRootCoversTheMediaBounds) {
     EXPECT_EQ(plain.rootBounds(VertexKind::Medium).hi, kBounds.hi);
 }
 
+// Adaptive pooling (rrs/direction_pooling.h). Two leaves of one depth-2 node, 16 x 50
+// samples of every direction at each per iteration: their pooled estimates are usable
+// from the first rebuild (usable threshold 600), their bins not for 12 iterations, so the
+// bins decide from the coarser nodes, which mix the two leaves.
+struct PoolingScene {
+    static constexpr int kPerBin = 50;
+    Vec3 a, b;  // in the lowest and the highest leaf of one depth-2 node
+    PoolingScene() {
+        const Vec3 cell = kBounds.extent() / 8.0f;
+        a = kBounds.lo + cell * 0.5f;
+        b = kBounds.lo + cell * 1.5f;
+    }
+    static CacheParams params() {
+        CacheParams p = noSplitParams();
+        p.usableThreshold = 600;
+        p.adaptiveMediumPooling = true;
+        return p;
+    }
+    // One direction per bin (the centre of its cell) at a point, with Lr = value(d).
+    template <class Value>
+    static void splatAllDirections(StatisticsCache& cache, VertexKind kind, const Vec3& p,
+                                   Value value) {
+        for (int bin = 0; bin < StatisticsCache::kBinCount; ++bin) {
+            const float z = -1.0f + 2.0f * (float(bin / 4) + 0.5f) / 4.0f;
+            const float phi = 2.0f * float(M_PI) * (float(bin % 4) + 0.5f) / 4.0f;
+            const float r = std::sqrt(1.0f - z * z);
+            const Vec3 d(r * std::cos(phi), r * std::sin(phi), z);
+            const float v = value(d);
+            for (int i = 0; i < kPerBin; ++i) cache.splat(kind, p, d, Rgb(v), Rgb(v * v), 1.0, 1);
+        }
+    }
+};
+
+// Where the radiance varies in space but not with direction, the pooled estimate of a
+// leaf predicts its samples and the coarser bins do not: the leaf pools and decides from
+// its own samples. Surface nodes never pool.
+TEST(StatisticsCache, AdaptivePoolingFollowsSpaceWhenDirectionsCarryNothing) {
+    const PoolingScene scene;
+    StatisticsCache cache(PoolingScene::params());
+    for (int iteration = 0; iteration < 4; ++iteration) {
+        for (VertexKind kind : {VertexKind::Medium, VertexKind::Surface}) {
+            PoolingScene::splatAllDirections(cache, kind, scene.a,
+                                             [](const Vec3&) { return 1.0f; });
+            PoolingScene::splatAllDirections(cache, kind, scene.b,
+                                             [](const Vec3&) { return 10.0f; });
+        }
+        cache.rebuild();
+    }
+    // Leaves a and b pool, of the 512 leaves' bins.
+    EXPECT_DOUBLE_EQ(cache.pooledMediumBinFraction(), 2.0 / 512.0);
+    for (const Vec3& d : {Vec3(0, 0, 1), Vec3(0.6f, -0.8f, 0)}) {
+        const BinEstimate a = cache.lookup(VertexKind::Medium, scene.a, d);
+        EXPECT_EQ(a.depth, 3);
+        EXPECT_EQ(a.count, 4.0 * 16 * PoolingScene::kPerBin);
+        EXPECT_NEAR(a.factorR.r, 1.0, 1e-5);  // E[Lr^2] / cost of leaf a alone
+        EXPECT_NEAR(cache.lookup(VertexKind::Medium, scene.b, d).factorR.r, 100.0, 1e-3);
+        // The same samples at surfaces: the bins of the coarser node that mixes the leaves.
+        const BinEstimate surface = cache.lookup(VertexKind::Surface, scene.a, d);
+        EXPECT_LT(surface.depth, 3);
+        EXPECT_NEAR(surface.factorR.r, (1.0 + 100.0) / 2.0, 1e-3);
+    }
+}
+
+// Where the radiance follows the direction and not the position, the coarser nodes' bins
+// predict the samples and the pooled estimate does not: the leaves keep the bins.
+TEST(StatisticsCache, AdaptivePoolingKeepsBinsThatCarryTheDirection) {
+    const PoolingScene scene;
+    StatisticsCache cache(PoolingScene::params());
+    const auto byDirection = [](const Vec3& d) { return d.z > 0 ? 1.0f : 10.0f; };
+    for (int iteration = 0; iteration < 4; ++iteration) {
+        PoolingScene::splatAllDirections(cache, VertexKind::Medium, scene.a, byDirection);
+        PoolingScene::splatAllDirections(cache, VertexKind::Medium, scene.b, byDirection);
+        cache.rebuild();
+    }
+    EXPECT_EQ(cache.pooledMediumBinFraction(), 0.0);
+    for (const Vec3& p : {scene.a, scene.b}) {
+        EXPECT_NEAR(cache.lookup(VertexKind::Medium, p, Vec3(0, 0, 1)).factorR.r, 1.0, 1e-5);
+        EXPECT_NEAR(cache.lookup(VertexKind::Medium, p, Vec3(0, 0, -1)).factorR.r, 100.0, 1e-3);
+    }
+}
+
+// Without adaptive pooling a medium node never pools, and the cache counts no pooling state.
+TEST(StatisticsCache, WithoutAdaptivePoolingMediumBinsDecideAlone) {
+    const PoolingScene scene;
+    CacheParams params = PoolingScene::params();
+    params.adaptiveMediumPooling = false;
+    StatisticsCache cache(params);
+    for (int iteration = 0; iteration < 4; ++iteration) {
+        PoolingScene::splatAllDirections(cache, VertexKind::Medium, scene.a,
+                                         [](const Vec3&) { return 1.0f; });
+        PoolingScene::splatAllDirections(cache, VertexKind::Medium, scene.b,
+                                         [](const Vec3&) { return 10.0f; });
+        cache.rebuild();
+    }
+    EXPECT_EQ(cache.pooledMediumBinFraction(), 0.0);
+    EXPECT_NEAR(cache.lookup(VertexKind::Medium, scene.a, Vec3(0, 0, 1)).factorR.r, 50.5, 1e-3);
+    EXPECT_LT(StatisticsCache::nodeBytes(false, false, 1, false),
+              StatisticsCache::nodeBytes(false, false, 1, true));
+}
+
 // The memory the cache reports counts the render threads' splat bins once they exist.
 TEST(StatisticsCache, MemoryCountsTheThreadsSplatBins) {
     StatisticsCache cache(noSplitParams());
