@@ -13,7 +13,9 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     c.historyWeight = params.cacheHistoryWeight;
     c.withinVertexVariance = params.withinVertexVariance;
     c.minDecisionSamples = params.minDecisionSamples;
-    c.adaptiveMediumPooling = params.adaptiveMediumPooling;
+    // A scene without media has no medium node to pool: it pays neither the memory nor the
+    // scoring.
+    c.adaptiveMediumPooling = params.adaptiveMediumPooling && params.mediumVertices;
     return c;
 }
 

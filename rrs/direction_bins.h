@@ -10,7 +10,8 @@
 // into one bin loses at most 5 % of the efficiency for |g| <= 0.2, and 2 x 2 bins lose at most
 // 5 % for |g| <= 0.3 (tests/rrs/direction_bins_test.cpp computes the losses and checks the
 // thresholds against them). Real lighting is more diffuse than one directional light, so
-// the losses there are smaller.
+// the losses there are smaller. These are the bins medium vertices splat into; each medium
+// node of the cache may still decide from all of them pooled (rrs/direction_pooling.h).
 #pragma once
 
 #include <cmath>

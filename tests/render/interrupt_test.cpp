@@ -325,10 +325,15 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rr --image-factor-scale 0.5"), 0)
         << readText(log);
     EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["image_factor_scale"], 0.5);
-    // The cache records whether its medium nodes choose their pooling, adaptively by default.
-    EXPECT_EQ(capped["cache"]["medium_bin_pooling"], "adaptive") << capped.dump();
-    EXPECT_EQ(capped["cache"]["pooled_medium_bin_fraction"], 0.0) << "a scene without media";
-    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs adrrs --medium-bin-pooling off"), 0)
+    // The cache records whether its medium nodes choose their pooling: adaptively by
+    // default where there are media, never without (no medium node to pool).
+    EXPECT_EQ(capped["cache"]["medium_bin_pooling"], "off") << capped.dump();
+    EXPECT_EQ(capped["cache"]["pooled_medium_bin_fraction"], 0.0) << capped.dump();
+    const std::string foggy = std::string(EARS_SOURCE_DIR) + "/scenes/fog-caustic.xml";
+    EXPECT_EQ(run(foggy + " --res 8x8 --spp 4 --rrs adrrs"), 0) << readText(log);
+    EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["cache"]["medium_bin_pooling"],
+              "adaptive");
+    EXPECT_EQ(run(foggy + " --res 8x8 --spp 4 --rrs adrrs --medium-bin-pooling off"), 0)
         << readText(log);
     EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["cache"]["medium_bin_pooling"],
               "off");
