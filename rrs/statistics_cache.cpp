@@ -1,6 +1,7 @@
 #include "rrs/statistics_cache.h"
 
 #include <algorithm>
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <sstream>
@@ -386,7 +387,8 @@ BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position, const
 
 void StatisticsCache::resolve(
     int node, std::array<const BinEstimate*, kBinCount> best,
-    const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived, bool choosePooling) {
+    const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived, bool choosePooling,
+    uint32_t pooledBins) {
     const Node& n = nodes_[node];
     const double usable = double(params_.usableThreshold);
     // The root itself is never used; its children are the coarsest level used, whatever
@@ -394,7 +396,10 @@ void StatisticsCache::resolve(
     if (n.depth >= 1) {
         for (int b = 0; b < kBinCount; ++b) {
             const BinEstimate& e = derived[size_t(node) * kBinCount + b];
-            if (n.depth == 1 || (e.valid && e.count >= usable)) best[b] = &e;
+            if (n.depth == 1 || (e.valid && e.count >= usable)) {
+                best[b] = &e;
+                pooledBins &= ~(1u << b);
+            }
         }
         if (choosePooling) {
             // What each choice would decide from in the next iteration, for its score; the
@@ -407,7 +412,10 @@ void StatisticsCache::resolve(
             state.pooled = pooledUsable ? secondMomentOf(pooled) : NAN;
             // Without evidence (a score of zero) the bins decide, as at surfaces.
             state.pooling = pooledUsable && state.score < 0;
-            if (state.pooling) best.fill(&pooled);
+            if (state.pooling) {
+                best.fill(&pooled);
+                pooledBins = (1u << kBinCount) - 1;
+            }
         }
     }
     const int first = tree_[node].firstChild;
@@ -415,15 +423,10 @@ void StatisticsCache::resolve(
         for (int b = 0; b < kBinCount; ++b)
             resolved_[size_t(node) * kBinCount + b] =
                 best[b] != nullptr ? *best[b] : derived[size_t(node) * kBinCount + b];
-        if (choosePooling) {
-            const BinEstimate* pooledFirst = pooledEstimates_.data();
-            const BinEstimate* pooledEnd = pooledFirst + pooledEstimates_.size();
-            for (int b = 0; b < kBinCount; ++b)
-                if (best[b] >= pooledFirst && best[b] < pooledEnd) ++pooledLeafBins_;
-        }
+        pooledLeafBins_ += size_t(std::popcount(pooledBins));
         return;
     }
-    for (int i = 0; i < 8; ++i) resolve(first + i, best, derived, choosePooling);
+    for (int i = 0; i < 8; ++i) resolve(first + i, best, derived, choosePooling, pooledBins);
 }
 
 void StatisticsCache::accumulate(int node) {
@@ -562,7 +565,7 @@ void StatisticsCache::rebuild() {
     growExactly(resolved_, nodes_.size() * kBinCount);
     pooledLeafBins_ = 0;
     for (int k = 0; k < kKindCount; ++k)
-        resolve(k, {}, derived_, pooling && k == root(VertexKind::Medium));
+        resolve(k, {}, derived_, pooling && k == root(VertexKind::Medium), 0);
     if (pooling)
         pooledMediumBinFraction_ =
             double(pooledLeafBins_) / double(leafCount(VertexKind::Medium) * kBinCount);

@@ -335,9 +335,11 @@ private:
     int gridCell(int kindRoot, const Vec3& p) const;
     void split(int node);
     void accumulate(int node);
+    // `pooledBins`: a bit per bin whose `best` is a pooled estimate (for the fraction the
+    // JSON reports).
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
                  const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived,
-                 bool choosePooling);
+                 bool choosePooling, uint32_t pooledBins);
     void collectLeaves(int node, std::vector<int>& leaves) const;
     void collectSubtree(int node, std::vector<int>& nodes) const;
     // adaptiveMediumPooling: adds the iteration's samples of the medium nodes `nodes`
