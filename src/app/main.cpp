@@ -682,10 +682,10 @@ int main(int argc, char** argv) {
 #endif
     const int threads = active->threads > 0 ? active->threads : defaultThreads;
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-    // The integrators recurse once per path vertex, up to the depth cap of 1000: a path at
-    // that cap in dense-cloud needs about 2 MiB of stack in the Release build (measured with
-    // `ulimit -s` and --threads 1), and sanitizer builds need several times more, beyond
-    // oneTBB's default of 4 MiB per worker. The stacks are reserved, not committed.
+    // The integrators recurse once per path vertex, up to the depth cap of 1000: EARS-RRS on
+    // dense-cloud needs between 1 and 2 MiB of stack in the Release build
+    // (docs/performance.md, "Sanitizer runs"), and sanitizer builds need several times more,
+    // beyond oneTBB's default of 4 MiB per worker. The stacks are reserved, not committed.
     tbb::global_control stack(tbb::global_control::thread_stack_size, size_t(64) << 20);
     try {
         if (group->distributed() && *compare) {
