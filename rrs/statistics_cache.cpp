@@ -539,8 +539,12 @@ void StatisticsCache::rebuild() {
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
     growExactly(derived_, nodes_.size() * kBinCount);
     if (pooling) {
+        // Only medium nodes read a pooled estimate (those split off just now included).
         growExactly(pooledEstimates_, nodes_.size());
-        parallelFor(nodes_.size(), [&](size_t i) {
+        mediumNodes.clear();
+        collectSubtree(root(VertexKind::Medium), mediumNodes);
+        parallelFor(mediumNodes.size(), [&](size_t m) {
+            const size_t i = size_t(mediumNodes[m]);
             BinTotals all;
             SplitTotals allWithin;
             for (int b = 0; b < kBinCount; ++b) {
