@@ -118,12 +118,7 @@ void StatisticsCache::buildInitialTree() {
     decltype(pooling_)().swap(pooling_);
     decltype(pooledEstimates_)().swap(pooledEstimates_);
     for (int k = 0; k < kKindCount; ++k) {
-        if (params_.adaptiveMediumPooling) {
-            PoolingState state;
-            state.directional.fill(NAN);
-            state.pooled = NAN;
-            pooling_.push_back(state);
-        }
+        if (params_.adaptiveMediumPooling) pooling_.push_back(PoolingState::fresh(false));
         nodes_.emplace_back();
         nodes_.back().bounds = kindBounds_[size_t(k)];
         tree_.push_back({kindBounds_[size_t(k)].center(), -1});
@@ -473,13 +468,8 @@ void StatisticsCache::split(int node) {
         child.bounds.lo = Vec3(i & 1 ? c.x : b.lo.x, i & 2 ? c.y : b.lo.y, i & 4 ? c.z : b.lo.z);
         child.bounds.hi = Vec3(i & 1 ? b.hi.x : c.x, i & 2 ? b.hi.y : c.y, i & 4 ? b.hi.z : c.z);
         tree_.push_back({child.bounds.center(), -1});
-        if (params_.adaptiveMediumPooling) {
-            PoolingState state;
-            state.directional.fill(NAN);
-            state.pooled = NAN;
-            state.pooling = pooling_[size_t(node)].pooling;
-            pooling_.push_back(state);
-        }
+        if (params_.adaptiveMediumPooling)
+            pooling_.push_back(PoolingState::fresh(pooling_[size_t(node)].pooling));
     }
 }
 
@@ -545,14 +535,14 @@ void StatisticsCache::rebuild() {
         collectSubtree(root(VertexKind::Medium), mediumNodes);
         parallelFor(mediumNodes.size(), [&](size_t m) {
             const size_t i = size_t(mediumNodes[m]);
+            // Children split off in this rebuild have no within-vertex sums yet.
+            const bool within = (i + 1) * kBinCount <= splitTotals_.size();
             BinTotals all;
             SplitTotals allWithin;
             for (int b = 0; b < kBinCount; ++b) {
                 all.add(nodes_[i].totals[b]);
-                const size_t slot = i * kBinCount + size_t(b);
-                if (slot < splitTotals_.size()) allWithin.add(splitTotals_[slot]);
+                if (within) allWithin.add(splitTotals_[i * kBinCount + size_t(b)]);
             }
-            const bool within = (i + 1) * kBinCount <= splitTotals_.size();
             pooledEstimates_[i] =
                 deriveEstimate(all, within ? &allWithin : nullptr, nodes_[i].depth, params_);
         });

@@ -385,6 +385,15 @@ private:
         float pooled;                              // the pooled E[Lr^2]; NaN: not usable
         double score = 0;                          // > 0: the bins predicted better
         bool pooling = false;                      // decisions read the pooled estimate
+
+        // A node's state before its first rebuild: no predictions yet.
+        static PoolingState fresh(bool pooling) {
+            PoolingState state;
+            state.directional.fill(NAN);
+            state.pooled = NAN;
+            state.pooling = pooling;
+            return state;
+        }
     };
     std::vector<PoolingState> pooling_;
     std::vector<BinEstimate, HugePageAllocator<BinEstimate>> pooledEstimates_;
