@@ -107,8 +107,9 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                             // never on the thread or the tile order.
                             const uint64_t pixelId =
                                 uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
-                            Pcg32 rng(mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId),
-                                      sampleIndex);
+                            Pcg32 rng = independentSampleRng(
+                                mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId),
+                                sampleIndex);
                             CameraSampleInput in;
                             // Filter importance sampling: the offset comes from the filter
                             // and the sample counts, weighted, for this pixel only.
