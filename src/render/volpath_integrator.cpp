@@ -127,7 +127,7 @@ private:
                 const bool emissive = medium.isEmissive() && !(cameraRay && settings_.hideEmitters);
                 bool scattered = false, absorbed = false;
                 Vec3 scatterPoint;
-                MediumSample scatterCoefficients;
+                MediumSample scatterOrAbsorb;  // the coefficients where the walk ended
                 const auto onCollision = [&](const Vec3& p, const MediumSample& ms,
                                              const Rgb& sigmaMaj, const Rgb& Tm) {
                     if (emissive)
@@ -138,12 +138,12 @@ private:
                         ms, sigmaMaj, Tm, scope.hero, scope.rng.nextFloat(), st.weights);
                     if (e == MediumEvent::Null) return true;
                     ++scope.work.realCollisions;
+                    scatterOrAbsorb = ms;
                     if (e == MediumEvent::Absorb) {
                         absorbed = true;
                     } else {
                         scattered = true;
                         scatterPoint = p;
-                        scatterCoefficients = ms;
                     }
                     return false;
                 };
@@ -151,7 +151,18 @@ private:
                     return sampleMajorantWalk(concrete, ray, ray.tMin, tEnd, scope.hero, scope.rng,
                                               scope.work, onCollision);
                 });
-                if (scope.work.limitHit || absorbed) return L;
+                if (scope.work.limitHit) return L;
+                if ((scattered || absorbed) && scope.auxiliary) {
+                    // The camera path's first real event is in the medium: its features are
+                    // the medium's (single-scattering albedo, no normal). Left unset, the
+                    // first surface found later in the path would stand in for them, and the
+                    // denoiser would demodulate the medium's light by that surface's albedo.
+                    scope.auxiliary->albedo =
+                        safeRatio(scatterOrAbsorb.sigmaS, scatterOrAbsorb.sigmaT());
+                    scope.auxiliary->normal = Vec3(0.0f);
+                    scope.auxiliary = nullptr;
+                }
+                if (absorbed) return L;
                 if (scattered) {
                     if (st.depth + 1 < maxDepth_) {
                         const int resolution =
@@ -162,7 +173,7 @@ private:
                             learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
                                                             resolution)
                                     : -1;
-                        L += scatterInMedium(scatterPoint, -ray.d, scatterCoefficients, st, scope,
+                        L += scatterInMedium(scatterPoint, -ray.d, scatterOrAbsorb, st, scope,
                                              resolution, mediumSlot);
                     } else if (unlimited_)
                         scope.counters.depthCapHits++;

@@ -254,5 +254,62 @@ TEST(MediumBinding, NestedMediaFollowBeerLambertThroughBoth) {
     test::expectPixelsMatch(*r.film, Rgb(std::exp(-(0.3f * 3.0f + 1.2f * 1.0f))));
 }
 
+// The denoiser's feature layers of a camera path whose first real event is in a medium are
+// the medium's: its single-scattering albedo and no normal. A slab of optical depth 1 (albedo
+// 0.4) seen head-on in front of a diffuse wall (reflectance 0.8): a camera ray reaches the
+// wall with probability p = e^-1, so the albedo layer's mean is 0.8 p + 0.4 (1 - p) and the
+// normal layer's is p (0, 0, 1). Taking the first surface the path finds instead would give
+// the wall's albedo to paths that scattered in the slab and then reached the wall.
+TEST(MediumFeatures, FirstScatterInAMediumGivesTheMediumsAlbedoAndNoNormal) {
+    const char* xml = R"(
+<scene version="3.0.0">
+  <integrator type="volpath"/>
+  <sensor type="perspective">
+    <float name="fov" value="1"/>
+    <transform name="to_world"><lookat origin="0, 0, 10" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+  </sensor>
+  <medium type="homogeneous" id="m">
+    <rgb name="sigma_t" value="1"/>
+    <rgb name="albedo" value="0.4"/>
+  </medium>
+  <shape type="cube">
+    <transform name="to_world"><scale x="5" y="5" z="0.5"/></transform>
+    <bsdf type="null"/>
+    <ref name="interior" id="m"/>
+  </shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale x="5" y="5"/><translate z="-2"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
+  </shape>
+  <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+</scene>)";
+    auto scene = test::sceneFromXml(xml);
+    SessionOptions options;
+    options.spp = 2048;
+    options.rrs = "classic";
+    options.seed = 25;
+    options.auxiliary = true;
+    const SessionResult r = runRenderSession(*scene, options, nullptr);
+    ASSERT_FALSE(r.images.albedo.empty());
+    ASSERT_FALSE(r.images.normal.empty());
+    const double p = std::exp(-1.0);
+    // Each sample's albedo is 0.8 or 0.4 and its normal's z 1 or 0: Bernoulli(p) scaled.
+    const double n = 2048;
+    const double seAlbedo = 0.4 * std::sqrt(p * (1 - p) / n), seNormal = std::sqrt(p * (1 - p) / n);
+    const double level = test::sidakLevel(1e-3, 2.0 * 16);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            const Rgb a = r.images.albedo.at(x, y), nrm = r.images.normal.at(x, y);
+            EXPECT_GT(test::twoSidedNormalP((a.g - (0.8 * p + 0.4 * (1 - p))) / seAlbedo), level)
+                << "albedo " << a.g << " at " << x << "," << y;
+            EXPECT_GT(test::twoSidedNormalP((nrm.b - p) / seNormal), level)
+                << "normal z " << nrm.b << " at " << x << "," << y;
+            EXPECT_EQ(a.r, a.g);
+            EXPECT_NEAR(nrm.r, 0.0f, 1e-6f);
+            EXPECT_NEAR(nrm.g, 0.0f, 1e-6f);
+        }
+}
+
 }  // namespace
 }  // namespace ears
