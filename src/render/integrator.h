@@ -23,7 +23,7 @@ struct CameraSampleInput {
     // 1 / sqrt(I^2 + 0.01)): turns absolute throughput into the relative
     // prefix weight T that EARS and ADRRS use. Unused by other policies.
     Rgb relativeScale{1.0f};
-    bool wantAuxiliary = false;  // fill albedo/normal of the first non-null surface hit
+    bool wantAuxiliary = false;  // fill albedo/normal at the first real event (docs/denoiser.md)
     bool recordFactors = false;  // sum the RRS factors of depth-1..3 vertices (false-colour maps)
 };
 

@@ -48,7 +48,7 @@ struct SampleScope : RrsSampleScope {
 
     TrackingWork work;
     int hero = 0;
-    CameraSampleResult* auxiliary = nullptr;  // set while the first surface is not found
+    CameraSampleResult* auxiliary = nullptr;  // set until the first real event (surface or medium)
 };
 
 Rgb safeRatio(const Rgb& a, const Rgb& b) { return safeDivide(a, b); }
