@@ -63,9 +63,9 @@ inline uint64_t mixBits(uint64_t v) {
 // The generator of sample `index` in a family of independent samples named by `key` (a
 // pixel's samples, say). PCG32 generators that share their initial state and differ only in
 // the stream selector are not independent: with the state fixed per pixel and the sample
-// index as the stream, draws of samples 2, 8 or 16 apart correlate by up to 0.2
-// (measured in tests/core/rng_test.cpp). Hashing both state and stream from (key, index) removes
-// that.
+// index as the stream, draws of samples 2, 8 or 16 apart correlate (by up to 0.2 over 20,000
+// pixels; docs/performance.md, "The pixel estimate in media"). Hashing both state and stream
+// from (key, index) removes that; tests/core/rng_test.cpp checks both.
 inline Pcg32 independentSampleRng(uint64_t key, uint64_t index) {
     const uint64_t indexHash = mixBits(index + 0x9e3779b97f4a7c15ULL);
     return Pcg32(mixBits(key ^ indexHash), mixBits(key + 0xd1b54a32d192ed03ULL) ^ indexHash);
