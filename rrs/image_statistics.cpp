@@ -190,8 +190,13 @@ bool IterationMerger::weighsByVariance() const {
     return true;
 }
 
+bool IterationMerger::dropsPretraining() const {
+    return weightByVariance_ && !weighsByVariance() && classes_[0].spp > 0 &&
+           classes_[1].spp >= kLearningSppToDropPretraining * classes_[0].spp;
+}
+
 double IterationMerger::classWeight(int k) const {
-    if (!weighsByVariance()) return 1.0;
+    if (!weighsByVariance()) return k == 0 && dropsPretraining() ? 0.0 : 1.0;
     const double v = pooledVariance(k);
     return v > 0 ? 1.0 / v : 1.0;
 }

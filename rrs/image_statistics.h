@@ -153,8 +153,15 @@ private:
 // two classes' weights depend on measurements, each pooled over many iterations' samples.
 // Those weights are still correlated with the class images they weight (the samples that
 // make a class bright also make its V large), so they are used only once both pooled V are
-// precise, to within kMaxPooledVarianceError in relative standard error; until then the
-// classes are weighted by spp, which is unbiased.
+// precise, to within kMaxPooledVarianceError in relative standard error. Until then the
+// classes are weighted by spp, which is unbiased, except that the pre-training iterations
+// are left out once the learning ones hold kLearningSppToDropPretraining times their spp,
+// which is unbiased too. What an imprecise pre-training V usually means is a heavy tail
+// (classic RR's weight grows past the roulette depth where the albedo is above its 0.95
+// clamp): a few fireflies too rare to measure, which at spp weights would keep their full
+// share of the image. Dropping the pre-training's p of the samples costs at most a factor
+// 1 / (1 - p) in variance (1.25 at the threshold) if classic RR is as good as the learned
+// method per sample, and gains whenever its V is above about 2.2x the learned one.
 //
 // Weights from the iterations' own or neighbouring V are not unbiased: such a V comes from
 // the samples of an image in the same normalised sum (its own, the previous one, or the
@@ -175,6 +182,10 @@ public:
     // Whether the classes are weighted by their pooled V yet (false: by spp).
     bool weighsByVariance() const;
     static constexpr double kMaxPooledVarianceError = 0.1;
+    // Whether the pre-training iterations are left out (weight 0): while the pooled V are
+    // imprecise, once the learning iterations hold this many times their spp.
+    bool dropsPretraining() const;
+    static constexpr double kLearningSppToDropPretraining = 4;
     // Empty before the first add().
     Image merged() const;
     // The weight currently given to every iteration added so far (iteration 0 first).

@@ -279,10 +279,15 @@ TEST(IterationMerger, InverseVarianceWeightsPooledPerClass) {
     merger.add(constantImage(8.0f), 16, NAN, false);
     EXPECT_DOUBLE_EQ(merger.weights()[4], 16 / vLearn);
     EXPECT_THROW(merger.add(Image(3, 3), 1, 1), std::invalid_argument);
-    // An imprecise V (relative error 50 %) turns the weights back to spp.
+    // An imprecise V (relative error 50 %) turns the weights back to spp, and with the
+    // learning iterations at 64 spp against the pre-training's 12 (more than 4x) the
+    // pre-training is left out.
     merger.add(constantImage(8.0f), 16, 0.2, false, 0.5);
     EXPECT_FALSE(merger.weighsByVariance());
-    EXPECT_DOUBLE_EQ(merger.weights()[0], 4);
+    EXPECT_TRUE(merger.dropsPretraining());
+    EXPECT_DOUBLE_EQ(merger.weights()[0], 0);
+    EXPECT_DOUBLE_EQ(merger.weights()[1], 0);
+    EXPECT_DOUBLE_EQ(merger.weights()[2], 16);
     EXPECT_DOUBLE_EQ(merger.weights()[5], 16);
 }
 
@@ -332,6 +337,68 @@ TEST(IterationMerger, PooledVariancesKeepTheMergeUnbiasedWhenVFollowsThePixel) {
     EXPECT_LT(std::fabs(mean - 1.0), 4 * se)
         << "pooled rule " << mean << " +- " << se << ", own-V bias " << ownBias
         << ", previous-V bias " << previousBias;
+}
+
+// While the pooled V are imprecise the pre-training iterations are weighted by spp until
+// the learning ones hold 4x their spp, and are left out from then on.
+TEST(IterationMerger, ImpreciseVariancesLeaveThePretrainingOutOnceLearningHasFourTimesItsSpp) {
+    IterationMerger merger(true);
+    merger.add(constantImage(1.0f), 4, 10.0, true, 1.0);
+    merger.add(constantImage(1.0f), 4, 10.0, true, 1.0);  // pre-training: 8 spp, imprecise V
+    merger.add(constantImage(3.0f), 16, 1.0, false, 0.0);
+    EXPECT_FALSE(merger.weighsByVariance());
+    EXPECT_FALSE(merger.dropsPretraining());  // 16 < 4 x 8
+    EXPECT_EQ(merger.weights(), (std::vector<double>{4, 4, 16}));
+    EXPECT_NEAR(merger.merged().at(0, 0).r, (8 * 1.0 + 16 * 3.0) / 24, 1e-6);
+    merger.add(constantImage(5.0f), 16, 1.0, false, 0.0);  // learning: 32 spp = 4 x 8
+    EXPECT_TRUE(merger.dropsPretraining());
+    EXPECT_EQ(merger.weights(), (std::vector<double>{0, 0, 16, 16}));
+    EXPECT_NEAR(merger.merged().at(0, 0).r, 4.0, 1e-6);
+    EXPECT_NEAR(merger.merged().at(1, 0).g, 8.0, 1e-6);
+    // Precise V bring the inverse-variance weights back, pre-training included.
+    IterationMerger precise(true);
+    precise.add(constantImage(1.0f), 4, 10.0, true, 0.0);
+    precise.add(constantImage(1.0f), 4, 10.0, true, 0.0);
+    precise.add(constantImage(3.0f), 32, 1.0, false, 0.0);
+    EXPECT_TRUE(precise.weighsByVariance());
+    EXPECT_FALSE(precise.dropsPretraining());
+    EXPECT_EQ(precise.weights(), (std::vector<double>{0.4, 0.4, 32}));
+    // Methods that do not learn have one class: nothing is left out.
+    IterationMerger plain(false);
+    plain.add(constantImage(1.0f), 1, 0.0, true);
+    plain.add(constantImage(1.0f), 8, 0.0, false);
+    EXPECT_FALSE(plain.dropsPretraining());
+}
+
+// The case the rule is for: pre-training iterations with a heavy tail (a sample of 100 with
+// probability 1 %, else 0: mean 1, variance 99), learning ones with a light one (1 +- 1),
+// each V a single sample's worth and so imprecise. Leaving the pre-training out keeps the
+// merge unbiased (its mean agrees with 1 within four standard errors) and removes most of
+// its variance: with spp weights the pre-training's 3 of 15 spp give a variance of
+// (3 x 99 + 12 x 1) / 15^2 = 1.37; without them it is 1 / 12 = 0.083.
+TEST(IterationMerger, LeavingAHeavyTailedPretrainingOutIsUnbiasedAndCutsTheVariance) {
+    Pcg32 rng(11, 3);
+    const int merges = 20000, iterations = 15, pretraining = 3;
+    double sum = 0, sumSq = 0;
+    for (int m = 0; m < merges; ++m) {
+        IterationMerger merger(true);
+        for (int i = 0; i < iterations; ++i) {
+            const bool pre = i < pretraining;
+            const float value = pre ? (rng.nextFloat() < 0.01f ? 100.0f : 0.0f)
+                                    : (rng.nextFloat() < 0.5f ? 0.0f : 2.0f);
+            merger.add(constantImage(value), 1, pre ? 99.0 : 1.0, pre, 1.0);
+        }
+        const double v = merger.merged().at(0, 0).r;
+        sum += v;
+        sumSq += v * v;
+    }
+    const double mean = sum / merges;
+    const double variance = sumSq / merges - mean * mean;
+    const double se = std::sqrt(variance / (merges - 1));
+    EXPECT_LT(std::fabs(mean - 1.0), 4 * se) << mean << " +- " << se;
+    // The sample variance of 20,000 merges of variance 1/12 has a relative standard error
+    // of about 1 %: 0.2 is far from both 0.083 and 1.37.
+    EXPECT_LT(variance, 0.2);
 }
 
 TEST(IterationMerger, SppWeightsForNonLearningMethods) {
