@@ -155,9 +155,10 @@ private:
 // make a class bright also make its V large), so they are used only once both pooled V are
 // precise, to within kMaxPooledVarianceError in relative standard error. Until then the
 // classes are weighted by spp, which is unbiased, except that the pre-training iterations
-// are left out once the learning ones hold kLearningSppToDropPretraining times their spp,
-// which is unbiased too. What an imprecise pre-training V usually means is a heavy tail
-// (classic RR's weight grows past the roulette depth where the albedo is above its 0.95
+// are left out once the learning ones hold kLearningSppToDropPretraining times their spp:
+// that threshold reads only spp (whether it applies depends on the V's precision, as the
+// choice of spp weights itself does). What an imprecise pre-training V usually means is a heavy
+// tail (classic RR's weight grows past the roulette depth where the albedo is above its 0.95
 // clamp): a few fireflies too rare to measure, which at spp weights would keep their full
 // share of the image. Dropping the pre-training's p of the samples costs at most a factor
 // 1 / (1 - p) in variance (1.25 at the threshold) if classic RR is as good as the learned
