@@ -4,6 +4,8 @@
 // is VolumeGrid.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "core/rgb.h"
@@ -59,6 +61,19 @@ public:
     void worldToIndexRay(const Vec3& o, const Vec3& d, Vec3& oIndex, Vec3& dIndex) const {
         oIndex = unitToIndex(worldToUnitPoint(o));
         dIndex = worldToUnitVector(d) * indexScale_;
+    }
+    // Whether the placement is affine (float world -> index map), and that map's norms:
+    // the largest row sum of |M| and the largest |b| of index = M world + b (0 if not affine).
+    bool affine() const { return affine_; }
+    float worldToIndexNorm() const {
+        float n = 0;
+        for (const auto& row : worldToIndex_)
+            n = std::max(n, std::abs(row[0]) + std::abs(row[1]) + std::abs(row[2]));
+        return n;
+    }
+    float worldToIndexOffsetNorm() const {
+        return std::max({std::abs(worldToIndex_[0][3]), std::abs(worldToIndex_[1][3]),
+                         std::abs(worldToIndex_[2][3])});
     }
     // The placed unit cube in index coordinates.
     const Vec3& indexLo() const { return indexLo_; }

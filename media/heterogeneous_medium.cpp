@@ -25,6 +25,8 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     } else if (!desc_.density.isConstant()) {
         majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
     }
+    indexMatrixNorm_ = desc_.density.worldToIndexNorm();
+    indexOffsetNorm_ = desc_.density.worldToIndexOffsetNorm();
     bounds_ = desc_.density.worldBounds();
 }
 
@@ -33,15 +35,21 @@ MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, floa
         const Rgb sigma = desc_.density.maxValue() * desc_.scale;
         return MajorantIterator::single(tMin, tMax, sigma, sigma);
     }
+    Vec3 o, d;
+    desc_.density.worldToIndexRay(ray.o, ray.d, o, d);
+    // A projective placement keeps the whole voxel of slack (no error bound is derived).
+    const IndexRounding rounding =
+        desc_.density.affine()
+            ? indexRounding(ray.o, ray.d, o, d, indexMatrixNorm_, indexOffsetNorm_)
+            : IndexRounding{};
     if (desc_.density.sparse()) {
-        Vec3 o, d;
-        desc_.density.worldToIndexRay(ray.o, ray.d, o, d);
         const float toCells = 1.0f / float(hierarchical_.cellVoxels());
         return MajorantIterator::hierarchical(hierarchical_, o * toCells, d * toCells, cellLo_,
-                                              cellHi_, tMin, tMax, scaleRgb_);
+                                              cellHi_, tMin, tMax, scaleRgb_, rounding);
     }
     return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnitPoint(ray.o),
-                                 desc_.density.worldToUnitVector(ray.d), tMin, tMax, scaleRgb_);
+                                 desc_.density.worldToUnitVector(ray.d), tMin, tMax, scaleRgb_,
+                                 rounding);
 }
 
 }  // namespace ears

@@ -60,6 +60,8 @@ private:
     MajorantGrid majorantGrid_;
     HierarchicalMajorants hierarchical_;
     Vec3 cellLo_, cellHi_;  // the density's index box in majorant cells
+    // The density's world -> index map norms, for IndexRounding (affine placements).
+    float indexMatrixNorm_ = 0, indexOffsetNorm_ = 0;
     Rgb scaleRgb_;
     bool emissive_ = false;
     Bounds3 bounds_;

@@ -27,6 +27,19 @@ bool clipToBox(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, flo
 
 }  // namespace
 
+IndexRounding indexRounding(const Vec3& o, const Vec3& d, const Vec3& oIndex, const Vec3& dIndex,
+                            float matrixNorm, float offsetNorm) {
+    const auto maxAbs = [](const Vec3& v) {
+        return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    };
+    constexpr float kUlps = 256.0f * 0x1p-24f;
+    IndexRounding r;
+    r.base = kUlps * (maxAbs(oIndex) + matrixNorm * maxAbs(o) + offsetNorm);
+    r.perT = kUlps * (maxAbs(dIndex) + matrixNorm * maxAbs(d));
+    if (!std::isfinite(r.base) || !std::isfinite(r.perT)) r = IndexRounding{};
+    return r;
+}
+
 MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
     const DenseGrid* g = field.grid();
     const int voxels[3] = {g ? g->nx() : 1, g ? g->ny() : 1, g ? g->nz() : 1};
@@ -34,6 +47,7 @@ MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
         res_[a] = resolution > 0 ? resolution : std::clamp((voxels[a] + 3) / 4, 1, 64);
     const size_t n = size_t(res_[0]) * res_[1] * res_[2];
     max_.assign(n, Rgb(0.0f));
+    excess_.assign(n, Rgb(0.0f));
     min_.assign(n, Rgb(0.0f));
     if (!g) {
         std::fill(max_.begin(), max_.end(), field.maxValue());
@@ -44,35 +58,43 @@ MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
         for (int y = 0; y < res_[1]; ++y)
             for (int x = 0; x < res_[0]; ++x) {
                 // Index-space extent of the cell; the trilinear filter at any point in it
-                // reads voxels floor(lo) .. ceil(hi) (clamped to the edge, as lookup does).
+                // reads voxels floor(lo) .. ceil(hi) (clamped to the edge, as lookup does),
+                // its support; one voxel more on each side bounds lookups that rounding
+                // puts just outside the cell.
                 const int cell[3] = {x, y, z};
-                int lo[3], hi[3];
+                int lo[3], hi[3], sLo[3], sHi[3];
                 for (int a = 0; a < 3; ++a) {
                     Vec3 u0(0.0f), u1(0.0f);
                     u0[a] = float(cell[a]) / float(res_[a]);
                     u1[a] = float(cell[a] + 1) / float(res_[a]);
                     const float i0 = field.unitToIndex(u0)[a];
                     const float i1 = field.unitToIndex(u1)[a];
-                    // One voxel of slack on each side guards against float rounding in
-                    // the world-to-unit transform of a lookup near a cell face.
+                    sLo[a] = std::clamp(int(std::floor(i0)), 0, voxels[a] - 1);
+                    sHi[a] = std::clamp(int(std::ceil(i1)), 0, voxels[a] - 1);
                     lo[a] = std::clamp(int(std::floor(i0)) - 1, 0, voxels[a] - 1);
                     hi[a] = std::clamp(int(std::ceil(i1)) + 1, 0, voxels[a] - 1);
                 }
-                Rgb mx(-kInfinity), mn(kInfinity);
+                Rgb mx(-kInfinity), mn(kInfinity), mxSupport(-kInfinity);
                 for (int k = lo[2]; k <= hi[2]; ++k)
                     for (int j = lo[1]; j <= hi[1]; ++j)
                         for (int i = lo[0]; i <= hi[0]; ++i) {
                             const Rgb v = g->voxel(i, j, k);
+                            const bool inSupport = i >= sLo[0] && i <= sHi[0] && j >= sLo[1] &&
+                                                   j <= sHi[1] && k >= sLo[2] && k <= sHi[2];
                             for (int c = 0; c < 3; ++c) {
                                 mx[c] = std::max(mx[c], v[c]);
                                 mn[c] = std::min(mn[c], v[c]);
+                                if (inSupport) mxSupport[c] = std::max(mxSupport[c], v[c]);
                             }
                         }
                 for (int c = 0; c < 3; ++c) {
                     mx[c] = std::max(mx[c], 0.0f);
                     mn[c] = std::max(mn[c], 0.0f);
+                    mxSupport[c] = std::max(mxSupport[c], 0.0f);
                 }
-                max_[index(x, y, z)] = mx;
+                max_[index(x, y, z)] = mxSupport;
+                for (int c = 0; c < 3; ++c)
+                    excess_[index(x, y, z)][c] = roundedUpExcess(mxSupport[c], mx[c]);
                 min_[index(x, y, z)] = mn;
             }
 }
@@ -94,13 +116,15 @@ MajorantIterator MajorantIterator::single(float tMin, float tMax, const Rgb& sig
 }
 
 MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Transform& worldToUnit,
-                                       const Ray& ray, float tMin, float tMax, const Rgb& scale) {
+                                       const Ray& ray, float tMin, float tMax, const Rgb& scale,
+                                       const IndexRounding& rounding) {
     return dda(grid, worldToUnit.applyPoint(ray.o), worldToUnit.applyVector(ray.d), tMin, tMax,
-               scale);
+               scale, rounding);
 }
 
 MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, const Vec3& d,
-                                       float tMin, float tMax, const Rgb& scale) {
+                                       float tMin, float tMax, const Rgb& scale,
+                                       const IndexRounding& rounding) {
     MajorantIterator it;
     // Clip [tMin, tMax] to the unit cube (slab test). The direction is not normalized in
     // unit space, so t stays the world ray parameter.
@@ -110,6 +134,7 @@ MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, 
     it.tCur_ = t0;
     it.tEnd_ = t1;
     it.maj_ = scale;
+    it.slack_ = rounding.slackWeight(t1);
     int cell[3];
     grid.cellOf(o + d * t0, cell);
     for (int a = 0; a < 3; ++a) {
@@ -140,7 +165,7 @@ MajorantIterator MajorantIterator::dda(const MajorantGrid& grid, const Vec3& o, 
 MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& majorants,
                                                 const Vec3& o, const Vec3& d, const Vec3& lo,
                                                 const Vec3& hi, float tMin, float tMax,
-                                                const Rgb& scale) {
+                                                const Rgb& scale, const IndexRounding& rounding) {
     MajorantIterator it;
     float t0 = tMin, t1 = tMax;
     if (!clipToBox(o, d, lo, hi, t0, t1)) return it;
@@ -148,6 +173,7 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
     it.tCur_ = t0;
     it.tEnd_ = t1;
     it.maj_ = scale;
+    it.slack_ = rounding.slackWeight(t1);
     for (int a = 0; a < 3; ++a) {
         it.o_[a] = o[a];
         it.d_[a] = d[a];

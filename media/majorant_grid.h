@@ -1,9 +1,10 @@
 // Conservative bounds of a density over a ray, segment by segment.
 //
 // MajorantGrid: a coarse grid over the unit cube of a GridField holding, per cell, the
-// maximum and minimum of every value the trilinear filter can produce inside the cell
-// (the extrema of all voxels whose support overlaps it, i.e. the one-voxel neighbourhood).
-// Empty space gets majorant 0, so a ray through an empty cell costs one DDA step.
+// maximum of every value the trilinear filter can produce inside the cell (the voxels its
+// lookups read), what the voxels one step further out add to it (for lookups that rounding
+// places just outside the cell: see IndexRounding), and the minimum over both. Empty space
+// gets majorant 0, so a ray through an empty cell costs one DDA step.
 //
 // MajorantIterator: a small value type (no allocation, no virtual calls) that yields the
 // segments [tMin, tMax) of a world ray over which the majorant is constant: either one
@@ -24,6 +25,28 @@
 
 namespace ears {
 
+// How far (in voxels) a walk's lookup points can stray, by rounding, from the cells its DDA
+// places them in: at most base + perT t at ray parameter t. A lookup that far outside a cell
+// gives weight at most 3 e to the voxels beyond the cell's own (e = the error, trilinear
+// weights, three axes; a nearest lookup none while e < 1/2), so the cell's bound adds
+// slackWeight = min(1, 3 e) times their excess over its maximum. The bound comes from the
+// magnitudes of the ray's world and index coordinates (indexRounding).
+struct IndexRounding {
+    float base = 1, perT = 0;  // the default: a whole voxel, the slack of pbrt-v4
+
+    float slackWeight(float t) const { return std::min(1.0f, 3.0f * (base + perT * t)); }
+};
+
+// The bound for a ray with world origin and direction (o, d), (oIndex, dIndex) in index
+// coordinates, placed by the affine map index = M world + b with max-row-sum norm
+// `matrixNorm` = |M| and `offsetNorm` = max |b_i|: 256 units in the last place of the
+// magnitudes the walk and the DDA compute with. That covers the position o + t d, the 3x4
+// map (three products and three sums), the DDA's crossing parameters, and tens of DDA steps
+// each accumulating a rounding of t: a generous bound, still a few thousandths of a voxel
+// in an ordinary scene.
+IndexRounding indexRounding(const Vec3& o, const Vec3& d, const Vec3& oIndex, const Vec3& dIndex,
+                            float matrixNorm, float offsetNorm);
+
 struct MajorantSegment {
     float tMin = 0, tMax = 0;  // world ray parameters
     Rgb sigmaMaj;              // sigma_t <= sigmaMaj everywhere on the segment
@@ -38,7 +61,10 @@ public:
     explicit MajorantGrid(const GridField& field, int resolution = 0);
 
     int res(int axis) const { return res_[axis]; }
+    // The maximum over the voxels a lookup in the cell reads; what the voxels one step
+    // beyond add to it; the minimum over both.
     const Rgb& maxAt(int x, int y, int z) const { return max_[index(x, y, z)]; }
+    const Rgb& excessAt(int x, int y, int z) const { return excess_[index(x, y, z)]; }
     const Rgb& minAt(int x, int y, int z) const { return min_[index(x, y, z)]; }
     // Cell containing a unit-cube point (clamped into the grid).
     void cellOf(const Vec3& u, int cell[3]) const;
@@ -46,7 +72,7 @@ public:
 private:
     size_t index(int x, int y, int z) const { return (size_t(z) * res_[1] + y) * res_[0] + x; }
     int res_[3] = {0, 0, 0};
-    std::vector<Rgb> max_, min_;
+    std::vector<Rgb> max_, excess_, min_;
 };
 
 class MajorantIterator {
@@ -58,19 +84,22 @@ public:
                                    const Rgb& sigmaMin);
     // The cells of `grid` crossed by the world ray within [tMin, tMax]; `worldToUnit` maps
     // the world into the grid's unit cube, `scale` multiplies the stored bounds.
+    // `rounding` bounds the walk's index error (the default: a whole voxel).
     static MajorantIterator dda(const MajorantGrid& grid, const Transform& worldToUnit,
-                                const Ray& ray, float tMin, float tMax, const Rgb& scale);
+                                const Ray& ray, float tMin, float tMax, const Rgb& scale,
+                                const IndexRounding& rounding = {});
     // The same with the ray already in the grid's unit cube: origin `o`, direction `d` (not
     // normalised; t stays the world ray parameter).
     static MajorantIterator dda(const MajorantGrid& grid, const Vec3& o, const Vec3& d, float tMin,
-                                float tMax, const Rgb& scale);
+                                float tMax, const Rgb& scale, const IndexRounding& rounding = {});
 
     // The cells of a sparse grid's majorants crossed within [tMin, tMax] by a ray in cell
     // coordinates (index coordinates / majorants.cellVoxels()): origin `o`, direction `d`
     // (t stays the world ray parameter), clipped to the box [lo, hi] of the same coordinates.
     static MajorantIterator hierarchical(const HierarchicalMajorants& majorants, const Vec3& o,
                                          const Vec3& d, const Vec3& lo, const Vec3& hi, float tMin,
-                                         float tMax, const Rgb& scale);
+                                         float tMax, const Rgb& scale,
+                                         const IndexRounding& rounding = {});
 
     // Writes the next segment and returns true, or returns false at the end. Inline: the
     // walks call it once per cell crossed.
@@ -96,8 +125,8 @@ public:
             seg.tMin = tCur_;
             seg.tMax = tExit;
             const float* bounds = hier_->cellBounds(inner_[0], inner_[1], inner_[2]);
-            seg.sigmaMaj = maj_ * bounds[0];
-            seg.sigmaMin = maj_ * bounds[1];
+            seg.sigmaMaj = maj_ * (bounds[0] + slack_ * bounds[1]);
+            seg.sigmaMin = maj_ * bounds[2];
             if (leaving) {
                 inBlock_ = false;
                 advanceBlock();
@@ -115,7 +144,9 @@ public:
         const float tExit = std::min(nextT_[axis], tEnd_);
         seg.tMin = tCur_;
         seg.tMax = tExit;
-        seg.sigmaMaj = grid_->maxAt(cell_[0], cell_[1], cell_[2]) * maj_;
+        seg.sigmaMaj = (grid_->maxAt(cell_[0], cell_[1], cell_[2]) +
+                        grid_->excessAt(cell_[0], cell_[1], cell_[2]) * slack_) *
+                       maj_;
         seg.sigmaMin = grid_->minAt(cell_[0], cell_[1], cell_[2]) * maj_;
         tCur_ = tExit;
         cell_[axis] += step_[axis];
@@ -146,7 +177,8 @@ private:
     const HierarchicalMajorants* hier_ = nullptr;
     bool single_ = false;
     float tCur_ = 0, tEnd_ = 0;
-    Rgb maj_, min_;  // single segment bounds, or the grid scale
+    Rgb maj_, min_;    // single segment bounds, or the grid scale
+    float slack_ = 1;  // IndexRounding::slackWeight of the walk's end
     int cell_[3] = {0, 0, 0}, step_[3] = {0, 0, 0}, stop_[3] = {0, 0, 0};
     float nextT_[3] = {0, 0, 0}, deltaT_[3] = {0, 0, 0};
     // Hierarchical walks: the ray in cell coordinates, and the DDA over the cells of the

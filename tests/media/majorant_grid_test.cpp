@@ -54,7 +54,10 @@ void checkBounds(const HeterogeneousMedium& medium, const Bounds3& box, Pcg32& r
             covered += seg.tMax - seg.tMin;
             if (seg.sigmaMaj.isBlack()) ++segmentsWithZero;
             for (int k = 0; k < 8; ++k) {
-                const float t = seg.tMin + (seg.tMax - seg.tMin) * rng.nextFloat();
+                // The segment's ends too: where rounding can put a lookup in the next cell.
+                const float t = k == 0   ? seg.tMin
+                                : k == 1 ? seg.tMax
+                                         : seg.tMin + (seg.tMax - seg.tMin) * rng.nextFloat();
                 const Rgb s = medium.at(ray.at(t)).sigmaT();
                 for (int c = 0; c < 3; ++c) {
                     ASSERT_LE(s[c], seg.sigmaMaj[c] * (1 + 1e-5f) + 1e-6f)
@@ -91,22 +94,25 @@ TEST(MajorantGrid, BoundsEveryTrilinearLookup) {
     Pcg32 rng(21, 3);
     for (int channels : {1, 3})
         for (SampleLayout layout : {SampleLayout::NodeCentred, SampleLayout::CellCentred})
-            for (int res : {0, 3, 16}) {
-                const auto grid = randomGrid(rng, 26, 7, 22, channels);
-                // Rotated, non-uniformly scaled and translated placement.
-                const Transform unitToWorld = Transform::translate(Vec3(-1, 2, 0.5f)) *
-                                              Transform::rotate(Vec3(1, 1, 0), 35.0f) *
-                                              Transform::scale(Vec3(2.0f, 0.7f, 3.0f));
-                HeterogeneousMediumDesc desc;
-                desc.density = GridField(grid, unitToWorld, layout);
-                desc.scale = 1.7f;
-                desc.phase = std::make_shared<IsotropicPhase>();
-                desc.majorantResolution = res;
-                const HeterogeneousMedium medium(std::move(desc));
-                checkBounds(medium, medium.bounds(), rng,
-                            "channels " + std::to_string(channels) + " layout " +
-                                std::to_string(int(layout)) + " res " + std::to_string(res));
-            }
+            for (int res : {0, 3, 16})
+                for (const Vec3& offset : {Vec3(-1, 2, 0.5f), Vec3(2000, -1500, 800)}) {
+                    const auto grid = randomGrid(rng, 26, 7, 22, channels);
+                    // Rotated, non-uniformly scaled and translated placement, near the origin
+                    // and far from it (larger rounding errors, which the slack must follow).
+                    const Transform unitToWorld = Transform::translate(offset) *
+                                                  Transform::rotate(Vec3(1, 1, 0), 35.0f) *
+                                                  Transform::scale(Vec3(2.0f, 0.7f, 3.0f));
+                    HeterogeneousMediumDesc desc;
+                    desc.density = GridField(grid, unitToWorld, layout);
+                    desc.scale = 1.7f;
+                    desc.phase = std::make_shared<IsotropicPhase>();
+                    desc.majorantResolution = res;
+                    const HeterogeneousMedium medium(std::move(desc));
+                    checkBounds(medium, medium.bounds(), rng,
+                                "channels " + std::to_string(channels) + " layout " +
+                                    std::to_string(int(layout)) + " res " + std::to_string(res) +
+                                    " offset x " + std::to_string(offset.x));
+                }
 }
 
 TEST(MajorantGrid, SegmentsCoverTheClippedRay) {

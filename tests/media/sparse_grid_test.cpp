@@ -76,10 +76,11 @@ TEST(SparseGrid, MemoryFollowsTheOccupiedBricks) {
     EXPECT_EQ(majorants.blockMax(3, 3, 3), 61.0f + 7.0f);
 }
 
-// Cell bounds are exactly the extrema over the voxels [s c - 1, s c + s + 1] (the
-// trilinear support plus one voxel of slack) for cells of s = 4 and 8 voxels, and block
-// bounds the extrema of their cells.
-TEST(HierarchicalMajorants, BoundsAreTheSlackRegionsExtrema) {
+// A cell's maximum is exactly the one over the voxels [s c, s c + s] its trilinear lookups
+// read, maximum plus excess the one over [s c - 1, s c + s + 1] (one voxel of slack for
+// rounding), and its minimum the one over the latter, for cells of s = 4 and 8 voxels;
+// block bounds are the extrema of their cells'.
+TEST(HierarchicalMajorants, BoundsAreTheSupportAndSlackRegionsExtrema) {
     Pcg32 rng(5, 2);
     const DenseGrid dense = blobGrid(rng, 150, 40, 70);
     const SparseGrid sparse = SparseGrid::fromDense(dense);
@@ -88,27 +89,44 @@ TEST(HierarchicalMajorants, BoundsAreTheSlackRegionsExtrema) {
         const HierarchicalMajorants m(sparse, cellLog2);
         const int s = m.cellVoxels(), perBlock = m.blockCells();
         ASSERT_EQ(s * perBlock, 128);
+        int tighter = 0;
         for (int cz = 0; cz < m.cells(2); ++cz)
             for (int cy = 0; cy < m.cells(1); ++cy)
                 for (int cx = 0; cx < m.cells(0); ++cx) {
                     const int c[3] = {cx, cy, cz};
-                    int lo[3], hi[3];
-                    for (int a = 0; a < 3; ++a) {
-                        lo[a] = std::max(s * c[a] - 1, 0);
-                        hi[a] = std::min(s * c[a] + s + 1, res[a] - 1);
-                    }
-                    float mx = 0, mn = kInfinity;
-                    for (int z = lo[2]; z <= hi[2]; ++z)
-                        for (int y = lo[1]; y <= hi[1]; ++y)
-                            for (int x = lo[0]; x <= hi[0]; ++x) {
-                                mx = std::max(mx, dense.voxel(x, y, z).r);
-                                mn = std::min(mn, dense.voxel(x, y, z).r);
-                            }
-                    ASSERT_EQ(m.cellMax(cx, cy, cz), mx) << s << ": " << cx << " " << cy << " " << cz;
-                    ASSERT_EQ(m.cellMin(cx, cy, cz), mn) << s << ": " << cx << " " << cy << " " << cz;
-                    ASSERT_LE(m.cellMax(cx, cy, cz), m.blockMax(cx / perBlock, cy / perBlock, cz / perBlock));
-                    ASSERT_GE(m.cellMin(cx, cy, cz), m.blockMin(cx / perBlock, cy / perBlock, cz / perBlock));
+                    const auto extrema = [&](int slack, float& mx, float& mn) {
+                        int lo[3], hi[3];
+                        for (int a = 0; a < 3; ++a) {
+                            lo[a] = std::clamp(s * c[a] - slack, 0, res[a] - 1);
+                            hi[a] = std::clamp(s * c[a] + s + slack, 0, res[a] - 1);
+                        }
+                        mx = 0, mn = kInfinity;
+                        for (int z = lo[2]; z <= hi[2]; ++z)
+                            for (int y = lo[1]; y <= hi[1]; ++y)
+                                for (int x = lo[0]; x <= hi[0]; ++x) {
+                                    mx = std::max(mx, dense.voxel(x, y, z).r);
+                                    mn = std::min(mn, dense.voxel(x, y, z).r);
+                                }
+                    };
+                    float mxSupport, mnSupport, mx, mn;
+                    extrema(0, mxSupport, mnSupport);
+                    extrema(1, mx, mn);
+                    ASSERT_EQ(m.cellMax(cx, cy, cz), mxSupport)
+                        << s << ": " << cx << " " << cy << " " << cz;
+                    ASSERT_GE(m.cellMax(cx, cy, cz) + m.cellMaxExcess(cx, cy, cz), mx)
+                        << s << ": " << cx << " " << cy << " " << cz;
+                    ASSERT_LE(m.cellMax(cx, cy, cz) + m.cellMaxExcess(cx, cy, cz), mx * (1 + 1e-6f))
+                        << s << ": " << cx << " " << cy << " " << cz;
+                    ASSERT_EQ(m.cellMin(cx, cy, cz), mn)
+                        << s << ": " << cx << " " << cy << " " << cz;
+                    tighter += mxSupport < mx;
+                    ASSERT_LE(m.cellMax(cx, cy, cz) + m.cellMaxExcess(cx, cy, cz),
+                              m.blockMax(cx / perBlock, cy / perBlock, cz / perBlock));
+                    ASSERT_GE(m.cellMin(cx, cy, cz),
+                              m.blockMin(cx / perBlock, cy / perBlock, cz / perBlock));
                 }
+        // The blobs vary within a voxel's reach: the support is tighter in many cells.
+        EXPECT_GT(tighter, 0) << s;
     }
     // Small grids get the finer cells.
     EXPECT_EQ(HierarchicalMajorants(sparse).cellVoxels(), 4);
@@ -124,54 +142,103 @@ HeterogeneousMedium sparseMedium(const std::shared_ptr<const SparseGrid>& grid,
     return HeterogeneousMedium(std::move(desc));
 }
 
+// A walk adds to a cell's maximum only the share of the next voxels' excess that its
+// rounding can reach: a spike one voxel past a cell leaves that cell's majorant near the
+// cell's own values for a ray in an ordinary scene, and only a whole voxel of slack (the
+// default IndexRounding, as pbrt-v4 bounds) takes the spike in.
+TEST(HierarchicalMajorants, ASpikeBeyondTheSupportBarelyRaisesTheMajorant) {
+    const int n = 32;
+    std::vector<float> data(size_t(n) * n * n, 1.0f);
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y) data[(size_t(z) * n + y) * n + 9] = 100.0f;
+    const SparseGrid grid = SparseGrid::fromDense(DenseGrid(n, n, n, 1, std::move(data)));
+    const HierarchicalMajorants m(grid, 2);
+    ASSERT_EQ(m.cellMax(1, 3, 3), 1.0f);  // voxels 4..8
+    ASSERT_EQ(m.cellMaxExcess(1, 3, 3), 99.0f);
+    // Unit cube to world: 2 units wide, 15.5 voxels per unit (node-centred).
+    const float scale = 2.0f;
+    HeterogeneousMediumDesc desc;
+    desc.density = GridField(std::make_shared<const SparseGrid>(grid), Transform::scale(Vec3(2.0f)),
+                             SampleLayout::NodeCentred);
+    desc.scale = scale;
+    desc.phase = std::make_shared<IsotropicPhase>();
+    const HeterogeneousMedium medium(std::move(desc));
+    // Along x at voxel y = z = 13.5: cell 1 spans x in [4, 8) voxels = [0.258, 0.516) world.
+    const float voxel = 2.0f / float(n - 1);
+    const Ray ray{Vec3(-0.5f, 13.5f * voxel, 13.5f * voxel), Vec3(1, 0, 0)};
+    const auto majorantAt = [&](float x, const IndexRounding* rounding) {
+        Vec3 o, d;
+        medium.desc().density.worldToIndexRay(ray.o, ray.d, o, d);
+        MajorantIterator it =
+            rounding ? MajorantIterator::hierarchical(m, o * 0.25f, d * 0.25f, Vec3(0.0f),
+                                                      Vec3(float(n - 1) / 4), 0.0f, 10.0f,
+                                                      Rgb(scale), *rounding)
+                     : medium.majorants(ray, 0.0f, 10.0f);
+        MajorantSegment seg;
+        while (it.next(seg))
+            if (seg.tMin <= x + 0.5f && x + 0.5f < seg.tMax) return seg.sigmaMaj.r;
+        return -1.0f;
+    };
+    const float cellMiddle = 6.0f * voxel;
+    const float tight = majorantAt(cellMiddle, nullptr);
+    EXPECT_GE(tight, scale * 1.0f);
+    EXPECT_LT(tight, scale * 2.0f) << "the rounding bound of an ordinary ray is far below a voxel";
+    const IndexRounding wholeVoxel;
+    EXPECT_EQ(majorantAt(cellMiddle, &wholeVoxel), scale * 100.0f);
+}
+
 TEST(HierarchicalMajorants, BoundEveryLookupAndCoverTheRay) {
     Pcg32 rng(9, 4);
     const auto grid =
         std::make_shared<const SparseGrid>(SparseGrid::fromDense(blobGrid(rng, 300, 90, 140)));
     // A rotated, non-uniformly scaled placement.
-    const Transform place = Transform::translate(Vec3(0.5f, -1, 2)) *
-                            Transform::rotate(Vec3(1, 2, 3), 30.0f) *
-                            Transform::scale(Vec3(3, 1, 1.5f));
-    const HeterogeneousMedium medium = sparseMedium(grid, place, 2.0f);
-    const Bounds3 box = medium.bounds();
-    int zeroSegments = 0;
-    for (int r = 0; r < 4000; ++r) {
-        const Vec3 o = box.lo + (box.hi - box.lo) * Vec3(rng.nextFloat() * 1.4f - 0.2f,
-                                                         rng.nextFloat() * 1.4f - 0.2f,
-                                                         rng.nextFloat() * 1.4f - 0.2f);
-        Vec3 d = squareToUniformSphere(rng.next2D());
-        if (r % 10 == 0) d = Vec3(0, 0, 0), d[r % 3] = (r % 20 == 0) ? 1.0f : -1.0f;
-        const Ray ray{o, d};
-        const float tMax = 3.0f * length(box.extent());
-        MajorantIterator it = medium.majorants(ray, 0.0f, tMax);
-        MajorantSegment seg;
-        float prevEnd = -1, first = -1;
-        while (it.next(seg)) {
-            ASSERT_LE(seg.tMin, seg.tMax);
-            if (prevEnd >= 0) {
-                ASSERT_EQ(seg.tMin, prevEnd) << "segments not contiguous";
+    // A rotated, non-uniformly scaled placement; near the origin and far from it (where
+    // rounding errors reach a good part of a voxel and the slack must grow with them).
+    for (const Vec3& offset : {Vec3(0.5f, -1, 2), Vec3(3000.5f, -2000, 1000)}) {
+        const Transform place = Transform::translate(offset) *
+                                Transform::rotate(Vec3(1, 2, 3), 30.0f) *
+                                Transform::scale(Vec3(3, 1, 1.5f));
+        const HeterogeneousMedium medium = sparseMedium(grid, place, 2.0f);
+        const Bounds3 box = medium.bounds();
+        int zeroSegments = 0;
+        for (int r = 0; r < 4000; ++r) {
+            const Vec3 o = box.lo + (box.hi - box.lo) * Vec3(rng.nextFloat() * 1.4f - 0.2f,
+                                                             rng.nextFloat() * 1.4f - 0.2f,
+                                                             rng.nextFloat() * 1.4f - 0.2f);
+            Vec3 d = squareToUniformSphere(rng.next2D());
+            if (r % 10 == 0) d = Vec3(0, 0, 0), d[r % 3] = (r % 20 == 0) ? 1.0f : -1.0f;
+            const Ray ray{o, d};
+            const float tMax = 3.0f * length(box.extent());
+            MajorantIterator it = medium.majorants(ray, 0.0f, tMax);
+            MajorantSegment seg;
+            float prevEnd = -1, first = -1;
+            while (it.next(seg)) {
+                ASSERT_LE(seg.tMin, seg.tMax);
+                if (prevEnd >= 0) {
+                    ASSERT_EQ(seg.tMin, prevEnd) << "segments not contiguous";
+                }
+                if (first < 0) first = seg.tMin;
+                prevEnd = seg.tMax;
+                zeroSegments += seg.sigmaMaj.isBlack();
+                for (int k = 0; k < 6; ++k) {
+                    const float t =
+                        seg.tMin + (seg.tMax - seg.tMin) * (k < 2 ? float(k) : rng.nextFloat());
+                    const float s = medium.at(ray.at(t)).sigmaT().r;
+                    ASSERT_LE(s, seg.sigmaMaj.r * (1 + 1e-5f) + 1e-6f) << "ray " << r << " t " << t;
+                    ASSERT_GE(s, seg.sigmaMin.r * (1 - 1e-5f) - 1e-6f) << "ray " << r << " t " << t;
+                }
             }
-            if (first < 0) first = seg.tMin;
-            prevEnd = seg.tMax;
-            zeroSegments += seg.sigmaMaj.isBlack();
-            for (int k = 0; k < 6; ++k) {
-                const float t =
-                    seg.tMin + (seg.tMax - seg.tMin) * (k < 2 ? float(k) : rng.nextFloat());
-                const float s = medium.at(ray.at(t)).sigmaT().r;
-                ASSERT_LE(s, seg.sigmaMaj.r * (1 + 1e-5f) + 1e-6f) << "ray " << r << " t " << t;
-                ASSERT_GE(s, seg.sigmaMin.r * (1 - 1e-5f) - 1e-6f) << "ray " << r << " t " << t;
+            // Every non-zero lookup on the ray lies inside the covered interval.
+            for (int k = 0; k < 64; ++k) {
+                const float t = tMax * (float(k) + rng.nextFloat()) / 64;
+                if (medium.at(ray.at(t)).sigmaT().r > 0) {
+                    ASSERT_GE(t, first) << "ray " << r;
+                    ASSERT_LE(t, prevEnd) << "ray " << r;
+                }
             }
         }
-        // Every non-zero lookup on the ray lies inside the covered interval.
-        for (int k = 0; k < 64; ++k) {
-            const float t = tMax * (float(k) + rng.nextFloat()) / 64;
-            if (medium.at(ray.at(t)).sigmaT().r > 0) {
-                ASSERT_GE(t, first) << "ray " << r;
-                ASSERT_LE(t, prevEnd) << "ray " << r;
-            }
-        }
+        EXPECT_GT(zeroSegments, 0);
     }
-    EXPECT_GT(zeroSegments, 0);
 }
 
 TEST(HierarchicalMajorants, EmptyBlocksCostOneSegmentPerRun) {
