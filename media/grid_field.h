@@ -57,10 +57,12 @@ public:
     bool nearest() const { return nearest_; }
     // Continuous index coordinates (voxel centres at integers) of a unit-cube point.
     Vec3 unitToIndex(const Vec3& u) const { return u * indexScale_ + indexOffset_; }
+    // A unit-cube direction in index coordinates.
+    Vec3 unitToIndexVector(const Vec3& d) const { return d * indexScale_; }
     // A world ray in index coordinates (t stays the world parameter).
     void worldToIndexRay(const Vec3& o, const Vec3& d, Vec3& oIndex, Vec3& dIndex) const {
         oIndex = unitToIndex(worldToUnitPoint(o));
-        dIndex = worldToUnitVector(d) * indexScale_;
+        dIndex = unitToIndexVector(worldToUnitVector(d));
     }
     // Whether the placement is affine (float world -> index map), and that map's norms:
     // the largest row sum of |M| and the largest |b| of index = M world + b (0 if not affine).

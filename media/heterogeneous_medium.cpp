@@ -35,21 +35,21 @@ MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, floa
         const Rgb sigma = desc_.density.maxValue() * desc_.scale;
         return MajorantIterator::single(tMin, tMax, sigma, sigma);
     }
-    Vec3 o, d;
-    desc_.density.worldToIndexRay(ray.o, ray.d, o, d);
+    // The ray in the grid's unit cube (the dense DDA's space) and in index coordinates (the
+    // sparse one's, and the rounding bound's), mapped once.
+    const GridField& field = desc_.density;
+    const Vec3 oUnit = field.worldToUnitPoint(ray.o), dUnit = field.worldToUnitVector(ray.d);
+    const Vec3 o = field.unitToIndex(oUnit), d = field.unitToIndexVector(dUnit);
     // A projective placement keeps the whole voxel of slack (no error bound is derived).
     const IndexRounding rounding =
-        desc_.density.affine()
-            ? indexRounding(ray.o, ray.d, o, d, indexMatrixNorm_, indexOffsetNorm_)
-            : IndexRounding{};
-    if (desc_.density.sparse()) {
+        field.affine() ? indexRounding(ray.o, ray.d, o, d, indexMatrixNorm_, indexOffsetNorm_)
+                       : IndexRounding{};
+    if (field.sparse()) {
         const float toCells = 1.0f / float(hierarchical_.cellVoxels());
         return MajorantIterator::hierarchical(hierarchical_, o * toCells, d * toCells, cellLo_,
                                               cellHi_, tMin, tMax, scaleRgb_, rounding);
     }
-    return MajorantIterator::dda(majorantGrid_, desc_.density.worldToUnitPoint(ray.o),
-                                 desc_.density.worldToUnitVector(ray.d), tMin, tMax, scaleRgb_,
-                                 rounding);
+    return MajorantIterator::dda(majorantGrid_, oUnit, dUnit, tMin, tMax, scaleRgb_, rounding);
 }
 
 }  // namespace ears
