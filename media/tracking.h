@@ -147,10 +147,36 @@ struct SpectralTransmittance {
     Rgb Tray{1.0f}, rU{1.0f}, rL{1.0f};
 };
 
+// The shadow walk below, averaged over its outcomes in a homogeneous medium. There
+// sigma_maj = sigma_t, so sigma_n = 0: the first tentative collision ends the walk (Tray 0)
+// and it passes with probability Tmaj[hero], with Tray = rU = rL = Tmaj / Tmaj[hero]. An
+// estimate is linear in Tray with rU, rL fixed, so passing for sure with Tray = Tmaj (the
+// closed form) and the same rU, rL has the walk's expectation exactly: the MIS weights
+// against phase and BSDF sampling are unchanged, and the binary noise of the walk (variance
+// T (1 - T) for grey fog) is gone.
+inline SpectralTransmittance homogeneousSpectralTransmittance(const Rgb& sigmaT, float length,
+                                                              int hero, TrackingWork& work) {
+    ++work.segments;
+    Rgb tau(0.0f);
+    addOpticalDepth(tau, sigmaT, length);
+    const Rgb T = opticalDepthTransmittance(tau);
+    SpectralTransmittance st;
+    if (!(T[hero] > 0)) {  // the walk never passes: its expectation is 0
+        st.Tray = Rgb(0.0f);
+        return st;
+    }
+    st.Tray = T;
+    st.rU = T / T[hero];
+    st.rL = st.rU;
+    return st;
+}
+
 template <class MediumT, class Rng>
 SpectralTransmittance spectralMisTransmittance(const MediumT& medium, const Ray& ray, float tMin,
                                                float tMax, int hero, Rng& rng, TrackingWork& work,
                                                const TransmittanceRoulette& rr = {}) {
+    if (medium.isHomogeneous())
+        return homogeneousSpectralTransmittance(medium.at(ray.o).sigmaT(), tMax - tMin, hero, work);
     SpectralTransmittance st;
     const Rgb Tmaj = sampleMajorantWalk(
         medium, ray, tMin, tMax, hero, rng, work,
@@ -187,6 +213,78 @@ SpectralTransmittance spectralMisTransmittance(const MediumT& medium, const Ray&
     st.rL *= Tmaj / Tmaj[hero];
     st.rU *= Tmaj / Tmaj[hero];
     return st;
+}
+
+// --- residual ratio tracking, where no MIS weight reads the shadow walk --------------
+
+// Roulette of a running transmittance estimate T (see TransmittanceRoulette). False when T
+// is zero or was rouletted away (T is then 0).
+template <class Rng>
+bool rouletteTransmittance(Rgb& T, const TransmittanceRoulette& rr, Rng& rng) {
+    const float m = T.maxValue();
+    if (!(m > 0)) return false;
+    if (m < rr.threshold) {
+        const float q = m / rr.threshold;
+        if (rng.nextFloat() >= q) {
+            T = Rgb(0.0f);
+            return false;
+        }
+        T /= q;
+    }
+    return true;
+}
+
+// Residual ratio tracking (Novak et al. 2014), every channel at once: on each majorant
+// segment sigma_t = sigma_c + sigma_r with the control sigma_c = sigmaMin, so
+// T = exp(-sigma_c dt) * E[prod (1 - sigma_r(x) / mu)] over a Poisson process of rate
+// mu = max_c (sigmaMaj - sigmaMin); every factor lies in [0, 1] since mu bounds sigma_r. In
+// dense regions, where the minimum is a large part of the majorant, this takes far fewer
+// lookups than ratio tracking's rate sigmaMaj, and homogeneous media and segments need none
+// (zero variance). Unlike the spectral-MIS walk it yields no path probabilities, so it
+// serves only estimates that no MIS weight combines with a walk's null collisions: shadow
+// rays toward delta lights, or with light sampling alone. As in sampleMajorantWalk, one
+// Exp(1) optical depth is spent across the segments it spans.
+template <class MediumT, class Rng>
+Rgb residualRatioTransmittance(const MediumT& medium, const Ray& ray, float tMin, float tMax,
+                               Rng& rng, TrackingWork& work, const TransmittanceRoulette& rr = {}) {
+    Rgb T(1.0f);
+    double depthLeft = 0;  // optical depth at rate mu still to go, once drawn
+    bool drawn = false;
+    MajorantIterator it = medium.majorants(ray, tMin, tMax);
+    MajorantSegment seg;
+    while (it.next(seg)) {
+        ++work.segments;
+        const Rgb control = seg.sigmaMin;
+        if (!control.isBlack()) {
+            Rgb tau(0.0f);
+            addOpticalDepth(tau, control, seg.tMax - seg.tMin);
+            T *= opticalDepthTransmittance(tau);
+        }
+        const float mu = (seg.sigmaMaj - control).maxValue();
+        if (mu > 0) {
+            const float invMu = 1.0f / mu;
+            double t = seg.tMin;
+            while (true) {
+                if (!drawn) {
+                    depthLeft = sampleExponential(rng.nextFloat(), 1.0f);
+                    drawn = true;
+                }
+                const double dt = depthLeft / mu;
+                if (!(t + dt < seg.tMax)) {
+                    depthLeft = std::max(0.0, depthLeft - double(mu) * (seg.tMax - t));
+                    break;
+                }
+                t += dt;
+                drawn = false;
+                if (!work.spend()) return Rgb(0.0f);
+                const Rgb residual = medium.at(ray.at(float(t))).sigmaT() - control;
+                for (int c = 0; c < 3; ++c) T[c] *= std::max(0.0f, 1.0f - residual[c] * invMu);
+                if (!rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
+            }
+        }
+        if (!rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
+    }
+    return T;
 }
 
 // --- spectral MIS bookkeeping for the unidirectional walk (pbrt-v4 volpath) -----------

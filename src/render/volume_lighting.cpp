@@ -50,9 +50,21 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     }
     if (f.isBlack()) return {};
 
+    // Toward a delta light (or with light sampling alone) no MIS weight reads the shadow
+    // ray's null collisions, so residual ratio tracking, which needs far fewer density
+    // lookups in dense media, estimates the transmittance of every channel (media/tracking.h);
+    // rU and rL stay 1. Otherwise the spectral-MIS walk supplies them for the weights.
+    const bool lightOnly = es->delta || lightSampling_ == LightSampling::EmitterOnly;
     SpectralTransmittance T;
     const TransmittanceRoulette roulette{0.05f};
     const auto trackSegment = [&](const Medium& m, const Ray& r, float tEnd) {
+        if (lightOnly) {
+            T.Tray *= visitMedium(m, [&](const auto& concrete) {
+                return residualRatioTransmittance(concrete, r, 0.0f, tEnd, scope.rng, scope.work,
+                                                  roulette);
+            });
+            return;
+        }
         const SpectralTransmittance seg = visitMedium(m, [&](const auto& concrete) {
             return spectralMisTransmittance(concrete, r, 0.0f, tEnd, scope.hero, scope.rng,
                                             scope.work, roulette);
@@ -98,7 +110,6 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     const Rgb rL = weights.rU * T.rL * lightPdf;
     const Rgb rU = weights.rU * T.rU * scatterPdf;
     const Rgb num = weights.beta * f * T.Tray * es->radiance;
-    const bool lightOnly = es->delta || lightSampling_ == LightSampling::EmitterOnly;
     const float denom = lightOnly ? rL.average() : (rL + rU).average();
     return denom > 0 ? num / denom : Rgb();
 }

@@ -55,7 +55,8 @@ public:
 
     // One light sample from `v` with MIS against BSDF / phase sampling; shadow rays cross
     // null surfaces (and are attenuated by pass-through ones) with ratio-tracked,
-    // spectral-MIS transmittance through every medium on the way.
+    // spectral-MIS transmittance through every medium on the way (residual ratio tracking
+    // toward delta lights, where no MIS weight reads it; docs/media.md).
     Rgb nextEvent(const LightingVertex& v, const SpectralMisPath& weights,
                   TrackingScope scope) const;
     // Emission of the area light at `si`, found by a ray along `path`.

@@ -1,9 +1,10 @@
 // Reference estimators for the media tests: simpler, independent ways of sampling free
 // flights and estimating transmittance, against which the integrator's spectral-MIS walk
 // (media/tracking.h) and the media themselves are checked. No renderer code calls these;
-// they follow the textbook forms (Woodcock / delta tracking, Novak et al. 2014's ratio and
-// residual ratio tracking, pbrt-v4's absorb / scatter / null choice) so that an agreement
-// between them and the walk is evidence, not a tautology.
+// they follow the textbook forms (Woodcock / delta tracking, Novak et al. 2014's ratio
+// tracking, pbrt-v4's absorb / scatter / null choice) so that an agreement between them and
+// the walk is evidence, not a tautology. (Residual ratio tracking, which the renderer uses
+// toward delta lights, is in media/tracking.h and tested against closed forms.)
 #pragma once
 
 #include <algorithm>
@@ -92,24 +93,7 @@ FreeFlightSample deltaTrack(const MediumT& medium, const Ray& ray, float tMin, f
     return out;
 }
 
-// --- (3) ratio tracking and residual ratio tracking -----------------------------------
-
-namespace detail {
-template <class Rng>
-bool rouletteTransmittance(Rgb& T, const TransmittanceRoulette& rr, Rng& rng) {
-    const float m = T.maxValue();
-    if (!(m > 0)) return false;
-    if (m < rr.threshold) {
-        const float q = m / rr.threshold;
-        if (rng.nextFloat() >= q) {
-            T = Rgb(0.0f);
-            return false;
-        }
-        T /= q;
-    }
-    return true;
-}
-}  // namespace detail
+// --- (3) ratio tracking ----------------------------------------------------------------
 
 // Ratio tracking (Novak et al. 2014): tentative points from a Poisson process of rate
 // mu = max_c sigma_maj,c per segment; T *= 1 - sigma_t(x) / mu at each. Unbiased for every
@@ -133,51 +117,14 @@ Rgb ratioTrackingTransmittance(const MediumT& medium, const Ray& ray, float tMin
             if (!work.spend()) return Rgb(0.0f);
             const Rgb sigmaT = medium.at(ray.at(float(t))).sigmaT();
             for (int c = 0; c < 3; ++c) T[c] *= std::max(0.0f, 1.0f - sigmaT[c] * invMu);
-            if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
+            if (!rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
         }
     }
     return T;
 }
 
-// Residual ratio tracking (Novak et al. 2014) with the per-segment minimum as control:
-// sigma_t = sigma_c + sigma_r with sigma_c = sigmaMin constant on the segment, so
-// T = exp(-sigma_c dt) * E[prod (1 - sigma_r(x) / mu_r)] with mu_r = max_c (sigmaMaj -
-// sigmaMin). Homogeneous segments (sigmaMin == sigmaMaj) cost no lookup and have zero
-// variance.
-template <class MediumT, class Rng>
-Rgb residualRatioTrackingTransmittance(const MediumT& medium, const Ray& ray, float tMin,
-                                       float tMax, Rng& rng, TrackingWork& work,
-                                       const TransmittanceRoulette& rr = {}) {
-    Rgb T(1.0f);
-    MajorantIterator it = medium.majorants(ray, tMin, tMax);
-    MajorantSegment seg;
-    while (it.next(seg)) {
-        ++work.segments;
-        const Rgb control = seg.sigmaMin;
-        T *= segmentTransmittance(control, seg.tMax - seg.tMin);
-        Rgb residualMaj = seg.sigmaMaj - control;
-        const float mu = residualMaj.maxValue();
-        if (!(mu > 0)) {
-            if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-            continue;
-        }
-        const float invMu = 1.0f / mu;
-        double t = seg.tMin;
-        while (true) {
-            t += sampleExponential(rng.nextFloat(), mu);
-            if (!(t < seg.tMax)) break;
-            if (!work.spend()) return Rgb(0.0f);
-            const Rgb residual = medium.at(ray.at(float(t))).sigmaT() - control;
-            for (int c = 0; c < 3; ++c) T[c] *= std::max(0.0f, 1.0f - residual[c] * invMu);
-            if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-        }
-        if (!detail::rouletteTransmittance(T, rr, rng)) return Rgb(0.0f);
-    }
-    return T;
-}
-
-// Closed form for homogeneous media, residual ratio tracking over the majorant grid
-// otherwise.
+// Closed form for homogeneous media, residual ratio tracking (media/tracking.h) over the
+// majorant grid otherwise.
 template <class MediumT, class Rng>
 Rgb estimateTransmittance(const MediumT& medium, const Ray& ray, float tMin, float tMax, Rng& rng,
                           TrackingWork& work, const TransmittanceRoulette& rr = {}) {
@@ -185,7 +132,7 @@ Rgb estimateTransmittance(const MediumT& medium, const Ray& ray, float tMin, flo
         ++work.segments;
         return segmentTransmittance(medium.at(ray.o).sigmaT(), tMax - tMin);
     }
-    return residualRatioTrackingTransmittance(medium, ray, tMin, tMax, rng, work, rr);
+    return residualRatioTransmittance(medium, ray, tMin, tMax, rng, work, rr);
 }
 
 // Chooses absorption, real scattering or a null collision with the hero channel's

@@ -286,8 +286,7 @@ TEST(SparseGrid, TransmittanceEstimatorsAreUnbiasedThroughASparseMedium) {
         TrackingWork work;
         for (int i = 0; i < 20000; ++i) {
             ratio.push_back(ratioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
-            residual.push_back(
-                residualRatioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
+            residual.push_back(residualRatioTransmittance(medium, ray, 0, tMax, rng, work).r);
             delta.push_back(deltaTrack(medium, ray, 0, tMax, 0, rng, work).collided ? 0.0 : 1.0);
         }
         test::expectUnbiased(ratio, truth, "ratio tracking");

@@ -184,7 +184,8 @@ TEST(SpectralMis, TentativeCollisionsFollowTheMajorantAcrossSegments) {
                 tau += s.sigmaMaj[hero] * std::max(0.0, std::min<double>(t, s.tMax) - s.tMin);
             return tau;
         };
-        for (int b = 0; b <= kBins; ++b) edgeDepth[size_t(b)] = depthAt(tMax * float(b) / float(kBins));
+        for (int b = 0; b <= kBins; ++b)
+            edgeDepth[size_t(b)] = depthAt(tMax * float(b) / float(kBins));
         Pcg32 rng(40 + hero, 3);
         TrackingWork work;
         constexpr int kWalks = 200000;
@@ -231,6 +232,45 @@ TEST(SpectralMis, ShadowRayTransmittanceIsUnbiasedPerChannel) {
             expectUnbiased(est[c], std::exp(-ramp.opticalDepth(c, ray.o.x, ray.d.x, tMax)),
                            "shadow ray channel " + std::to_string(c) + " roulette " +
                                std::to_string(threshold));
+    }
+}
+
+// In a homogeneous medium the shadow estimate is the closed form the walk averages to: per
+// hero channel, the mean of the walk's light-sampling estimate Tray / avg(rL) and of its MIS
+// estimate Tray / avg(rL + k rU) over a constant grid of the same coefficients (whose walk
+// passes or ends at its first collision) equals the homogeneous medium's single value.
+TEST(SpectralMis, HomogeneousShadowTransmittanceIsTheWalksExpectation) {
+    const Rgb sigmaT(0.3f, 1.2f, 2.5f);
+    const test::RampMedium constant(1.0f, 1.0f, 0.0f, sigmaT, Rgb(0.6f), 5);
+    const HomogeneousMedium homogeneous(sigmaT * 0.4f, sigmaT * 0.6f,
+                                        std::make_shared<IsotropicPhase>());
+    const Ray ray{Vec3(0.1f, 0.45f, 0.3f), normalize(Vec3(1.0f, 0.2f, 0.35f))};
+    const float tMax = test::exitDistance(ray, constant.L);
+    const float k = 0.7f;  // a scatter pdf relative to the light pdf, for the MIS form
+    Pcg32 rng(33, 7);
+    for (int hero = 0; hero < 3; ++hero) {
+        TrackingWork closedWork;
+        const SpectralTransmittance exact =
+            spectralMisTransmittance(homogeneous, ray, 0.0f, tMax, hero, rng, closedWork);
+        EXPECT_EQ(closedWork.collisions, 0u);
+        std::vector<double> lightOnly[3], mis[3];
+        TrackingWork work;
+        for (int i = 0; i < 60000; ++i) {
+            const SpectralTransmittance st = spectralMisTransmittance(
+                *constant.medium, ray, 0.0f, tMax, hero, rng, work, TransmittanceRoulette{0.0f});
+            for (int c = 0; c < 3; ++c) {
+                lightOnly[c].push_back(st.Tray.isBlack() ? 0.0 : st.Tray[c] / st.rL.average());
+                mis[c].push_back(st.Tray.isBlack() ? 0.0
+                                                   : st.Tray[c] / (st.rL + st.rU * k).average());
+            }
+        }
+        for (int c = 0; c < 3; ++c) {
+            const std::string what =
+                "hero " + std::to_string(hero) + " channel " + std::to_string(c);
+            expectUnbiased(lightOnly[c], exact.Tray[c] / exact.rL.average(), what + " light only");
+            expectUnbiased(mis[c], exact.Tray[c] / (exact.rL + exact.rU * k).average(),
+                           what + " MIS");
+        }
     }
 }
 

@@ -118,7 +118,7 @@ TEST(Transmittance, RatioAndResidualTrackingHomogeneous) {
     TrackingWork work;
     for (int i = 0; i < 40000; ++i) {
         const Rgb a = ratioTrackingTransmittance(*medium, ray, 0.0f, d, rng, work);
-        const Rgb b = residualRatioTrackingTransmittance(*medium, ray, 0.0f, d, rng, work);
+        const Rgb b = residualRatioTransmittance(*medium, ray, 0.0f, d, rng, work);
         for (int c = 0; c < 3; ++c) {
             ratio[c].push_back(a[c]);
             residual[c].push_back(b[c]);
@@ -146,11 +146,11 @@ TEST(Transmittance, RatioAndResidualTrackingRamp) {
     for (float threshold : {0.1f, 0.6f, 0.0f}) {
         const TransmittanceRoulette rr{threshold};
         std::vector<double> ratio[3], residual[3];
-        TrackingWork work;
+        TrackingWork work, residualWork;
         for (int i = 0; i < 40000; ++i) {
             const Rgb a = ratioTrackingTransmittance(*ramp.medium, ray, 0.0f, tMax, rng, work, rr);
             const Rgb b =
-                residualRatioTrackingTransmittance(*ramp.medium, ray, 0.0f, tMax, rng, work, rr);
+                residualRatioTransmittance(*ramp.medium, ray, 0.0f, tMax, rng, residualWork, rr);
             for (int c = 0; c < 3; ++c) {
                 ASSERT_TRUE(a[c] >= 0 && b[c] >= 0 && std::isfinite(a[c]) && std::isfinite(b[c]));
                 ratio[c].push_back(a[c]);
@@ -165,6 +165,12 @@ TEST(Transmittance, RatioAndResidualTrackingRamp) {
             expectUnbiased(residual[c], truth, "residual" + what);
         }
         EXPECT_FALSE(work.limitHit);
+        EXPECT_FALSE(residualWork.limitHit);
+        // The ramp never falls below 0.3 scale, so the control takes part of each cell's
+        // majorant (about half here, with the cells' one-voxel slack). Ignoring it would give
+        // as many lookups as ratio tracking, within a fraction of a percent at these counts.
+        EXPECT_LT(residualWork.collisions * 4, work.collisions * 3)
+            << residualWork.collisions << " against " << work.collisions;
     }
 }
 
@@ -207,7 +213,7 @@ TEST(Transmittance, EmptySpaceCostsNoLookups) {
     TrackingWork work;
     const Ray ray{Vec3(-1.0f, 50.0f, 50.0f), Vec3(1, 0, 0)};
     for (int i = 0; i < 1000; ++i) {
-        const Rgb T = residualRatioTrackingTransmittance(medium, ray, 0.0f, 200.0f, rng, work);
+        const Rgb T = residualRatioTransmittance(medium, ray, 0.0f, 200.0f, rng, work);
         ASSERT_EQ(T, Rgb(1.0f));
         const FreeFlightSample s = deltaTrack(medium, ray, 0.0f, 200.0f, 1, rng, work);
         ASSERT_FALSE(s.collided);
@@ -217,7 +223,7 @@ TEST(Transmittance, EmptySpaceCostsNoLookups) {
     const Ray wisp{Vec3(-1.0f, 2.0f, 2.0f), Vec3(1, 0, 0)};
     double mean = 0;
     for (int i = 0; i < 1000; ++i)
-        mean += residualRatioTrackingTransmittance(medium, wisp, 0.0f, 200.0f, rng, work).r;
+        mean += residualRatioTransmittance(medium, wisp, 0.0f, 200.0f, rng, work).r;
     EXPECT_LT(mean / 1000, 0.5);
     EXPECT_GT(work.collisions, 0u);
 }

@@ -115,8 +115,7 @@ TEST(VdbGrid, TransmittanceEstimatorsAreUnbiasedThroughTheSphere) {
         TrackingWork work;
         for (int i = 0; i < 20000; ++i) {
             ratio.push_back(ratioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
-            residual.push_back(
-                residualRatioTrackingTransmittance(medium, ray, 0, tMax, rng, work).r);
+            residual.push_back(residualRatioTransmittance(medium, ray, 0, tMax, rng, work).r);
             const SpectralTransmittance st =
                 spectralMisTransmittance(medium, ray, 0, tMax, i % 3, rng, work);
             spectral.push_back(st.Tray.isBlack() ? 0.0 : st.Tray.r / st.rL.average());

@@ -4,13 +4,14 @@
 // learns has a closed form:
 //   * a camera sample first scatters at depth s below the top with density sigma e^(-sigma s)
 //     (s < D), at height z = D - s, with throughput 1 (albedo 1);
-//   * each continuation there is one light sample, whose shadow ray reaches the light with
-//     probability e^(-sigma z) (the homogeneous shadow estimate is binary), so its
-//     reflected radiance is Lr = p E B with B ~ Bernoulli(e^(-sigma z)), p = 1 / (4 pi):
-//     E[Lr^2] = (p E)^2 e^(-sigma z);
-//   * its cost: the shadow ray (1), its crossing of the bottom face when it survives
-//     (e^(-sigma z)), the phase-sampled continuation ray (1) and its crossing of the box when
-//     it leaves without a collision (the escape probability over isotropic directions);
+//   * each continuation there is one light sample, whose shadow ray carries the closed-form
+//     transmittance r = e^(-sigma z) (homogeneous medium, delta light) until the shadow
+//     roulette: below r = 0.05 it survives with probability r / 0.05 and carries 0.05. Its
+//     reflected radiance is Lr = p E r / s with probability s = min(1, r / 0.05), else 0,
+//     p = 1 / (4 pi): E[Lr] = p E r, E[Lr^2] = (p E r)^2 / s;
+//   * its cost: the shadow ray (1), its crossing of the bottom face when it survives (s),
+//     the phase-sampled continuation ray (1) and its crossing of the box when it leaves
+//     without a collision (the escape probability over isotropic directions);
 //   * the pixel value I = p E sigma D e^(-sigma D) everywhere.
 // With roulette only (EARS-RR) and one factor per cache leaf (a z slice), the toy model of
 // rrs/fixed_point.h is then exact, and its fixed point is the optimum EARS converges to.
@@ -19,6 +20,7 @@
 // statistics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -77,9 +79,13 @@ double escapeProbability(double z) {
     return 0.5 * sum / n;
 }
 
+constexpr double kShadowRoulette = 0.05;  // VolumeLighting's shadow-ray roulette threshold
+
 struct Slice {
-    double probability = 0;                     // of a camera sample scattering first in the slice
-    double meanLr = 0, secondLr = 0, cost = 0;  // conditional on that
+    double probability = 0;  // of a camera sample scattering first in the slice
+    // Conditional on that: E[Lr], E[Lr^2], E[Lr^4] (for the error of the learned E[Lr^2])
+    // and the cost.
+    double meanLr = 0, secondLr = 0, fourthLr = 0, cost = 0;
 };
 
 // Quadrature over the slice's depths with the free-flight density.
@@ -93,14 +99,18 @@ Slice slice(int k) {
         const double depthBelowTop = kDepth - z;
         const double density = kSigma * std::exp(-kSigma * depthBelowTop);
         const double reach = std::exp(-kSigma * z);
+        const double survival = std::min(1.0, reach / kShadowRoulette);
+        const double survivor = kPhase * kIrradiance * reach / survival;  // Lr when it survives
         weight += density;
-        s.meanLr += density * kPhase * kIrradiance * reach;
-        s.secondLr += density * kPhase * kPhase * kIrradiance * kIrradiance * reach;
-        s.cost += density * (2.0 + reach + escapeProbability(z));
+        s.meanLr += density * survival * survivor;
+        s.secondLr += density * survival * std::pow(survivor, 2);
+        s.fourthLr += density * survival * std::pow(survivor, 4);
+        s.cost += density * (2.0 + survival + escapeProbability(z));
     }
     s.probability = weight * (zHi - zLo) / n;
     s.meanLr /= weight;
     s.secondLr /= weight;
+    s.fourthLr /= weight;
     s.cost /= weight;
     return s;
 }
@@ -186,12 +196,12 @@ TEST(VolumetricToy, LearnedMediumFactorsConvergeToTheFixedPoint) {
         ASSERT_TRUE(e.valid);
         ASSERT_GT(e.count, 800);
         ASSERT_EQ(e.depth, 3);  // the slice's own leaf, not an ancestor
-        // Relative standard error of the learned E[Lr^2] (Lr^2 is (p E)^2 times a Bernoulli
-        // of success rate reach: relative variance 1 / reach - 1 per sample), of V (from
-        // the last iteration) and of the pixel estimate in T; q goes with the square root
-        // of the first two and linearly with T.
-        const double reach = slices[size_t(k)].secondLr / (kPhase * kPhase);
-        const double m2Error = std::sqrt((1.0 / reach - 1.0) / e.count);
+        // Relative standard error of the learned E[Lr^2] (from the slice's E[Lr^4]), of V
+        // (from the last iteration) and of the pixel estimate in T; q goes with the square
+        // root of the first two and linearly with T.
+        const Slice& sl = slices[size_t(k)];
+        const double m2Error =
+            std::sqrt((sl.fourthLr / (sl.secondLr * sl.secondLr) - 1.0) / e.count);
         const double vError = last.varianceRelativeError;
         const double sigma = std::sqrt(0.25 * m2Error * m2Error + 0.25 * vError * vError +
                                        std::pow(imageError / pixel, 2));
