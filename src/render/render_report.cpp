@@ -116,6 +116,7 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
         j["media"] = {{"real_scatter_events_per_sample", double(c.realScatterEvents) / samples},
                       {"null_collisions_per_sample", double(c.nullCollisions) / samples},
                       {"majorant_steps_per_sample", double(c.majorantSteps) / samples},
+                      {"shadow_lookups_per_sample", double(c.shadowLookups) / samples},
                       {"work_bound_hits", c.workBoundHits}};
     }
     return j;

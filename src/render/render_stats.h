@@ -61,6 +61,9 @@ struct RenderCounters {
     uint64_t realScatterEvents = 0;
     uint64_t nullCollisions = 0;
     uint64_t majorantSteps = 0;
+    // Density lookups of shadow rays (part of the tentative collisions that null and real
+    // collisions count): which share of the tracking work light sampling takes.
+    uint64_t shadowLookups = 0;
     uint64_t workBoundHits = 0;
     // The most expensive camera sample (its whole splitting tree, in the cost model's
     // units): what the splitting budget and the work bounds keep finite.
@@ -90,6 +93,7 @@ struct RenderCounters {
         realScatterEvents += o.realScatterEvents;
         nullCollisions += o.nullCollisions;
         majorantSteps += o.majorantSteps;
+        shadowLookups += o.shadowLookups;
         workBoundHits += o.workBoundHits;
         maxSampleCost = std::max(maxSampleCost, o.maxSampleCost);
         return *this;

@@ -58,20 +58,22 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     SpectralTransmittance T;
     const TransmittanceRoulette roulette{0.05f};
     const auto trackSegment = [&](const Medium& m, const Ray& r, float tEnd) {
+        const uint64_t lookupsBefore = scope.work.collisions;
         if (lightOnly) {
             T.Tray *= visitMedium(m, [&](const auto& concrete) {
                 return residualRatioTransmittance(concrete, r, 0.0f, tEnd, scope.rng, scope.work,
                                                   roulette);
             });
-            return;
+        } else {
+            const SpectralTransmittance seg = visitMedium(m, [&](const auto& concrete) {
+                return spectralMisTransmittance(concrete, r, 0.0f, tEnd, scope.hero, scope.rng,
+                                                scope.work, roulette);
+            });
+            T.Tray *= seg.Tray;
+            T.rU *= seg.rU;
+            T.rL *= seg.rL;
         }
-        const SpectralTransmittance seg = visitMedium(m, [&](const auto& concrete) {
-            return spectralMisTransmittance(concrete, r, 0.0f, tEnd, scope.hero, scope.rng,
-                                            scope.work, roulette);
-        });
-        T.Tray *= seg.Tray;
-        T.rU *= seg.rU;
-        T.rL *= seg.rL;
+        scope.counters.shadowLookups += scope.work.collisions - lookupsBefore;
     };
     if (scene_.surfacesBlockShadowRays()) {
         // No surface lets a shadow ray through, so none can change its medium either: one

@@ -10,7 +10,10 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
+#include "media/dense_grid.h"
+#include "media/vol_grid.h"
 #include "render/surface_lighting.h"
 #include "render_test_util.h"
 #include "scene/scene.h"
@@ -131,10 +134,53 @@ TEST(NullBoundary, LightSamplingAndPhaseSamplingAgreeInFogUnderALightOutsideIt) 
         const SessionResult bsdf = render(xml, depth, 4096, 23, false, "bsdf");
         EXPECT_EQ(nee.stats["light_sampling"], "nee");
         EXPECT_GT(mis.run.counters.realScatterEvents, 0u);
+        // Shadow rays through homogeneous fog take the closed form: no lookups at all.
+        EXPECT_EQ(mis.run.counters.shadowLookups, 0u);
+        EXPECT_EQ(nee.run.counters.shadowLookups, 0u);
         test::expectFilmsAgree(*nee.film, *mis.film, std::string("nee vs mis, depth ") + depth);
         test::expectFilmsAgree(*bsdf.film, *mis.film, std::string("bsdf vs mis, depth ") + depth,
                                4);
     }
+}
+
+// The same in a grid medium with a directional light beside the area light: light sampling
+// alone tracks every shadow ray by residual ratio tracking (no MIS weight reads it), the MIS
+// combination tracks those toward the area light by the spectral-MIS walk and those toward
+// the sun by residual tracking, and phase sampling alone takes no shadow ray toward the
+// area light. All three must agree.
+TEST(NullBoundary, LightSamplingAndPhaseSamplingAgreeInAGridMedium) {
+    const int n = 16;
+    std::vector<float> density;
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                density.push_back(0.6f + 0.1f * float(x) + 0.1f * float((y * 7 + z * 3) % 5));
+    const std::string volPath = ::testing::TempDir() + "/null_boundary_smoke.vol";
+    writeVolFile(volPath, DenseGrid(n, n, n, 1, density),
+                 Bounds3{Vec3(-0.99f, -0.99f, 0.01f), Vec3(0.99f, 0.99f, 1.99f)});
+    const std::string smoke = R"(
+  <medium type="heterogeneous" id="smoke">
+    <volume name="sigma_t" type="gridvolume"><string name="filename" value=")" +
+                              volPath + R"("/>
+      <boolean name="use_grid_bbox" value="true"/></volume>
+    <rgb name="albedo" value="0.9, 0.8, 0.7"/>
+    <phase type="hg"><float name="g" value="0.4"/></phase>
+  </medium>
+  <emitter type="directional"><vector name="direction" x="0.3" y="0.5" z="-1"/>
+    <rgb name="irradiance" value="1.5"/></emitter>)";
+    const std::string xml =
+        room(smoke + insetBox(R"(<ref name="interior" id="smoke"/>)"), 12, 0.5f);
+    const SessionResult mis = render(xml, "2", 8192, 31, false, "mis");
+    const SessionResult nee = render(xml, "2", 8192, 32, false, "nee");
+    const SessionResult bsdf = render(xml, "2", 4096, 33, false, "bsdf");
+    EXPECT_GT(mis.run.counters.realScatterEvents, 0u);
+    EXPECT_GT(nee.run.counters.shadowLookups, 0u);
+    test::expectFilmsAgree(*nee.film, *mis.film, "grid medium, nee vs mis");
+    test::expectFilmsAgree(*bsdf.film, *mis.film, "grid medium, bsdf vs mis", 4);
+    // And over the whole image, where a small bias of one estimator everywhere would show
+    // (a control optical depth 10 % short, about 4 % more light, fails per pixel already).
+    test::expectFilmsAgree(*nee.film, *mis.film, "grid medium, whole image, nee vs mis", 12);
+    test::expectFilmsAgree(*bsdf.film, *mis.film, "grid medium, whole image, bsdf vs mis", 12);
 }
 
 // The ray-level cause: from points on the walls and in the box's top layer, every shadow
