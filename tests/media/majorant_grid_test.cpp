@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "core/warp.h"
 #include "media/heterogeneous_medium.h"
 #include "media/majorant_grid.h"
 #include "media/phase_function.h"
+#include "media_test_util.h"
 
 namespace ears {
 namespace {
@@ -34,12 +34,7 @@ void checkBounds(const HeterogeneousMedium& medium, const Bounds3& box, Pcg32& r
     int segmentsWithZero = 0, checked = 0;
     for (int r = 0; r < 3000; ++r) {
         // Rays from around the box in random directions, including axis-parallel ones.
-        const Vec3 o = box.lo + (box.hi - box.lo) * Vec3(rng.nextFloat() * 1.4f - 0.2f,
-                                                         rng.nextFloat() * 1.4f - 0.2f,
-                                                         rng.nextFloat() * 1.4f - 0.2f);
-        Vec3 d = squareToUniformSphere(rng.next2D());
-        if (r % 10 == 0) d = Vec3(0, 0, 0), d[r % 3] = (r % 20 == 0) ? 1.0f : -1.0f;
-        const Ray ray{o, d};
+        const Ray ray = test::rayAroundBox(box, r, rng);
         const float tMax = 3.0f * length(box.extent());
         MajorantIterator it = medium.majorants(ray, 0.0f, tMax);
         MajorantSegment seg;

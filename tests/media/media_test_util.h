@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
+#include "core/warp.h"
 #include "media/heterogeneous_medium.h"
 #include "media/homogeneous_medium.h"
 #include "media/phase_function.h"
@@ -84,6 +86,17 @@ inline float exitDistance(const Ray& ray, float L) {
         if (ray.d[a] < 0) t = std::min(t, -ray.o[a] / ray.d[a]);
     }
     return t;
+}
+
+// The r-th of a set of rays for checking majorants: from a random point of `box` grown by a
+// fifth on each side, in a random direction, or along an axis for every tenth.
+inline Ray rayAroundBox(const Bounds3& box, int r, Pcg32& rng) {
+    const Vec3 o = box.lo + (box.hi - box.lo) * Vec3(rng.nextFloat() * 1.4f - 0.2f,
+                                                     rng.nextFloat() * 1.4f - 0.2f,
+                                                     rng.nextFloat() * 1.4f - 0.2f);
+    Vec3 d = squareToUniformSphere(rng.next2D());
+    if (r % 10 == 0) d = Vec3(0, 0, 0), d[r % 3] = (r % 20 == 0) ? 1.0f : -1.0f;
+    return Ray{o, d};
 }
 
 }  // namespace ears::test

@@ -202,12 +202,7 @@ TEST(HierarchicalMajorants, BoundEveryLookupAndCoverTheRay) {
         const Bounds3 box = medium.bounds();
         int zeroSegments = 0;
         for (int r = 0; r < 4000; ++r) {
-            const Vec3 o = box.lo + (box.hi - box.lo) * Vec3(rng.nextFloat() * 1.4f - 0.2f,
-                                                             rng.nextFloat() * 1.4f - 0.2f,
-                                                             rng.nextFloat() * 1.4f - 0.2f);
-            Vec3 d = squareToUniformSphere(rng.next2D());
-            if (r % 10 == 0) d = Vec3(0, 0, 0), d[r % 3] = (r % 20 == 0) ? 1.0f : -1.0f;
-            const Ray ray{o, d};
+            const Ray ray = test::rayAroundBox(box, r, rng);
             const float tMax = 3.0f * length(box.extent());
             MajorantIterator it = medium.majorants(ray, 0.0f, tMax);
             MajorantSegment seg;
