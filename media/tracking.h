@@ -237,13 +237,13 @@ bool rouletteTransmittance(Rgb& T, const TransmittanceRoulette& rr, Rng& rng) {
 // Residual ratio tracking (Novak et al. 2014), every channel at once: on each majorant
 // segment sigma_t = sigma_c + sigma_r with the control sigma_c = sigmaMin, so
 // T = exp(-sigma_c dt) * E[prod (1 - sigma_r(x) / mu)] over a Poisson process of rate
-// mu = max_c (sigmaMaj - sigmaMin); every factor lies in [0, 1] since mu bounds sigma_r. In
-// dense regions, where the minimum is a large part of the majorant, this takes far fewer
-// lookups than ratio tracking's rate sigmaMaj, and homogeneous media and segments need none
-// (zero variance). Unlike the spectral-MIS walk it yields no path probabilities, so it
-// serves only estimates that no MIS weight combines with a walk's null collisions: shadow
-// rays toward delta lights, or with light sampling alone. As in sampleMajorantWalk, one
-// Exp(1) optical depth is spent across the segments it spans.
+// mu = max_c (sigmaMaj - sigmaMin); every factor lies in [0, 1] since mu bounds sigma_r.
+// Where a cell's minimum is a good part of its maximum this takes fewer lookups than ratio
+// tracking's rate sigmaMaj, and homogeneous media and segments need none (zero variance). Unlike
+// the spectral-MIS walk it yields no path probabilities, so it serves only estimates that no MIS
+// weight combines with a walk's null collisions: shadow rays toward delta lights, or with light
+// sampling alone. As in sampleMajorantWalk, one Exp(1) optical depth is spent across the segments
+// it spans.
 template <class MediumT, class Rng>
 Rgb residualRatioTransmittance(const MediumT& medium, const Ray& ray, float tMin, float tMax,
                                Rng& rng, TrackingWork& work, const TransmittanceRoulette& rr = {}) {

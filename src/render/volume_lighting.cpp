@@ -51,9 +51,10 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     if (f.isBlack()) return {};
 
     // Toward a delta light (or with light sampling alone) no MIS weight reads the shadow
-    // ray's null collisions, so residual ratio tracking, which needs far fewer density
-    // lookups in dense media, estimates the transmittance of every channel (media/tracking.h);
-    // rU and rL stay 1. Otherwise the spectral-MIS walk supplies them for the weights.
+    // ray's null collisions, so residual ratio tracking, which needs fewer density lookups
+    // where a majorant cell's minimum is a good part of its maximum and none in homogeneous
+    // media, estimates the transmittance of every channel (media/tracking.h); rU and rL stay
+    // 1. Otherwise the spectral-MIS walk supplies them for the weights.
     const bool lightOnly = es->delta || lightSampling_ == LightSampling::EmitterOnly;
     SpectralTransmittance T;
     const TransmittanceRoulette roulette{0.05f};

@@ -166,11 +166,26 @@ TEST(Transmittance, RatioAndResidualTrackingRamp) {
         }
         EXPECT_FALSE(work.limitHit);
         EXPECT_FALSE(residualWork.limitHit);
-        // The ramp never falls below 0.3 scale, so the control takes part of each cell's
-        // majorant (about half here, with the cells' one-voxel slack). Ignoring it would give
-        // as many lookups as ratio tracking, within a fraction of a percent at these counts.
-        EXPECT_LT(residualWork.collisions * 4, work.collisions * 3)
-            << residualWork.collisions << " against " << work.collisions;
+        if (threshold > 0) continue;
+        // Without roulette every walk crosses the whole ray, and its lookups are the points
+        // of a Poisson process: ratio tracking's of rate max_c sigma_maj, residual tracking's
+        // of rate max_c (sigma_maj - sigma_min), per majorant segment. Their totals are
+        // Poisson with those means over all walks (variance = mean). The ramp never falls
+        // below 0.3 scale, so a residual walk that ignored its control would take ratio
+        // tracking's count instead.
+        double ratioMean = 0, residualMean = 0;
+        MajorantIterator it = ramp.medium->majorants(ray, 0.0f, tMax);
+        MajorantSegment seg;
+        while (it.next(seg)) {
+            const double length = double(seg.tMax) - double(seg.tMin);
+            ratioMean += double(seg.sigmaMaj.maxValue()) * length;
+            residualMean += double((seg.sigmaMaj - seg.sigmaMin).maxValue()) * length;
+        }
+        ratioMean *= 40000;
+        residualMean *= 40000;
+        ASSERT_LT(residualMean, 0.9 * ratioMean) << "the ramp's cells must have a minimum";
+        EXPECT_NEAR(double(work.collisions), ratioMean, 5 * std::sqrt(ratioMean));
+        EXPECT_NEAR(double(residualWork.collisions), residualMean, 5 * std::sqrt(residualMean));
     }
 }
 
