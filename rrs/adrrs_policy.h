@@ -5,14 +5,9 @@
 #pragma once
 
 #include "rrs/cached_learning_policy.h"
+#include "rrs/weight_window.h"
 
 namespace ears {
-
-// Weight window of ratio s = 5 around the expected value 1: [2/(1+s), 2s/(1+s)].
-struct WeightWindow {
-    double lower = 2.0 / 6.0;
-    double upper = 10.0 / 6.0;
-};
 
 // r < lower -> r / lower (roulette), r > upper -> r / upper (splitting), else 1; then
 // clamped (and capped at 1 without splitting). Non-finite r gives the neutral 1.

@@ -10,6 +10,7 @@
 #include "rrs/policy.h"
 #include "rrs/rrs_params.h"
 #include "rrs/statistics_cache.h"
+#include "rrs/weight_window.h"
 
 namespace ears {
 
@@ -54,6 +55,13 @@ public:
         const size_t slot = cache_->slotOf(kind, position, direction, directionResolution);
         if (!pretraining_) cache_->prefetchForDecision(slot);
         return int64_t(slot);
+    }
+    // Past pre-training, both learning methods roulette shadow walks relative to the pixel
+    // at the ADRRS weight window's lower edge (docs/rrs.md, "Shadow rays"). EARS' own
+    // fixed point does not price a shadow walk (its cost model charges the ray, not the
+    // lookups still to come under the rays model), so it borrows the window's edge.
+    float shadowRouletteEdge(VertexKind) const override {
+        return pretraining_ ? 0.0f : float(WeightWindow{}.lower);
     }
     void beginIteration(int iteration) override;
     void endIteration(double imageFactor) override;

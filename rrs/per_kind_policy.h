@@ -24,6 +24,9 @@ public:
     bool needsPixelEstimate() const override {
         return surface_->needsPixelEstimate() || medium_->needsPixelEstimate();
     }
+    float shadowRouletteEdge(VertexKind kind) const override {
+        return of(kind).shadowRouletteEdge(kind);
+    }
     void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
                 int n) override {
         RrsPolicy& p = of(ctx.kind);

@@ -63,6 +63,15 @@ public:
     bool usesAlbedo() const { return usesAlbedo_; }
     // True if the policy reads VertexContext::relativeWeight (needs a pixel estimate).
     virtual bool needsPixelEstimate() const { return false; }
+    // How shadow rays from a vertex of `kind` roulette their running transmittance
+    // estimate in media (render/volume_lighting.h, ShadowRoulette). 0: on the estimate
+    // itself, below a fixed threshold. > 0: relative to the pixel; the light sample's
+    // expected contribution, as a fraction of the pixel estimate, is held at or above this
+    // edge by roulette below it. Only a policy with a pixel estimate can say > 0.
+    virtual float shadowRouletteEdge(VertexKind kind) const {
+        (void)kind;
+        return 0.0f;
+    }
 
     // One splat per vertex: `lrSum`/`lrSumSq` are the sums over the n continuations of the
     // vertex's reflected-radiance estimate and its square (per channel, before dividing

@@ -120,12 +120,13 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
     if (!group.distributed()) return local;
     const RenderCounters& c = local.counters;
     // Counts travel as doubles: exact up to 2^53, far beyond any render's.
-    std::vector<double> sums = {
-        double(c.cameraSamples),     double(c.cameraRays),     double(c.shadowRays),
-        double(c.continuationRays),  double(c.depthCapHits),   double(c.nonFiniteSamples),
-        double(c.realScatterEvents), double(c.nullCollisions), double(c.majorantSteps),
-        double(c.shadowLookups),     double(c.workBoundHits),  local.costSum,
-        double(local.passes)};
+    std::vector<double> sums = {double(c.cameraSamples),     double(c.cameraRays),
+                                double(c.shadowRays),        double(c.continuationRays),
+                                double(c.depthCapHits),      double(c.nonFiniteSamples),
+                                double(c.realScatterEvents), double(c.nullCollisions),
+                                double(c.majorantSteps),     double(c.shadowLookups),
+                                double(c.workBoundHits),     local.costSum,
+                                double(local.passes),        double(c.shadowSamplesRouletted)};
     for (const VertexKindCounters& k : c.kinds) appendKind(sums, k);
     group.sum(sums);
     double maxima[] = {c.maxSampleCost, local.seconds, local.interrupted ? 1.0 : 0.0};
@@ -140,6 +141,7 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
         *v = uint64_t(sums[at++]);
     out.costSum = sums[at++];
     out.passes = int(sums[at++]);
+    o.shadowSamplesRouletted = uint64_t(sums[at++]);
     for (VertexKindCounters& k : o.kinds) readKind(sums, at, k);
     o.maxSampleCost = maxima[0];
     out.seconds = maxima[1];

@@ -64,6 +64,9 @@ struct RenderCounters {
     // Density lookups of shadow rays (part of the tentative collisions that null and real
     // collisions count): which share of the tracking work light sampling takes.
     uint64_t shadowLookups = 0;
+    // Light samples in a medium dropped, untraced, by the pixel-relative shadow roulette
+    // (render/volume_lighting.h, ShadowRoulette).
+    uint64_t shadowSamplesRouletted = 0;
     uint64_t workBoundHits = 0;
     // The most expensive camera sample (its whole splitting tree, in the cost model's
     // units): what the splitting budget and the work bounds keep finite.
@@ -94,6 +97,7 @@ struct RenderCounters {
         nullCollisions += o.nullCollisions;
         majorantSteps += o.majorantSteps;
         shadowLookups += o.shadowLookups;
+        shadowSamplesRouletted += o.shadowSamplesRouletted;
         workBoundHits += o.workBoundHits;
         maxSampleCost = std::max(maxSampleCost, o.maxSampleCost);
         return *this;

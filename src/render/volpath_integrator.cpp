@@ -222,6 +222,10 @@ private:
         return TrackingScope{scope.rng, scope.work, scope.hero, scope.rays, scope.counters};
     }
 
+    ShadowRoulette shadowRoulette(VertexKind kind, const VolPathState& st) const {
+        return ShadowRoulette{policy_.shadowRouletteEdge(kind), st.relativeScale};
+    }
+
     // Contributions carry pixel units with the prefix divided by q: q / throughput turns
     // them back into the vertex's reflected-radiance estimate.
     static Rgb toVertexUnits(float q, const VertexContext& ctx) {
@@ -262,7 +266,8 @@ private:
                 lv.wo = wo;
                 lv.phase = &phase;
                 lv.medium = st.medium;
-                Rgb c = lighting_.nextEvent(lv, child.weights, tracking(scope));
+                Rgb c = lighting_.nextEvent(lv, child.weights, tracking(scope),
+                                            shadowRoulette(VertexKind::Medium, st));
                 const PhaseSample ps = phase.sample(wo, scope.rng.next2D());
                 if (ps.pdf > 0 && ps.weight > 0) {
                     child.weights.beta *= ps.weight;
@@ -319,7 +324,8 @@ private:
                     lv.query = query;
                     lv.woLocal = woLocal;
                     lv.medium = st.medium;
-                    c += lighting_.nextEvent(lv, child.weights, tracking(scope));
+                    c += lighting_.nextEvent(lv, child.weights, tracking(scope),
+                                             shadowRoulette(VertexKind::Surface, st));
                 }
                 const std::optional<BsdfSample> bs =
                     bsdf.sample(query, woLocal, scope.rng.nextFloat(), scope.rng.next2D());

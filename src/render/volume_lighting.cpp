@@ -1,5 +1,9 @@
 #include "render/volume_lighting.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "media/medium.h"
 #include "media/medium_dispatch.h"
 #include "media/phase_function.h"
@@ -15,11 +19,19 @@ namespace {
 constexpr int kMaxShadowCrossings = 256;
 }  // namespace
 
+float shadowWalkThreshold(const ShadowRoulette& rule, float relativeUnoccluded, float fractionSoFar,
+                          float walkStart) {
+    if (!(rule.edge > 0)) return kShadowRouletteThreshold;
+    const float expected = relativeUnoccluded * fractionSoFar;
+    if (!(expected > 0) || !std::isfinite(expected)) return kShadowRouletteThreshold;
+    return std::min(walkStart * rule.edge / expected, std::numeric_limits<float>::max());
+}
+
 VolumeLighting::VolumeLighting(const Scene& scene, bool strictNormals, LightSampling lightSampling)
     : scene_(scene), strictNormals_(strictNormals), lightSampling_(lightSampling) {}
 
 Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& weights,
-                              TrackingScope scope) const {
+                              TrackingScope scope, const ShadowRoulette& roulette) const {
     // Random numbers are drawn even when there is no light: the sample stream of a vertex
     // has a fixed layout.
     const float uLight = scope.rng.nextFloat();
@@ -57,18 +69,50 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     // 1. Otherwise the spectral-MIS walk supplies them for the weights.
     const bool lightOnly = es->delta || lightSampling_ == LightSampling::EmitterOnly;
     SpectralTransmittance T;
-    const TransmittanceRoulette roulette{0.05f};
+    const float lightPdf = es->pdf * pmf;
+    // Relative to the pixel (learning methods): the light sample's contribution were the
+    // ray unoccluded, as a fraction of the pixel estimate, channel-averaged as ADRRS' r.
+    float relativeUnoccluded = 0;
+    if (roulette.edge > 0) {
+        const Rgb rL = weights.rU * lightPdf, rU = weights.rU * scatterPdf;
+        const float denom = lightOnly ? rL.average() : (rL + rU).average();
+        if (denom > 0)
+            relativeUnoccluded =
+                (weights.beta * f * es->radiance * roulette.relativeScale).average() / denom;
+        // Worth less than the edge before any tracking: rouletted before it is traced (a ray
+        // and a walk saved), the survivor's estimate starting at 1 / q. Only where a walk
+        // would follow: a homogeneous medium's closed form has no walk to roulette.
+        const float threshold = shadowWalkThreshold(roulette, relativeUnoccluded, 1.0f, 1.0f);
+        if (medium && !medium->isHomogeneous() && threshold > 1) {
+            if (scope.rng.nextFloat() * threshold >= 1) {
+                scope.counters.shadowSamplesRouletted++;
+                return {};
+            }
+            T.Tray = Rgb(threshold);
+        }
+    }
     const auto trackSegment = [&](const Medium& m, const Ray& r, float tEnd) {
         const uint64_t lookupsBefore = scope.work.collisions;
+        // Each walk starts afresh at estimate 1 (1/2 under spectral MIS), so the fraction of
+        // the contribution the walks before it kept scales its threshold. A homogeneous
+        // medium's closed form has no lookups to save: it keeps the fixed threshold.
+        TransmittanceRoulette walkRoulette{kShadowRouletteThreshold};
+        if (!m.isHomogeneous()) {
+            const float kept =
+                lightOnly ? T.Tray.maxValue()
+                          : 2 * T.Tray.maxValue() / std::max(1e-30f, (T.rL + T.rU).average());
+            walkRoulette.threshold =
+                shadowWalkThreshold(roulette, relativeUnoccluded, kept, lightOnly ? 1.0f : 0.5f);
+        }
         if (lightOnly) {
             T.Tray *= visitMedium(m, [&](const auto& concrete) {
                 return residualRatioTransmittance(concrete, r, 0.0f, tEnd, scope.rng, scope.work,
-                                                  roulette);
+                                                  walkRoulette);
             });
         } else {
             const SpectralTransmittance seg = visitMedium(m, [&](const auto& concrete) {
                 return spectralMisTransmittance(concrete, r, 0.0f, tEnd, scope.hero, scope.rng,
-                                                scope.work, roulette);
+                                                scope.work, walkRoulette);
             });
             T.Tray *= seg.Tray;
             T.rU *= seg.rU;
@@ -109,7 +153,6 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
             chargeRay(RayKind::Shadow, scope.rays, scope.counters);
         }
     }
-    const float lightPdf = es->pdf * pmf;
     const Rgb rL = weights.rU * T.rL * lightPdf;
     const Rgb rU = weights.rU * T.rU * scatterPdf;
     const Rgb num = weights.beta * f * T.Tray * es->radiance;

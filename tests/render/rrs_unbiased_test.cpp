@@ -80,7 +80,8 @@ struct Variant {
 // What the variants did at each kind of vertex, summed over their runs.
 struct KindActivity {
     double split[2] = {0, 0}, killed[2] = {0, 0};
-    double pooledBinFraction = 0;  // of the cache's medium leaves, summed over the runs
+    double pooledBinFraction = 0;       // of the cache's medium leaves, summed over the runs
+    double shadowSamplesRouletted = 0;  // by the pixel-relative shadow roulette
 };
 
 // Renders `runs` independent images per variant and t-tests every pixel and channel
@@ -126,6 +127,7 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             if (r.stats.contains("cache"))
                 kinds.pooledBinFraction +=
                     r.stats["cache"].value("pooled_medium_bin_fraction", 0.0);
+            kinds.shadowSamplesRouletted += double(r.run.counters.shadowSamplesRouletted);
             splitVertices += double(r.run.counters.splitVertices());
             killedVertices += double(r.run.counters.killedVertices());
             for (int kind = 0; kind < 2; ++kind) {
@@ -293,6 +295,15 @@ TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
         EXPECT_EQ(activity.front().pooledBinFraction, 0);
         if (xml == grid) {
             EXPECT_GT(activity.back().pooledBinFraction / 16, 0.1) << "mean over the runs";
+        }
+        // Light samples from medium vertices under EARS were rouletted relative to the
+        // pixel, and none under classic RR: the images test that roulette too.
+        for (size_t v = 0; v < variants.size(); ++v) {
+            SCOPED_TRACE(variants[v].method);
+            if (kindMethod(variants[v].method, 1) == "classic")
+                EXPECT_EQ(activity[v].shadowSamplesRouletted, 0);
+            else
+                EXPECT_GT(activity[v].shadowSamplesRouletted, 0);
         }
     }
 }
