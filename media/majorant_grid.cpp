@@ -9,20 +9,27 @@ namespace {
 
 // Clips [t0, t1] of the ray o + t d to the box [lo, hi] (slab test); false when nothing is
 // left. `d` need not be normalised.
-bool clipToBox(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, float& t0, float& t1) {
+// `invD`: 1 / d per axis (0 where d is 0), which the hierarchical walk computes anyway.
+bool clipToBox(const Vec3& o, const Vec3& d, const float invD[3], const Vec3& lo, const Vec3& hi,
+               float& t0, float& t1) {
     for (int a = 0; a < 3; ++a) {
         if (d[a] == 0.0f) {
             if (o[a] < lo[a] || o[a] > hi[a]) return false;
             continue;
         }
-        const float inv = 1.0f / d[a];
-        float tNear = (lo[a] - o[a]) * inv, tFar = (hi[a] - o[a]) * inv;
+        float tNear = (lo[a] - o[a]) * invD[a], tFar = (hi[a] - o[a]) * invD[a];
         if (tNear > tFar) std::swap(tNear, tFar);
         t0 = std::max(t0, tNear);
         t1 = std::min(t1, tFar);
         if (!(t0 < t1)) return false;
     }
     return true;
+}
+
+bool clipToBox(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, float& t0, float& t1) {
+    float invD[3];
+    for (int a = 0; a < 3; ++a) invD[a] = d[a] == 0.0f ? 0.0f : 1.0f / d[a];
+    return clipToBox(o, d, invD, lo, hi, t0, t1);
 }
 
 }  // namespace
@@ -167,18 +174,20 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
                                                 const Vec3& hi, float tMin, float tMax,
                                                 const Rgb& scale, const IndexRounding& rounding) {
     MajorantIterator it;
-    float t0 = tMin, t1 = tMax;
-    if (!clipToBox(o, d, lo, hi, t0, t1)) return it;
-    it.hier_ = &majorants;
-    it.tCur_ = t0;
-    it.tEnd_ = t1;
-    it.maj_ = scale;
-    it.slack_ = rounding.slackWeight(t1);
+    // One reciprocal per axis serves the clip and every crossing parameter below (within an
+    // ulp of dividing, which the rounding bound's 256 ulps cover).
     for (int a = 0; a < 3; ++a) {
         it.o_[a] = o[a];
         it.d_[a] = d[a];
         it.invD_[a] = d[a] == 0.0f ? 0.0f : 1.0f / d[a];
     }
+    float t0 = tMin, t1 = tMax;
+    if (!clipToBox(o, d, it.invD_, lo, hi, t0, t1)) return it;
+    it.hier_ = &majorants;
+    it.tCur_ = t0;
+    it.tEnd_ = t1;
+    it.maj_ = scale;
+    it.slack_ = rounding.slackWeight(t1);
     const float kBlockCells = float(majorants.blockCells());
     const Vec3 p = o + d * t0;
     for (int a = 0; a < 3; ++a) {
@@ -191,13 +200,13 @@ MajorantIterator MajorantIterator::hierarchical(const HierarchicalMajorants& maj
             it.step_[a] = 0;
             it.stop_[a] = -2;
         } else if (d[a] > 0.0f) {
-            it.nextT_[a] = (float(cell + 1) * kBlockCells - o[a]) / d[a];
-            it.deltaT_[a] = kBlockCells / d[a];
+            it.nextT_[a] = (float(cell + 1) * kBlockCells - o[a]) * it.invD_[a];
+            it.deltaT_[a] = kBlockCells * it.invD_[a];
             it.step_[a] = 1;
             it.stop_[a] = n;
         } else {
-            it.nextT_[a] = (float(cell) * kBlockCells - o[a]) / d[a];
-            it.deltaT_[a] = -kBlockCells / d[a];
+            it.nextT_[a] = (float(cell) * kBlockCells - o[a]) * it.invD_[a];
+            it.deltaT_[a] = -kBlockCells * it.invD_[a];
             it.step_[a] = -1;
             it.stop_[a] = -1;
         }
