@@ -57,7 +57,8 @@ public:
         return int64_t(slot);
     }
     // Past pre-training, both learning methods roulette shadow walks relative to the pixel
-    // at the ADRRS weight window's lower edge (docs/rrs.md, "Shadow rays"). EARS' own
+    // at the ADRRS weight window's lower edge (docs/rrs.md, "Shadow walks roulette
+    // relative to the pixel"). EARS' own
     // fixed point does not price a shadow walk (its cost model charges the ray, not the
     // lookups still to come under the rays model), so it borrows the window's edge.
     float shadowRouletteEdge(VertexKind) const override {

@@ -70,8 +70,9 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     const bool lightOnly = es->delta || lightSampling_ == LightSampling::EmitterOnly;
     SpectralTransmittance T;
     const float lightPdf = es->pdf * pmf;
-    // Relative to the pixel (learning methods): the light sample's contribution were the
-    // ray unoccluded, as a fraction of the pixel estimate, channel-averaged as ADRRS' r.
+    // Relative to the pixel (learning methods): what the light sample would contribute
+    // through an empty medium, as a fraction of the pixel estimate, channel-averaged as
+    // ADRRS averages its r.
     float relativeUnoccluded = 0;
     if (roulette.edge > 0) {
         const Rgb rL = weights.rU * lightPdf, rU = weights.rU * scatterPdf;

@@ -43,7 +43,7 @@ struct TrackingScope {
 };
 
 // How a shadow ray's transmittance walks roulette their running estimate (media/tracking.h,
-// TransmittanceRoulette; docs/media.md, "Shadow-walk roulette").
+// TransmittanceRoulette; docs/media.md, "Shadow-walk roulette relative to the pixel").
 struct ShadowRoulette {
     // 0: the estimate itself is compared with kShadowRouletteThreshold (classic, none, and
     // the learning methods while they pre-train). > 0 (RrsPolicy::shadowRouletteEdge): the
