@@ -116,11 +116,15 @@ Rgb sampleMajorantWalk(const MediumT& medium, const Ray& ray, float tMin, float 
                 depthLeft = sampleExponential(rng.nextFloat(), 1.0f);
                 drawn = true;
             }
-            const double dt = depthLeft / sigmaHero;
-            if (!(t + dt < seg.tMax)) {  // no collision in the rest of this segment
-                depthLeft = std::max(0.0, depthLeft - double(sigmaHero) * (seg.tMax - t));
+            // Compared as optical depths, so that a segment passed through (most of them)
+            // costs a multiplication, and the division only comes with a collision.
+            const double segmentDepth = double(sigmaHero) * (double(seg.tMax) - t);
+            if (!(depthLeft < segmentDepth)) {  // no collision in the rest of this segment
+                depthLeft = std::max(0.0, depthLeft - segmentDepth);
                 break;
             }
+            // Rounding may put the collision an ulp past the segment: it stays at its end.
+            const double dt = std::min(depthLeft / sigmaHero, double(seg.tMax) - t);
             addOpticalDepth(tau, seg.sigmaMaj, float(dt));
             t += dt;
             drawn = false;
@@ -269,12 +273,12 @@ Rgb residualRatioTransmittance(const MediumT& medium, const Ray& ray, float tMin
                     depthLeft = sampleExponential(rng.nextFloat(), 1.0f);
                     drawn = true;
                 }
-                const double dt = depthLeft / mu;
-                if (!(t + dt < seg.tMax)) {
-                    depthLeft = std::max(0.0, depthLeft - double(mu) * (seg.tMax - t));
+                const double segmentDepth = double(mu) * (double(seg.tMax) - t);
+                if (!(depthLeft < segmentDepth)) {
+                    depthLeft = std::max(0.0, depthLeft - segmentDepth);
                     break;
                 }
-                t += dt;
+                t = std::min(t + depthLeft / mu, double(seg.tMax));
                 drawn = false;
                 if (!work.spend()) return Rgb(0.0f);
                 const Rgb residual = medium.at(ray.at(float(t))).sigmaT() - control;
