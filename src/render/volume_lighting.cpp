@@ -98,7 +98,7 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         // the contribution the walks before it kept scales its threshold. A homogeneous
         // medium's closed form has no lookups to save: it keeps the fixed threshold.
         TransmittanceRoulette walkRoulette{kShadowRouletteThreshold};
-        if (!m.isHomogeneous()) {
+        if (roulette.edge > 0 && !m.isHomogeneous()) {
             const float kept =
                 lightOnly ? T.Tray.maxValue()
                           : 2 * T.Tray.maxValue() / std::max(1e-30f, (T.rL + T.rU).average());
