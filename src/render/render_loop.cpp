@@ -1,10 +1,12 @@
 #include "render/render_loop.h"
 
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <optional>
 
 #include "core/rng.h"
@@ -54,6 +56,12 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     }
     const Rgb defaultScale = relativeErrorScale(kDefaultPixelEstimate, options.relativeError);
 
+    const int tileCount = tilesX * tilesY;
+    std::vector<int> tileQueue(static_cast<size_t>(tileCount));
+    std::iota(tileQueue.begin(), tileQueue.end(), 0);
+    std::vector<double> tileSeconds(static_cast<size_t>(tileCount), 0.0);
+    const int workers = std::max(1, std::min(tileCount, tbb::this_task_arena::max_concurrency()));
+
     tbb::enumerable_thread_specific<TileCounters> perThread;
     const auto start = Clock::now();
     RenderRun run;
@@ -82,74 +90,84 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
             options.firstSampleIndex + uint64_t(pass) * options.sampleStride + options.sampleOffset;
         bool passComplete = true;
         std::atomic<bool> aborted{false};
-        tbb::parallel_for(
-            tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
-                TileCounters& local = perThread.local();
-                std::optional<ImageStatistics::Accumulator> errors;
-                if (options.statistics) errors.emplace(options.statistics->makeAccumulator());
-                std::vector<TimedSample> timed;
-                const int timingStride =
-                    options.sampleOverhead ? options.sampleOverhead->stride() : 0;
-                for (int t = r.begin(); t != r.end(); ++t) {
-                    if (stopRequested()) {
-                        aborted.store(true, std::memory_order_relaxed);
-                        return;
-                    }
-                    const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
-                    const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
-                    for (int y = y0; y < y1; ++y)
-                        for (int x = x0; x < x1; ++x) {
-                            const int fx = offsetX + x, fy = offsetY + y;
-                            const bool timeThis =
-                                timingStride > 0 && (x + y * width + pass) % timingStride == 0;
-                            const uint64_t startTicks = timeThis ? cycleCount() : 0;
-                            // The random sequence depends only on (seed, pixel, sample index),
-                            // never on the thread or the tile order.
-                            const uint64_t pixelId =
-                                uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
-                            Pcg32 rng = independentSampleRng(
-                                mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId),
-                                sampleIndex);
-                            CameraSampleInput in;
-                            // Filter importance sampling: the offset comes from the filter
-                            // and the sample counts, weighted, for this pixel only.
-                            const Vec2 u = rng.next2D();
-                            FilterSample fs;
-                            Vec2 filmPos(float(fx) + u.x, float(fy) + u.y);
-                            if (!filter.isBox()) {
-                                fs = filter.sample(u);
-                                filmPos = Vec2(float(fx) + 0.5f + fs.offset.x,
-                                               float(fy) + 0.5f + fs.offset.y);
-                            }
-                            in.ray = camera.generateRay(filmPos);
-                            in.wantAuxiliary = options.auxiliary;
-                            in.recordFactors = options.recordFactors;
-                            const Rgb estimate = options.pixelEstimate
-                                                     ? options.pixelEstimate->at(x, y)
-                                                     : kDefaultPixelEstimate;
-                            const Rgb scale =
-                                options.pixelEstimate
-                                    ? relativeScales[size_t(y) * size_t(width) + size_t(x)]
-                                    : defaultScale;
-                            if (options.pixelEstimate || options.statistics)
-                                in.relativeScale = scale;
-                            CameraSampleResult s = integrator.sample(in, rng, local.counters);
-                            s.radiance *= fs.weight;
-                            film.addSample(x, y, s.radiance);
-                            if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
-                            if (options.recordFactors) film.addFactors(x, y, s.factors);
-                            if (errors) errors->add(s.radiance, estimate, scale, s.cost);
-                            local.costSum += s.cost;
-                            if (s.cost > local.counters.maxSampleCost)
-                                local.counters.maxSampleCost = s.cost;
-                            if (timeThis)
-                                timed.push_back({float(s.cost), float(cycleCount() - startTicks)});
-                        }
-                    if (errors) options.statistics->merge(*errors);
-                    if (!timed.empty()) options.sampleOverhead->merge(timed);
+        // Every worker takes the next tile of the queue until it is empty. A range split
+        // by TBB was measured to stay split in two equal halves, one per thread, pass after
+        // pass, so the thread with the cheaper half waited a fifth of the time for the
+        // other (docs/performance.md, "Tiles from a queue").
+        std::atomic<int> nextInQueue{0};
+        tbb::parallel_for(0, workers, [&](int) {
+            TileCounters& local = perThread.local();
+            std::optional<ImageStatistics::Accumulator> errors;
+            if (options.statistics) errors.emplace(options.statistics->makeAccumulator());
+            std::vector<TimedSample> timed;
+            const int timingStride = options.sampleOverhead ? options.sampleOverhead->stride() : 0;
+            for (;;) {
+                const int queued = nextInQueue.fetch_add(1, std::memory_order_relaxed);
+                if (queued >= tileCount) break;
+                if (stopRequested()) {
+                    aborted.store(true, std::memory_order_relaxed);
+                    break;
                 }
-            });
+                const int t = tileQueue[size_t(queued)];
+                const auto tileStart = Clock::now();
+                const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+                const int x1 = std::min(width, x0 + tile), y1 = std::min(height, y0 + tile);
+                for (int y = y0; y < y1; ++y)
+                    for (int x = x0; x < x1; ++x) {
+                        const int fx = offsetX + x, fy = offsetY + y;
+                        const bool timeThis =
+                            timingStride > 0 && (x + y * width + pass) % timingStride == 0;
+                        const uint64_t startTicks = timeThis ? cycleCount() : 0;
+                        // The random sequence depends only on (seed, pixel, sample index),
+                        // never on the thread or the tile order.
+                        const uint64_t pixelId =
+                            uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
+                        Pcg32 rng = independentSampleRng(
+                            mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId), sampleIndex);
+                        CameraSampleInput in;
+                        // Filter importance sampling: the offset comes from the filter
+                        // and the sample counts, weighted, for this pixel only.
+                        const Vec2 u = rng.next2D();
+                        FilterSample fs;
+                        Vec2 filmPos(float(fx) + u.x, float(fy) + u.y);
+                        if (!filter.isBox()) {
+                            fs = filter.sample(u);
+                            filmPos = Vec2(float(fx) + 0.5f + fs.offset.x,
+                                           float(fy) + 0.5f + fs.offset.y);
+                        }
+                        in.ray = camera.generateRay(filmPos);
+                        in.wantAuxiliary = options.auxiliary;
+                        in.recordFactors = options.recordFactors;
+                        const Rgb estimate = options.pixelEstimate ? options.pixelEstimate->at(x, y)
+                                                                   : kDefaultPixelEstimate;
+                        const Rgb scale =
+                            options.pixelEstimate
+                                ? relativeScales[size_t(y) * size_t(width) + size_t(x)]
+                                : defaultScale;
+                        if (options.pixelEstimate || options.statistics) in.relativeScale = scale;
+                        CameraSampleResult s = integrator.sample(in, rng, local.counters);
+                        s.radiance *= fs.weight;
+                        film.addSample(x, y, s.radiance);
+                        if (options.auxiliary) film.addAuxiliary(x, y, s.albedo, s.normal);
+                        if (options.recordFactors) film.addFactors(x, y, s.factors);
+                        if (errors) errors->add(s.radiance, estimate, scale, s.cost);
+                        local.costSum += s.cost;
+                        if (s.cost > local.counters.maxSampleCost)
+                            local.counters.maxSampleCost = s.cost;
+                        if (timeThis)
+                            timed.push_back({float(s.cost), float(cycleCount() - startTicks)});
+                    }
+                tileSeconds[size_t(t)] = secondsSince(tileStart);
+            }
+            if (errors) options.statistics->merge(*errors);
+            if (!timed.empty()) options.sampleOverhead->merge(timed);
+        });
         if (options.statistics) options.statistics->endPass();
+        // Longest tiles first in the next pass (they cost about what they cost in this one),
+        // so that the pass does not end waiting for one expensive tile taken last.
+        std::stable_sort(tileQueue.begin(), tileQueue.end(), [&](int a, int b) {
+            return tileSeconds[size_t(a)] > tileSeconds[size_t(b)];
+        });
         if (aborted.load()) passComplete = false;
         if (passComplete) run.passes++;
         if (run.passes > 0) mayTimeOut = true;
