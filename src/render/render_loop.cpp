@@ -1,6 +1,7 @@
 #include "render/render_loop.h"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -34,13 +35,28 @@ const Rgb kDefaultPixelEstimate(0.5f);  // before any estimate exists (the autho
 
 }  // namespace
 
+int tileEdgeFor(int width, int height, int largest, int workers) {
+    int edge = std::max(4, largest);
+    const auto tiles = [&](int e) {
+        return int64_t((width + e - 1) / e) * int64_t((height + e - 1) / e);
+    };
+    while (edge > 8 && tiles(edge) < 4 * int64_t(std::max(1, workers)))
+        edge = std::max(8, edge / 2);
+    return edge;
+}
+
 RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& film,
                        const RenderBudget& budget, const PassOptions& options,
                        const std::atomic<bool>* cancel, const ProgressCallback& progress) {
     const int width = film.width(), height = film.height();
     const int offsetX = scene.film.cropWidth > 0 ? scene.film.cropX : 0;
     const int offsetY = scene.film.cropHeight > 0 ? scene.film.cropY : 0;
-    const int tile = std::max(4, options.tileSize);
+    // The threads that can work: the arena's, within a --threads limit (global_control).
+    const int concurrency = int(std::min<size_t>(
+        size_t(std::max(1, tbb::this_task_arena::max_concurrency())),
+        std::max<size_t>(
+            1, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism))));
+    const int tile = tileEdgeFor(width, height, options.tileSize, concurrency);
     const int tilesX = (width + tile - 1) / tile, tilesY = (height + tile - 1) / tile;
     const Camera& camera = scene.camera();
     const PixelFilter filter(scene.film.filter);
@@ -60,7 +76,7 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
     std::vector<int> tileQueue(static_cast<size_t>(tileCount));
     std::iota(tileQueue.begin(), tileQueue.end(), 0);
     std::vector<double> tileSeconds(static_cast<size_t>(tileCount), 0.0);
-    const int workers = std::max(1, std::min(tileCount, tbb::this_task_arena::max_concurrency()));
+    const int workers = std::max(1, std::min(tileCount, concurrency));
 
     tbb::enumerable_thread_specific<TileCounters> perThread;
     const auto start = Clock::now();

@@ -28,6 +28,8 @@ struct RenderBudget {
 
 struct PassOptions {
     uint64_t seed = 0;
+    // Largest tile edge in pixels; smaller tiles are used when the image has too few of
+    // this size to keep every worker busy (tileEdgeFor).
     int tileSize = 32;
     // Albedo and normal per sample. renderLearning reads it as "the user wants the layers":
     // it then gathers them in every pre-training iteration, not only until the denoiser has
@@ -105,6 +107,14 @@ struct RenderRun {
     bool interrupted = false;  // cancelled by the user
     double costSum = 0;        // sum of per-sample costs (rays)
 };
+
+// The tile edge for a width x height image on `workers` threads: `largest` (at least 4),
+// halved while the image would have fewer than 4 tiles per worker, down to 8 pixels. A
+// worker takes one tile at a time, so with fewer tiles than workers some would idle every
+// pass (a 128 x 128 image has 16 tiles of 32 pixels); a few tiles per worker also let the
+// longest-first queue even out the end of a pass. Smaller tiles cost more bookkeeping and
+// locality, so large images keep the largest edge.
+int tileEdgeFor(int width, int height, int largest, int workers);
 
 // Renders passes into `film` until the budget is spent. A pass interrupted by the time
 // limit or cancellation leaves some pixels with one sample more: each pixel's mean stays
