@@ -52,6 +52,8 @@ Rendered renderWithThreads(int threads, uint64_t seed, int width = 40, int heigh
     return out;
 }
 
+// The 40 x 30 image gets 16-pixel tiles on one thread and 8-pixel ones on two and four
+// (tileEdgeFor), so the tile layout differs too.
 TEST(Determinism, SameSeedSameImageWhateverTheThreadCount) {
     const Image one = renderWithThreads(1, 42).mean;
     const Image two = renderWithThreads(2, 42).mean;
