@@ -11,8 +11,9 @@ namespace {
 
 // The additive counters of a kind, in a fixed order.
 void appendKind(std::vector<double>& out, const VertexKindCounters& k) {
-    out.insert(out.end(), {double(k.vertices), k.factorSum, double(k.split),
-                           double(k.extraBranches), double(k.killed), k.costSum});
+    out.insert(out.end(),
+               {double(k.vertices), k.factorSum, double(k.split), double(k.extraBranches),
+                double(k.killed), k.costSum, double(k.lightSamplesRouletted)});
     for (uint64_t v : k.depthVertices) out.push_back(double(v));
     for (double v : k.depthFactorSum) out.push_back(v);
 }
@@ -24,6 +25,7 @@ void readKind(const std::vector<double>& in, size_t& at, VertexKindCounters& k) 
     k.extraBranches = uint64_t(in[at++]);
     k.killed = uint64_t(in[at++]);
     k.costSum = in[at++];
+    k.lightSamplesRouletted = uint64_t(in[at++]);
     for (uint64_t& v : k.depthVertices) v = uint64_t(in[at++]);
     for (double& v : k.depthFactorSum) v = in[at++];
 }
@@ -120,13 +122,12 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
     if (!group.distributed()) return local;
     const RenderCounters& c = local.counters;
     // Counts travel as doubles: exact up to 2^53, far beyond any render's.
-    std::vector<double> sums = {double(c.cameraSamples),     double(c.cameraRays),
-                                double(c.shadowRays),        double(c.continuationRays),
-                                double(c.depthCapHits),      double(c.nonFiniteSamples),
-                                double(c.realScatterEvents), double(c.nullCollisions),
-                                double(c.majorantSteps),     double(c.shadowLookups),
-                                double(c.workBoundHits),     local.costSum,
-                                double(local.passes),        double(c.shadowSamplesRouletted)};
+    std::vector<double> sums = {
+        double(c.cameraSamples),     double(c.cameraRays),     double(c.shadowRays),
+        double(c.continuationRays),  double(c.depthCapHits),   double(c.nonFiniteSamples),
+        double(c.realScatterEvents), double(c.nullCollisions), double(c.majorantSteps),
+        double(c.shadowLookups),     double(c.workBoundHits),  local.costSum,
+        double(local.passes)};
     for (const VertexKindCounters& k : c.kinds) appendKind(sums, k);
     group.sum(sums);
     double maxima[] = {c.maxSampleCost, local.seconds, local.interrupted ? 1.0 : 0.0};
@@ -141,7 +142,6 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
         *v = uint64_t(sums[at++]);
     out.costSum = sums[at++];
     out.passes = int(sums[at++]);
-    o.shadowSamplesRouletted = uint64_t(sums[at++]);
     for (VertexKindCounters& k : o.kinds) readKind(sums, at, k);
     o.maxSampleCost = maxima[0];
     out.seconds = maxima[1];

@@ -134,8 +134,10 @@ private:
         // A path through this vertex and one more segment has depth + 1 segments.
         const bool mayReachLight = prefix.depth + 1 <= maxDepth_;
         if (smooth && mayReachLight)
-            contribution += lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng, scope.rays,
-                                                scope.counters);
+            contribution +=
+                lighting_.nextEvent(si, bsdf, query, woLocal, scope.rng, scope.rays, scope.counters,
+                                    ShadowRoulette{policy_.shadowRouletteEdge(VertexKind::Surface),
+                                                   prefix.throughput * prefix.relativeScale / q});
 
         const float uLobe = scope.rng.nextFloat();
         const Vec2 uDir = scope.rng.next2D();

@@ -67,6 +67,8 @@ nlohmann::json kindStatistics(const VertexKindCounters& k, double cameraSamples)
             {"extra_branches", k.extraBranches},
             {"roulette_kills", k.killed},
             {"mean_cost", n > 0 ? k.costSum / n : 0.0},
+            {"light_samples_rouletted_per_camera_sample",
+             double(k.lightSamplesRouletted) / cameraSamples},
             {"by_depth", depths}};
 }
 }  // namespace
@@ -113,13 +115,11 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["depth_cap_hits"] = c.depthCapHits;
     j["non_finite_samples"] = c.nonFiniteSamples;
     if (c.realScatterEvents || c.nullCollisions || c.majorantSteps || c.workBoundHits) {
-        j["media"] = {
-            {"real_scatter_events_per_sample", double(c.realScatterEvents) / samples},
-            {"null_collisions_per_sample", double(c.nullCollisions) / samples},
-            {"majorant_steps_per_sample", double(c.majorantSteps) / samples},
-            {"shadow_lookups_per_sample", double(c.shadowLookups) / samples},
-            {"shadow_samples_rouletted_per_sample", double(c.shadowSamplesRouletted) / samples},
-            {"work_bound_hits", c.workBoundHits}};
+        j["media"] = {{"real_scatter_events_per_sample", double(c.realScatterEvents) / samples},
+                      {"null_collisions_per_sample", double(c.nullCollisions) / samples},
+                      {"majorant_steps_per_sample", double(c.majorantSteps) / samples},
+                      {"shadow_lookups_per_sample", double(c.shadowLookups) / samples},
+                      {"work_bound_hits", c.workBoundHits}};
     }
     return j;
 }

@@ -16,6 +16,9 @@ struct VertexKindCounters {
     uint64_t extraBranches = 0;        // sum of (n - 1) over split vertices: paths added
     uint64_t killed = 0;               // vertices whose path roulette ended (n == 0)
     double costSum = 0;                // sum of the vertices' subtree costs
+    // Light samples from vertices of this kind that the pixel-relative roulette dropped
+    // before their shadow rays were traced (render/shadow_roulette.h).
+    uint64_t lightSamplesRouletted = 0;
     std::array<uint64_t, kDepths> depthVertices{};
     std::array<double, kDepths> depthFactorSum{};
 
@@ -40,6 +43,7 @@ struct VertexKindCounters {
         extraBranches += o.extraBranches;
         killed += o.killed;
         costSum += o.costSum;
+        lightSamplesRouletted += o.lightSamplesRouletted;
         for (int d = 0; d < kDepths; ++d) {
             depthVertices[size_t(d)] += o.depthVertices[size_t(d)];
             depthFactorSum[size_t(d)] += o.depthFactorSum[size_t(d)];
@@ -64,9 +68,6 @@ struct RenderCounters {
     // Density lookups of shadow rays (part of the tentative collisions that null and real
     // collisions count): which share of the tracking work light sampling takes.
     uint64_t shadowLookups = 0;
-    // Light samples in a medium dropped, untraced, by the pixel-relative shadow roulette
-    // (render/volume_lighting.h, ShadowRoulette).
-    uint64_t shadowSamplesRouletted = 0;
     uint64_t workBoundHits = 0;
     // The most expensive camera sample (its whole splitting tree, in the cost model's
     // units): what the splitting budget and the work bounds keep finite.
@@ -78,6 +79,9 @@ struct RenderCounters {
     uint64_t splitVertices() const { return kinds[0].split + kinds[1].split; }
     uint64_t extraBranches() const { return kinds[0].extraBranches + kinds[1].extraBranches; }
     uint64_t killedVertices() const { return kinds[0].killed + kinds[1].killed; }
+    uint64_t lightSamplesRouletted() const {
+        return kinds[0].lightSamplesRouletted + kinds[1].lightSamplesRouletted;
+    }
     uint64_t primaryVertices() const {
         return kinds[0].depthVertices[0] + kinds[1].depthVertices[0];
     }
@@ -97,7 +101,6 @@ struct RenderCounters {
         nullCollisions += o.nullCollisions;
         majorantSteps += o.majorantSteps;
         shadowLookups += o.shadowLookups;
-        shadowSamplesRouletted += o.shadowSamplesRouletted;
         workBoundHits += o.workBoundHits;
         maxSampleCost = std::max(maxSampleCost, o.maxSampleCost);
         return *this;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/math.h"
+#include "rrs/vertex_context.h"
 #include "scene/scene.h"
 
 namespace ears {
@@ -50,7 +51,8 @@ bool SurfaceLighting::visible(const SurfaceInteraction& from, const ShadowTarget
 
 Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
                                const BsdfQuery& query, const Vec3& woLocal, Pcg32& rng,
-                               double& rays, RenderCounters& counters) const {
+                               double& rays, RenderCounters& counters,
+                               const ShadowRoulette& roulette) const {
     // Random numbers are drawn even when there is no light, so that the sample stream
     // of a vertex has a fixed layout.
     const float uLight = rng.nextFloat();
@@ -68,13 +70,24 @@ Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
     if (strictNormals_ && dot(es->wi, si.ng) * wiLocal.z <= 0) return {};
     const Rgb f = bsdf.eval(query, woLocal, wiLocal);
     if (f.isBlack()) return {};
-    if (!visible(si, ShadowTarget(*es), rays, counters)) return {};
     const float lightPdf = es->pdf * pmf;
     float weight = 1.0f;
     if (!es->delta)
         weight = lightSampleWeight(lightSampling_,
                                    powerHeuristic(lightPdf, bsdf.pdf(query, woLocal, wiLocal)));
-    return f * es->radiance * (weight / lightPdf);
+    Rgb unoccluded = f * es->radiance * (weight / lightPdf);
+    if (roulette.edge > 0) {
+        // Worth less than the edge relative to the pixel: rouletted before it is traced.
+        const float survival = lightSampleSurvivalWeight(
+            roulette, (unoccluded * roulette.relativeScale).average(), rng);
+        if (survival == 0) {
+            counters.kinds[size_t(VertexKind::Surface)].lightSamplesRouletted++;
+            return {};
+        }
+        unoccluded *= survival;
+    }
+    if (!visible(si, ShadowTarget(*es), rays, counters)) return {};
+    return unoccluded;
 }
 
 Rgb SurfaceLighting::escapedRadiance(const Vec3& d) const {

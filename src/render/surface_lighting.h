@@ -7,6 +7,7 @@
 #include "core/rng.h"
 #include "render/light_sampling.h"
 #include "render/render_stats.h"
+#include "render/shadow_roulette.h"
 #include "scene/bsdf.h"
 #include "scene/interaction.h"
 #include "scene/shadow_ray.h"
@@ -29,8 +30,12 @@ public:
                  RenderCounters& counters) const;
 
     // One light sample at si with MIS against BSDF sampling; returns f * Le * w / pdf.
+    // `roulette`: its pixel-relative roulette before the shadow ray is traced, with
+    // relativeScale the per-channel factor that turns the returned estimate into a fraction
+    // of the pixel estimate (the path's weight over the pixel estimate).
     Rgb nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf, const BsdfQuery& query,
-                  const Vec3& woLocal, Pcg32& rng, double& rays, RenderCounters& counters) const;
+                  const Vec3& woLocal, Pcg32& rng, double& rays, RenderCounters& counters,
+                  const ShadowRoulette& roulette = {}) const;
 
     // Radiance of infinite lights along an escaping direction, without MIS (camera rays).
     Rgb escapedRadiance(const Vec3& d) const;

@@ -7,6 +7,7 @@
 #include "media/medium.h"
 #include "media/medium_dispatch.h"
 #include "media/phase_function.h"
+#include "rrs/vertex_context.h"
 #include "scene/medium_boundary.h"
 #include "scene/scene.h"
 #include "scene/shadow_ray.h"
@@ -18,14 +19,6 @@ namespace {
 // boundaries).
 constexpr int kMaxShadowCrossings = 256;
 }  // namespace
-
-float shadowWalkThreshold(const ShadowRoulette& rule, float relativeUnoccluded, float fractionSoFar,
-                          float walkStart) {
-    if (!(rule.edge > 0)) return kShadowRouletteThreshold;
-    const float expected = relativeUnoccluded * fractionSoFar;
-    if (!(expected > 0) || !std::isfinite(expected)) return kShadowRouletteThreshold;
-    return std::min(walkStart * rule.edge / expected, std::numeric_limits<float>::max());
-}
 
 VolumeLighting::VolumeLighting(const Scene& scene, bool strictNormals, LightSampling lightSampling)
     : scene_(scene), strictNormals_(strictNormals), lightSampling_(lightSampling) {}
@@ -80,17 +73,15 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         if (denom > 0)
             relativeUnoccluded =
                 (weights.beta * f * es->radiance * roulette.relativeScale).average() / denom;
-        // Worth less than the edge before any tracking: rouletted before it is traced (a ray
-        // and a walk saved), the survivor's estimate starting at 1 / q. Only where a walk
-        // would follow: a homogeneous medium's closed form has no walk to roulette.
-        const float threshold = shadowWalkThreshold(roulette, relativeUnoccluded, 1.0f, 1.0f);
-        if (medium && !medium->isHomogeneous() && threshold > 1) {
-            if (scope.rng.nextFloat() * threshold >= 1) {
-                scope.counters.shadowSamplesRouletted++;
-                return {};
-            }
-            T.Tray = Rgb(threshold);
+        // Worth less than the edge before any tracking: rouletted before it is traced (a ray,
+        // and any walk, saved), the survivor's estimate starting at 1 / q.
+        const float survival = lightSampleSurvivalWeight(roulette, relativeUnoccluded, scope.rng);
+        if (survival == 0) {
+            scope.counters.kinds[size_t(v.si ? VertexKind::Surface : VertexKind::Medium)]
+                .lightSamplesRouletted++;
+            return {};
         }
+        T.Tray = Rgb(survival);
     }
     const auto trackSegment = [&](const Medium& m, const Ray& r, float tEnd) {
         const uint64_t lookupsBefore = scope.work.collisions;

@@ -11,6 +11,7 @@
 #include "media/tracking.h"
 #include "render/light_sampling.h"
 #include "render/render_stats.h"
+#include "render/shadow_roulette.h"
 #include "scene/bsdf.h"
 #include "scene/interaction.h"
 
@@ -41,31 +42,6 @@ struct TrackingScope {
     double& rays;
     RenderCounters& counters;
 };
-
-// How a shadow ray's transmittance walks roulette their running estimate (media/tracking.h,
-// TransmittanceRoulette; docs/media.md, "Shadow-walk roulette relative to the pixel").
-struct ShadowRoulette {
-    // 0: the estimate itself is compared with kShadowRouletteThreshold (classic, none, and
-    // the learning methods while they pre-train). > 0 (RrsPolicy::shadowRouletteEdge): the
-    // light sample's expected contribution relative to the pixel, relativeScale times its
-    // unoccluded contribution times the estimate, is held at or above this edge by roulette
-    // below it, the weight window of ADRRS applied to the shadow walk. A light sample whose
-    // unoccluded contribution is already below the edge is rouletted before it is traced.
-    float edge = 0.0f;
-    Rgb relativeScale{1.0f};  // per channel, 1 / the pixel estimate (relativeErrorScale)
-};
-
-// The fixed threshold on a shadow walk's estimate.
-inline constexpr float kShadowRouletteThreshold = 0.05f;
-
-// The threshold a walk's own estimate is compared with, when the light sample's unoccluded
-// contribution relative to the pixel is `relativeUnoccluded` and the walks before this one
-// on the same shadow ray have brought the contribution to the fraction `fractionSoFar` of
-// it; `walkStart` is the walk's estimate before its first collision (1 for ratio tracking,
-// 1/2 for the spectral-MIS walk, whose estimate is Tray / average(rL + rU)). Falls back to
-// the fixed threshold where the relative value is not a positive finite number.
-float shadowWalkThreshold(const ShadowRoulette& rule, float relativeUnoccluded, float fractionSoFar,
-                          float walkStart);
 
 // How the path reached the point where it finds emission.
 struct ArrivingPath {

@@ -80,8 +80,10 @@ struct Variant {
 // What the variants did at each kind of vertex, summed over their runs.
 struct KindActivity {
     double split[2] = {0, 0}, killed[2] = {0, 0};
-    double pooledBinFraction = 0;       // of the cache's medium leaves, summed over the runs
-    double shadowSamplesRouletted = 0;  // by the pixel-relative shadow roulette
+    // Light samples the pixel-relative roulette dropped before tracing, by the kind of the
+    // vertex they leave.
+    double lightSamplesRouletted[2] = {0, 0};
+    double pooledBinFraction = 0;  // of the cache's medium leaves, summed over the runs
 };
 
 // Renders `runs` independent images per variant and t-tests every pixel and channel
@@ -127,12 +129,13 @@ std::vector<double> expectAgreesWithReference(const Scene& scene, double referen
             if (r.stats.contains("cache"))
                 kinds.pooledBinFraction +=
                     r.stats["cache"].value("pooled_medium_bin_fraction", 0.0);
-            kinds.shadowSamplesRouletted += double(r.run.counters.shadowSamplesRouletted);
             splitVertices += double(r.run.counters.splitVertices());
             killedVertices += double(r.run.counters.killedVertices());
             for (int kind = 0; kind < 2; ++kind) {
                 kinds.split[kind] += double(r.run.counters.kinds[size_t(kind)].split);
                 kinds.killed[kind] += double(r.run.counters.kinds[size_t(kind)].killed);
+                kinds.lightSamplesRouletted[kind] +=
+                    double(r.run.counters.kinds[size_t(kind)].lightSamplesRouletted);
             }
             const auto& px = r.images.color.pixels();
             for (size_t i = 0; i < px.size(); ++i)
@@ -296,15 +299,16 @@ TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
         if (xml == grid) {
             EXPECT_GT(activity.back().pooledBinFraction / 16, 0.1) << "mean over the runs";
         }
-        // Light samples from medium vertices under EARS were rouletted relative to the
-        // pixel, and none under classic RR: the images test that roulette too.
-        for (size_t v = 0; v < variants.size(); ++v) {
-            SCOPED_TRACE(variants[v].method);
-            if (kindMethod(variants[v].method, 1) == "classic")
-                EXPECT_EQ(activity[v].shadowSamplesRouletted, 0);
-            else
-                EXPECT_GT(activity[v].shadowSamplesRouletted, 0);
-        }
+        // Light samples under EARS were rouletted relative to the pixel at the kind of
+        // vertex EARS decided, and none under classic RR: the images test that roulette too.
+        for (size_t v = 0; v < variants.size(); ++v)
+            for (int kind = 0; kind < 2; ++kind) {
+                SCOPED_TRACE(std::string(variants[v].method) + (kind ? ", medium" : ", surface"));
+                if (kindMethod(variants[v].method, kind) == "classic")
+                    EXPECT_EQ(activity[v].lightSamplesRouletted[kind], 0);
+                else
+                    EXPECT_GT(activity[v].lightSamplesRouletted[kind], 0);
+            }
     }
 }
 

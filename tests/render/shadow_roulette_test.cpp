@@ -125,7 +125,7 @@ TEST(ShadowRoulette, APixelRelativeRouletteKeepsTheLightSampleMeanAndTracesLess)
     ASSERT_TRUE(scene->hasMedia());
     const int samples = 200000;
     const LightSampleMean fixed = sampleLight(*scene, ShadowRoulette{}, samples, 1);
-    EXPECT_EQ(fixed.counters.shadowSamplesRouletted, 0u);
+    EXPECT_EQ(fixed.counters.kinds[1].lightSamplesRouletted, 0u);
     ASSERT_GT(fixed.mean.average(), 0.0f);
     // Pixel estimates at which the mean light sample is worth a hundredth of the pixel
     // (most samples, unoccluded, are worth less than the edge and are rouletted before they
@@ -147,7 +147,7 @@ TEST(ShadowRoulette, APixelRelativeRouletteKeepsTheLightSampleMeanAndTracesLess)
                 << "channel " << c << ": " << relative.mean[c] << " against " << fixed.mean[c];
         }
         if (k == 0) {
-            EXPECT_GT(relative.counters.shadowSamplesRouletted, uint64_t(samples / 4));
+            EXPECT_GT(relative.counters.kinds[1].lightSamplesRouletted, uint64_t(samples / 4));
             EXPECT_LT(relative.counters.shadowLookups, fixed.counters.shadowLookups);
         } else {
             EXPECT_GT(relative.counters.shadowLookups, fixed.counters.shadowLookups);

@@ -1,0 +1,137 @@
+// The learning methods' roulette of a light sample before its shadow ray is traced
+// (render/shadow_roulette.h, lightSampleSurvivalWeight): its survival probability and
+// weight, and that a surface light sample keeps its mean under it (a z-test per channel
+// against the unrouletted estimate) while fewer shadow rays are traced.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "render/shadow_roulette.h"
+#include "render/surface_lighting.h"
+#include "render_test_util.h"
+#include "scene/scene.h"
+
+namespace ears {
+namespace {
+
+TEST(LightSampleSurvival, OneWithoutAnEdgeOrAtTheEdgeAndNoRandomNumberDrawn) {
+    ShadowRoulette rule;
+    Pcg32 rng(3, 1), untouched(3, 1);
+    EXPECT_EQ(lightSampleSurvivalWeight(rule, 1e-4f, rng), 1.0f);
+    rule.edge = 1.0f / 3.0f;
+    EXPECT_EQ(lightSampleSurvivalWeight(rule, 1.0f / 3.0f, rng), 1.0f);
+    EXPECT_EQ(lightSampleSurvivalWeight(rule, 50.0f, rng), 1.0f);
+    // Nothing to be relative to (no pixel estimate, or a black sample): no roulette.
+    EXPECT_EQ(lightSampleSurvivalWeight(rule, 0.0f, rng), 1.0f);
+    EXPECT_EQ(lightSampleSurvivalWeight(rule, std::nanf(""), rng), 1.0f);
+    EXPECT_EQ(rng.nextUint(), untouched.nextUint());
+}
+
+TEST(LightSampleSurvival, BelowTheEdgeSurvivesWithItsRatioToTheEdgeWeightedByTheInverse) {
+    ShadowRoulette rule;
+    rule.edge = 1.0f / 3.0f;
+    const float relative = 0.05f;  // q = 0.15
+    const double q = double(relative) / rule.edge;
+    Pcg32 rng(11, 2);
+    const int n = 200000;
+    int survivors = 0;
+    for (int i = 0; i < n; ++i) {
+        const float w = lightSampleSurvivalWeight(rule, relative, rng);
+        if (w == 0) continue;
+        ++survivors;
+        EXPECT_FLOAT_EQ(w, float(1.0 / q));
+    }
+    // Binomial count against n q (normal approximation, n q (1 - q) = 25,500).
+    const double z = (survivors - n * q) / std::sqrt(n * q * (1 - q));
+    EXPECT_GT(test::twoSidedNormalP(z), 1e-3) << survivors << " survivors of " << n;
+}
+
+// A diffuse floor under an area light, half of whose light a sphere hides from the vertex.
+std::unique_ptr<Scene> floorScene() {
+    return test::sceneFromXml(R"(
+<scene version="3.0.0">
+  <integrator type="path"/>
+  <sensor type="perspective">
+    <transform name="to_world"><lookat origin="0, 3, 3" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+  </sensor>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="2"/><rotate x="1" angle="-90"/></transform>
+    <bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.5, 0.8"/></bsdf>
+  </shape>
+  <shape type="sphere"><point name="center" x="0.3" y="0.8" z="0"/><float name="radius" value="0.35"/>
+    <bsdf type="diffuse"/></shape>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="0.8"/><rotate x="1" angle="90"/><translate y="1.6"/></transform>
+    <emitter type="area"><rgb name="radiance" value="5"/></emitter>
+  </shape>
+</scene>)");
+}
+
+struct LightSampleMean {
+    Rgb mean, variance;  // per channel, of one light sample
+    RenderCounters counters;
+};
+
+LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int samples,
+                            uint64_t seed) {
+    const SurfaceLighting lighting(scene, false, LightSampling::Mis);
+    SurfaceInteraction si;
+    const Ray down{Vec3(0.1f, 0.3f, 0.05f), Vec3(0.0f, -1.0f, 0.0f)};  // below the sphere
+    EXPECT_TRUE(scene.intersect(down, si));
+    const Bsdf& bsdf = *si.shape->bsdf;
+    const BsdfQuery query{si.uv};
+    const Vec3 woLocal = si.shading.toLocal(si.wo);
+    LightSampleMean out;
+    double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
+    Pcg32 rng(seed, 9);
+    for (int i = 0; i < samples; ++i) {
+        double rays = 0;
+        const Rgb L = lighting.nextEvent(si, bsdf, query, woLocal, rng, rays, out.counters, rule);
+        for (int c = 0; c < 3; ++c) {
+            sum[c] += L[c];
+            sumSq[c] += double(L[c]) * L[c];
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        const double m = sum[c] / samples;
+        out.mean[c] = float(m);
+        out.variance[c] = float(std::max(0.0, sumSq[c] / samples - m * m));
+    }
+    return out;
+}
+
+TEST(LightSampleRoulette, ASurfaceLightSampleKeepsItsMeanAndTracesFewerShadowRays) {
+    auto scene = floorScene();
+    const int samples = 200000;
+    const LightSampleMean plain = sampleLight(*scene, ShadowRoulette{}, samples, 1);
+    EXPECT_EQ(plain.counters.kinds[0].lightSamplesRouletted, 0u);
+    ASSERT_GT(plain.mean.average(), 0.0f);
+    // Pixel scales at which the mean light sample is worth a hundredth of the pixel (most
+    // samples are rouletted before they are traced) and three times it (none are).
+    const std::vector<float> worth = {0.01f, 3.0f};
+    const double level = test::sidakLevel(1e-3, 3.0 * double(worth.size()));
+    for (size_t k = 0; k < worth.size(); ++k) {
+        SCOPED_TRACE("mean light sample worth " + std::to_string(worth[k]) + " of the pixel");
+        ShadowRoulette rule;
+        rule.edge = 1.0f / 3.0f;
+        rule.relativeScale = Rgb(worth[k] / plain.mean.average());
+        const LightSampleMean rouletted = sampleLight(*scene, rule, samples, 2 + k);
+        for (int c = 0; c < 3; ++c) {
+            const double se =
+                std::sqrt((double(plain.variance[c]) + rouletted.variance[c]) / samples);
+            const double z = (double(rouletted.mean[c]) - plain.mean[c]) / se;
+            EXPECT_GT(test::twoSidedNormalP(z), level)
+                << "channel " << c << ": " << rouletted.mean[c] << " against " << plain.mean[c];
+        }
+        if (k == 0)
+            EXPECT_GT(rouletted.counters.kinds[0].lightSamplesRouletted, uint64_t(samples / 2));
+        else
+            EXPECT_EQ(rouletted.counters.kinds[0].lightSamplesRouletted, 0u);
+    }
+}
+
+}  // namespace
+}  // namespace ears
