@@ -64,6 +64,9 @@ public:
     }
     void endIteration(double imageFactor) override { inner_.endIteration(imageFactor); }
     bool pretraining() const override { return inner_.pretraining(); }
+    float shadowRouletteEdge(VertexKind kind) const override {
+        return inner_.shadowRouletteEdge(kind);
+    }
     const StatisticsCache* statisticsCache() const override { return inner_.statisticsCache(); }
 
 private:
