@@ -79,9 +79,6 @@ struct RenderCounters {
     uint64_t splitVertices() const { return kinds[0].split + kinds[1].split; }
     uint64_t extraBranches() const { return kinds[0].extraBranches + kinds[1].extraBranches; }
     uint64_t killedVertices() const { return kinds[0].killed + kinds[1].killed; }
-    uint64_t lightSamplesRouletted() const {
-        return kinds[0].lightSamplesRouletted + kinds[1].lightSamplesRouletted;
-    }
     uint64_t primaryVertices() const {
         return kinds[0].depthVertices[0] + kinds[1].depthVertices[0];
     }

@@ -17,7 +17,10 @@ struct ShadowRoulette {
     // sample whose unoccluded contribution is already below the edge is rouletted before
     // it is traced (lightSampleSurvivalWeight).
     float edge = 0.0f;
-    Rgb relativeScale{1.0f};  // per channel, 1 / the pixel estimate (relativeErrorScale)
+    // Per channel, what turns the light sample's estimate into a fraction of the pixel
+    // estimate: relativeErrorScale(I~) for VolumeLighting, whose estimates carry the path
+    // weight; that times the path weight for SurfaceLighting, whose estimates do not.
+    Rgb relativeScale{1.0f};
 };
 
 // The fixed threshold on a shadow walk's estimate.
