@@ -71,23 +71,27 @@ Rgb SurfaceLighting::nextEvent(const SurfaceInteraction& si, const Bsdf& bsdf,
     const Rgb f = bsdf.eval(query, woLocal, wiLocal);
     if (f.isBlack()) return {};
     const float lightPdf = es->pdf * pmf;
-    float weight = 1.0f;
-    if (!es->delta)
-        weight = lightSampleWeight(lightSampling_,
-                                   powerHeuristic(lightPdf, bsdf.pdf(query, woLocal, wiLocal)));
-    Rgb unoccluded = f * es->radiance * (weight / lightPdf);
-    if (roulette.edge > 0) {
-        // Worth less than the edge relative to the pixel: rouletted before it is traced.
-        const float survival = lightSampleSurvivalWeight(
-            roulette, (unoccluded * roulette.relativeScale).average(), rng);
-        if (survival == 0) {
-            counters.kinds[size_t(VertexKind::Surface)].lightSamplesRouletted++;
-            return {};
-        }
-        unoccluded *= survival;
+    const auto contribution = [&]() {
+        float weight = 1.0f;
+        if (!es->delta)
+            weight = lightSampleWeight(lightSampling_,
+                                       powerHeuristic(lightPdf, bsdf.pdf(query, woLocal, wiLocal)));
+        return f * es->radiance * (weight / lightPdf);
+    };
+    // Without the pixel-relative roulette the MIS weight waits for a visible light sample
+    // (the BSDF pdf is not evaluated for occluded ones).
+    if (!(roulette.edge > 0))
+        return visible(si, ShadowTarget(*es), rays, counters) ? contribution() : Rgb();
+    // Worth less than the edge relative to the pixel: rouletted before it is traced.
+    const Rgb unoccluded = contribution();
+    const float survival =
+        lightSampleSurvivalWeight(roulette, (unoccluded * roulette.relativeScale).average(), rng);
+    if (survival == 0) {
+        counters.kinds[size_t(VertexKind::Surface)].lightSamplesRouletted++;
+        return {};
     }
     if (!visible(si, ShadowTarget(*es), rays, counters)) return {};
-    return unoccluded;
+    return unoccluded * survival;
 }
 
 Rgb SurfaceLighting::escapedRadiance(const Vec3& d) const {

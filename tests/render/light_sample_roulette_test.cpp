@@ -71,7 +71,7 @@ std::unique_ptr<Scene> floorScene() {
 }
 
 struct LightSampleMean {
-    Rgb mean, variance;  // per channel, of one light sample
+    test::RgbSampleStatistics stats;  // of one light sample
     RenderCounters counters;
 };
 
@@ -85,20 +85,11 @@ LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int 
     const BsdfQuery query{si.uv};
     const Vec3 woLocal = si.shading.toLocal(si.wo);
     LightSampleMean out;
-    double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
     Pcg32 rng(seed, 9);
     for (int i = 0; i < samples; ++i) {
         double rays = 0;
         const Rgb L = lighting.nextEvent(si, bsdf, query, woLocal, rng, rays, out.counters, rule);
-        for (int c = 0; c < 3; ++c) {
-            sum[c] += L[c];
-            sumSq[c] += double(L[c]) * L[c];
-        }
-    }
-    for (int c = 0; c < 3; ++c) {
-        const double m = sum[c] / samples;
-        out.mean[c] = float(m);
-        out.variance[c] = float(std::max(0.0, sumSq[c] / samples - m * m));
+        out.stats.add(L);
     }
     return out;
 }
@@ -108,7 +99,7 @@ TEST(LightSampleRoulette, ASurfaceLightSampleKeepsItsMeanAndTracesFewerShadowRay
     const int samples = 200000;
     const LightSampleMean plain = sampleLight(*scene, ShadowRoulette{}, samples, 1);
     EXPECT_EQ(plain.counters.kinds[0].lightSamplesRouletted, 0u);
-    ASSERT_GT(plain.mean.average(), 0.0f);
+    ASSERT_GT(plain.stats.average(), 0.0);
     // Pixel scales at which the mean light sample is worth a hundredth of the pixel (most
     // samples are rouletted before they are traced) and three times it (none are).
     const std::vector<float> worth = {0.01f, 3.0f};
@@ -117,15 +108,9 @@ TEST(LightSampleRoulette, ASurfaceLightSampleKeepsItsMeanAndTracesFewerShadowRay
         SCOPED_TRACE("mean light sample worth " + std::to_string(worth[k]) + " of the pixel");
         ShadowRoulette rule;
         rule.edge = 1.0f / 3.0f;
-        rule.relativeScale = Rgb(worth[k] / plain.mean.average());
+        rule.relativeScale = Rgb(float(worth[k] / plain.stats.average()));
         const LightSampleMean rouletted = sampleLight(*scene, rule, samples, 2 + k);
-        for (int c = 0; c < 3; ++c) {
-            const double se =
-                std::sqrt((double(plain.variance[c]) + rouletted.variance[c]) / samples);
-            const double z = (double(rouletted.mean[c]) - plain.mean[c]) / se;
-            EXPECT_GT(test::twoSidedNormalP(z), level)
-                << "channel " << c << ": " << rouletted.mean[c] << " against " << plain.mean[c];
-        }
+        test::expectMeansAgree(rouletted.stats, plain.stats, level);
         if (k == 0)
             EXPECT_GT(rouletted.counters.kinds[0].lightSamplesRouletted, uint64_t(samples / 2));
         else

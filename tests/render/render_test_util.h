@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "render/render_session.h"
@@ -97,6 +99,42 @@ inline int expectFilmsAgree(const Film& a, const Film& b, const std::string& wha
             }
     EXPECT_EQ(failures, 0) << what;
     return failures;
+}
+
+// Per-channel mean and variance of independent RGB samples (e.g. one light sample each).
+class RgbSampleStatistics {
+public:
+    void add(const Rgb& value) {
+        for (int c = 0; c < 3; ++c) {
+            sum_[c] += value[c];
+            sumSq_[c] += double(value[c]) * value[c];
+        }
+        ++count_;
+    }
+    double mean(int c) const { return sum_[c] / double(count_); }
+    double variance(int c) const {
+        return std::max(0.0, sumSq_[c] / double(count_) - sqr(mean(c)));
+    }
+    double average() const { return (mean(0) + mean(1) + mean(2)) / 3.0; }
+    int64_t count() const { return count_; }
+
+private:
+    static double sqr(double x) { return x * x; }
+    double sum_[3] = {0, 0, 0}, sumSq_[3] = {0, 0, 0};
+    int64_t count_ = 0;
+};
+
+// Two independent estimates of the same per-channel means agree: a two-sample z-test per
+// channel at `level` (already corrected for the tests the caller makes).
+inline void expectMeansAgree(const RgbSampleStatistics& a, const RgbSampleStatistics& b,
+                             double level) {
+    for (int c = 0; c < 3; ++c) {
+        const double se =
+            std::sqrt(a.variance(c) / double(a.count()) + b.variance(c) / double(b.count()));
+        const double z = (a.mean(c) - b.mean(c)) / se;
+        EXPECT_GT(twoSidedNormalP(z), level)
+            << "channel " << c << ": " << a.mean(c) << " against " << b.mean(c);
+    }
 }
 
 }  // namespace ears::test

@@ -85,7 +85,7 @@ std::unique_ptr<Scene> rampScene() {
 }
 
 struct LightSampleMean {
-    Rgb mean, variance;  // per channel, of one light sample
+    test::RgbSampleStatistics stats;  // of one light sample
     RenderCounters counters;
 };
 
@@ -99,7 +99,6 @@ LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int 
     v.phase = &medium->phase();
     v.medium = medium;
     LightSampleMean out;
-    double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0};
     Pcg32 rng(seed, 7);
     for (int i = 0; i < samples; ++i) {
         TrackingWork work;
@@ -107,15 +106,7 @@ LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int 
         const int hero = std::min(2, int(rng.nextFloat() * 3.0f));
         const Rgb L = lighting.nextEvent(v, SpectralMisPath{},
                                          TrackingScope{rng, work, hero, rays, out.counters}, rule);
-        for (int c = 0; c < 3; ++c) {
-            sum[c] += L[c];
-            sumSq[c] += double(L[c]) * L[c];
-        }
-    }
-    for (int c = 0; c < 3; ++c) {
-        const double m = sum[c] / samples;
-        out.mean[c] = float(m);
-        out.variance[c] = float(std::max(0.0, sumSq[c] / samples - m * m));
+        out.stats.add(L);
     }
     return out;
 }
@@ -126,7 +117,7 @@ TEST(ShadowRoulette, APixelRelativeRouletteKeepsTheLightSampleMeanAndTracesLess)
     const int samples = 200000;
     const LightSampleMean fixed = sampleLight(*scene, ShadowRoulette{}, samples, 1);
     EXPECT_EQ(fixed.counters.kinds[1].lightSamplesRouletted, 0u);
-    ASSERT_GT(fixed.mean.average(), 0.0f);
+    ASSERT_GT(fixed.stats.average(), 0.0);
     // Pixel estimates at which the mean light sample is worth a hundredth of the pixel
     // (most samples, unoccluded, are worth less than the edge and are rouletted before they
     // are traced) and three times it (bright samples: the walks roulette later than under
@@ -137,15 +128,9 @@ TEST(ShadowRoulette, APixelRelativeRouletteKeepsTheLightSampleMeanAndTracesLess)
         SCOPED_TRACE("mean light sample worth " + std::to_string(worth[k]) + " of the pixel");
         ShadowRoulette rule;
         rule.edge = 1.0f / 3.0f;
-        rule.relativeScale = Rgb(worth[k] / fixed.mean.average());
+        rule.relativeScale = Rgb(float(worth[k] / fixed.stats.average()));
         const LightSampleMean relative = sampleLight(*scene, rule, samples, 2 + k);
-        for (int c = 0; c < 3; ++c) {
-            const double se =
-                std::sqrt((double(fixed.variance[c]) + relative.variance[c]) / samples);
-            const double z = (double(relative.mean[c]) - fixed.mean[c]) / se;
-            EXPECT_GT(test::twoSidedNormalP(z), level)
-                << "channel " << c << ": " << relative.mean[c] << " against " << fixed.mean[c];
-        }
+        test::expectMeansAgree(relative.stats, fixed.stats, level);
         if (k == 0) {
             EXPECT_GT(relative.counters.kinds[1].lightSamplesRouletted, uint64_t(samples / 4));
             EXPECT_LT(relative.counters.shadowLookups, fixed.counters.shadowLookups);
