@@ -9,7 +9,7 @@ namespace ears {
 namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
-// Sampling table resolution per axis, and quadrature points per bin for its masses.
+// Resolution of the |f| table per axis, and quadrature points per bin for its masses.
 constexpr int kBins = 256;
 constexpr int kPointsPerBin = 16;
 
@@ -68,7 +68,7 @@ PixelFilter::PixelFilter(const FilterSettings& s) : type_(s.type), settings_(s) 
     // Table of |f| per bin (midpoint quadrature) and the integral of f itself. Inside the
     // support no bin may have zero mass, or the offsets where f != 0 in it would never be
     // drawn: a floor of 1e-4 of the largest bin keeps the estimator unbiased.
-    binMass_.assign(kBins, 0.0);
+    std::vector<double> binMass(kBins, 0.0);
     integral_ = 0;
     const double width = 2.0 * radius_ / kBins;
     for (int i = 0; i < kBins; ++i) {
@@ -79,25 +79,34 @@ PixelFilter::PixelFilter(const FilterSettings& s) : type_(s.type), settings_(s) 
             absSum += std::fabs(f);
             integral_ += f;
         }
-        binMass_[i] = absSum;
+        binMass[size_t(i)] = absSum;
     }
     integral_ *= width / kPointsPerBin;
     if (!(integral_ > 0)) throw std::invalid_argument("reconstruction filter integrates to <= 0");
-    const double largest = *std::max_element(binMass_.begin(), binMass_.end());
+    const double largest = *std::max_element(binMass.begin(), binMass.end());
     double total = 0;
-    for (double& m : binMass_) total += (m = std::max(m, 1e-4 * largest));
-    cdf_.assign(kBins + 1, 0.0);
-    for (int i = 0; i < kBins; ++i) {
-        binMass_[i] /= total;
-        cdf_[i + 1] = cdf_[i] + binMass_[i];
+    for (double& m : binMass) total += (m = std::max(m, 1e-4 * largest));
+    // The cells: the table's inverse cdf at u = j / kCells, so that each cell holds 1 /
+    // kCells of the probability. The floor makes the cdf strictly increasing, so no cell
+    // is empty and together they tile the support.
+    std::vector<double> starts(kCells + 1);
+    starts.front() = -radius_;
+    starts.back() = radius_;
+    double below = 0;  // the table's cdf at the start of bin i
+    int i = 0;
+    for (int j = 1; j < kCells; ++j) {
+        const double u = double(j) / kCells * total;
+        while (i < kBins - 1 && below + binMass[size_t(i)] <= u) below += binMass[size_t(i++)];
+        const double within = std::clamp((u - below) / binMass[size_t(i)], 0.0, 1.0);
+        starts[size_t(j)] = -radius_ + width * (i + within);
     }
-    cdf_.back() = 1.0;
-    guide_.assign(kBins + 1, 0);
-    int bin = 0;
-    for (int j = 0; j <= kBins; ++j) {
-        const double u = double(j) / kBins;
-        while (bin < kBins - 1 && cdf_[size_t(bin) + 1] <= u) ++bin;
-        guide_[size_t(j)] = bin;
+    cells_.resize(kCells);
+    for (int j = 0; j < kCells; ++j) {
+        Cell& c = cells_[size_t(j)];
+        c.start = float(starts[size_t(j)]);
+        c.width = float(starts[size_t(j) + 1] - starts[size_t(j)]);
+        // weight = f(x) / (pdf(x) integral), with pdf(x) = 1 / (kCells width) in the cell.
+        c.weightScale = float(kCells * (starts[size_t(j) + 1] - starts[size_t(j)]) / integral_);
     }
 }
 
@@ -124,22 +133,21 @@ double PixelFilter::eval(double x) const {
 double PixelFilter::axisPdf(double x) const {
     if (std::fabs(x) > radius_) return 0;
     if (shape_ == Shape::Box) return 1;
-    const double width = 2.0 * radius_ / kBins;
-    const int i = std::clamp(int((x + radius_) / width), 0, kBins - 1);
-    return binMass_[size_t(i)] / width;
+    // The last cell starting at or below x.
+    const auto after = std::upper_bound(cells_.begin(), cells_.end(), x,
+                                        [](double v, const Cell& c) { return v < c.start; });
+    const Cell& c = after == cells_.begin() ? cells_.front() : *(after - 1);
+    return 1.0 / (double(kCells) * c.width);
 }
 
 void PixelFilter::sampleAxis(float u, float& x, float& weight) const {
-    // The bin i with cdf_[i] <= u < cdf_[i + 1]: guide_ gives the bin of the table point
-    // at or below u, and at most a few bins separate it from u's own.
-    const double ud = double(u);
-    size_t i = size_t(guide_[std::min(size_t(ud * kBins), size_t(kBins))]);
-    while (i + 1 < size_t(kBins) && cdf_[i + 1] <= ud) ++i;
-    const double within = binMass_[i] > 0 ? (double(u) - cdf_[i]) / binMass_[i] : 0.5;
-    const double width = 2.0 * radius_ / kBins;
-    const double xd = -radius_ + width * (double(i) + std::clamp(within, 0.0, 1.0));
-    x = float(xd);
-    weight = float(eval(xd) / (binMass_[i] / width * integral_));
+    // u picks a cell of equal probability and its place within it: no search, one eval.
+    const float scaled = u * float(kCells);
+    const int j = std::min(int(scaled), kCells - 1);
+    const Cell& c = cells_[size_t(j)];
+    const float within = std::clamp(scaled - float(j), 0.0f, 1.0f);
+    x = std::clamp(c.start + within * c.width, -radius_, radius_);
+    weight = float(eval(double(x))) * c.weightScale;
 }
 
 FilterSample PixelFilter::sample(Vec2 u) const {

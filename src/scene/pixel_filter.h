@@ -61,11 +61,15 @@ private:
     float radius_ = 0.5f;
     double gaussianAlpha_ = 0, gaussianBias_ = 0;  // exp(alpha x^2) - bias
     double integral_ = 1;                          // of f over [-radius, radius]
-    std::vector<double> binMass_;  // sampling table: |f| per bin, normalised to sum 1
-    std::vector<double> cdf_;      // cdf_[i] = sum of binMass_ below bin i; back() == 1
-    // guide_[j]: the bin holding u = j / kBins, so a lookup starts next to its bin instead
-    // of binary-searching the whole table (sampleAxis runs twice per camera sample).
-    std::vector<int> guide_;
+    // The sampling density: kCells cells of equal probability that tile the support, each
+    // sampled uniformly (the inverse cdf of a table of |f|, see the constructor), so that
+    // drawing an offset is one lookup (sampleAxis runs twice per camera sample).
+    static constexpr int kCells = 1024;
+    struct Cell {
+        float start, width;
+        float weightScale;  // 1 / (pdf in the cell * integral of f)
+    };
+    std::vector<Cell> cells_;
 };
 
 }  // namespace ears
