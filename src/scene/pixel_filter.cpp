@@ -105,8 +105,9 @@ PixelFilter::PixelFilter(const FilterSettings& s) : type_(s.type), settings_(s) 
         Cell& c = cells_[size_t(j)];
         c.start = float(starts[size_t(j)]);
         c.width = float(starts[size_t(j) + 1] - starts[size_t(j)]);
-        // weight = f(x) / (pdf(x) integral), with pdf(x) = 1 / (kCells width) in the cell.
-        c.weightScale = float(kCells * (starts[size_t(j) + 1] - starts[size_t(j)]) / integral_);
+        // weight = f(x) / (pdf(x) integral), with pdf(x) = 1 / (kCells width) in the cell:
+        // the width sampleAxis draws over (and axisPdf reports), rounded to float.
+        c.weightScale = float(kCells * double(c.width) / integral_);
     }
 }
 
