@@ -70,13 +70,8 @@ std::unique_ptr<Scene> floorScene() {
 </scene>)");
 }
 
-struct LightSampleMean {
-    test::RgbSampleStatistics stats;  // of one light sample
-    RenderCounters counters;
-};
-
-LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int samples,
-                            uint64_t seed) {
+test::LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int samples,
+                                  uint64_t seed) {
     const SurfaceLighting lighting(scene, false, LightSampling::Mis);
     SurfaceInteraction si;
     const Ray down{Vec3(0.1f, 0.3f, 0.05f), Vec3(0.0f, -1.0f, 0.0f)};  // below the sphere
@@ -84,7 +79,7 @@ LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int 
     const Bsdf& bsdf = *si.shape->bsdf;
     const BsdfQuery query{si.uv};
     const Vec3 woLocal = si.shading.toLocal(si.wo);
-    LightSampleMean out;
+    test::LightSampleMean out;
     Pcg32 rng(seed, 9);
     for (int i = 0; i < samples; ++i) {
         double rays = 0;
@@ -97,25 +92,20 @@ LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int 
 TEST(LightSampleRoulette, ASurfaceLightSampleKeepsItsMeanAndTracesFewerShadowRays) {
     auto scene = floorScene();
     const int samples = 200000;
-    const LightSampleMean plain = sampleLight(*scene, ShadowRoulette{}, samples, 1);
+    const test::LightSampleMean plain = sampleLight(*scene, ShadowRoulette{}, samples, 1);
     EXPECT_EQ(plain.counters.kinds[0].lightSamplesRouletted, 0u);
-    ASSERT_GT(plain.stats.average(), 0.0);
-    // Pixel scales at which the mean light sample is worth a hundredth of the pixel (most
-    // samples are rouletted before they are traced) and three times it (none are).
-    const std::vector<float> worth = {0.01f, 3.0f};
-    const double level = test::sidakLevel(1e-3, 3.0 * double(worth.size()));
-    for (size_t k = 0; k < worth.size(); ++k) {
-        SCOPED_TRACE("mean light sample worth " + std::to_string(worth[k]) + " of the pixel");
-        ShadowRoulette rule;
-        rule.edge = 1.0f / 3.0f;
-        rule.relativeScale = Rgb(float(worth[k] / plain.stats.average()));
-        const LightSampleMean rouletted = sampleLight(*scene, rule, samples, 2 + k);
-        test::expectMeansAgree(rouletted.stats, plain.stats, level);
-        if (k == 0)
-            EXPECT_GT(rouletted.counters.kinds[0].lightSamplesRouletted, uint64_t(samples / 2));
-        else
-            EXPECT_EQ(rouletted.counters.kinds[0].lightSamplesRouletted, 0u);
-    }
+    // Dim: most samples are rouletted before they are traced; bright: none are.
+    test::expectPixelRelativeRouletteKeepsTheMean(
+        plain,
+        [&](const ShadowRoulette& rule, uint64_t seed) {
+            return sampleLight(*scene, rule, samples, seed);
+        },
+        [&](bool dim, const test::LightSampleMean& rouletted) {
+            if (dim)
+                EXPECT_GT(rouletted.counters.kinds[0].lightSamplesRouletted, uint64_t(samples / 2));
+            else
+                EXPECT_EQ(rouletted.counters.kinds[0].lightSamplesRouletted, 0u);
+        });
 }
 
 }  // namespace

@@ -8,8 +8,11 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "render/render_session.h"
+#include "render/render_stats.h"
+#include "render/shadow_roulette.h"
 #include "scene/loader.h"
 #include "support/statistics.h"
 
@@ -134,6 +137,35 @@ inline void expectMeansAgree(const RgbSampleStatistics& a, const RgbSampleStatis
         const double z = (a.mean(c) - b.mean(c)) / se;
         EXPECT_GT(twoSidedNormalP(z), level)
             << "channel " << c << ": " << a.mean(c) << " against " << b.mean(c);
+    }
+}
+
+// One light sample's estimates over many draws, and what the draws counted.
+struct LightSampleMean {
+    RgbSampleStatistics stats;
+    RenderCounters counters;
+};
+
+// The pixel-relative roulette of light samples (the ADRRS window's edge) against the
+// estimate without it, `plain`, at two pixel scales: the mean light sample worth a
+// hundredth of the pixel (most samples are rouletted before they are traced) and three
+// times it. `sample(rule, seed)` draws the estimates under a rule; their means must agree
+// with plain's (z-test per channel, Sidak-corrected over both scales), and
+// `check(dim, result)` adds the caller's expectations for each scale.
+template <class Sample, class Check>
+void expectPixelRelativeRouletteKeepsTheMean(const LightSampleMean& plain, Sample&& sample,
+                                             Check&& check) {
+    ASSERT_GT(plain.stats.average(), 0.0);
+    const std::vector<float> worth = {0.01f, 3.0f};
+    const double level = sidakLevel(1e-3, 3.0 * double(worth.size()));
+    for (size_t k = 0; k < worth.size(); ++k) {
+        SCOPED_TRACE("mean light sample worth " + std::to_string(worth[k]) + " of the pixel");
+        ShadowRoulette rule;
+        rule.edge = 1.0f / 3.0f;
+        rule.relativeScale = Rgb(float(worth[k] / plain.stats.average()));
+        const LightSampleMean rouletted = sample(rule, uint64_t(2 + k));
+        expectMeansAgree(rouletted.stats, plain.stats, level);
+        check(k == 0, rouletted);
     }
 }
 

@@ -84,13 +84,8 @@ std::unique_ptr<Scene> rampScene() {
 </scene>)");
 }
 
-struct LightSampleMean {
-    test::RgbSampleStatistics stats;  // of one light sample
-    RenderCounters counters;
-};
-
-LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int samples,
-                            uint64_t seed) {
+test::LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int samples,
+                                  uint64_t seed) {
     const VolumeLighting lighting(scene, false, LightSampling::Mis);
     const Medium* medium = scene.media.front().get();
     LightingVertex v;
@@ -98,7 +93,7 @@ LightSampleMean sampleLight(const Scene& scene, const ShadowRoulette& rule, int 
     v.wo = Vec3(0.0f, 0.0f, 1.0f);
     v.phase = &medium->phase();
     v.medium = medium;
-    LightSampleMean out;
+    test::LightSampleMean out;
     Pcg32 rng(seed, 7);
     for (int i = 0; i < samples; ++i) {
         TrackingWork work;
@@ -115,29 +110,23 @@ TEST(ShadowRoulette, APixelRelativeRouletteKeepsTheLightSampleMeanAndTracesLess)
     auto scene = rampScene();
     ASSERT_TRUE(scene->hasMedia());
     const int samples = 200000;
-    const LightSampleMean fixed = sampleLight(*scene, ShadowRoulette{}, samples, 1);
+    const test::LightSampleMean fixed = sampleLight(*scene, ShadowRoulette{}, samples, 1);
     EXPECT_EQ(fixed.counters.kinds[1].lightSamplesRouletted, 0u);
-    ASSERT_GT(fixed.stats.average(), 0.0);
-    // Pixel estimates at which the mean light sample is worth a hundredth of the pixel
-    // (most samples, unoccluded, are worth less than the edge and are rouletted before they
-    // are traced) and three times it (bright samples: the walks roulette later than under
-    // the fixed threshold), from the fixed estimate's mean.
-    const std::vector<float> worth = {0.01f, 3.0f};
-    const double level = test::sidakLevel(1e-3, 3.0 * double(worth.size()));
-    for (size_t k = 0; k < worth.size(); ++k) {
-        SCOPED_TRACE("mean light sample worth " + std::to_string(worth[k]) + " of the pixel");
-        ShadowRoulette rule;
-        rule.edge = 1.0f / 3.0f;
-        rule.relativeScale = Rgb(float(worth[k] / fixed.stats.average()));
-        const LightSampleMean relative = sampleLight(*scene, rule, samples, 2 + k);
-        test::expectMeansAgree(relative.stats, fixed.stats, level);
-        if (k == 0) {
-            EXPECT_GT(relative.counters.kinds[1].lightSamplesRouletted, uint64_t(samples / 4));
-            EXPECT_LT(relative.counters.shadowLookups, fixed.counters.shadowLookups);
-        } else {
-            EXPECT_GT(relative.counters.shadowLookups, fixed.counters.shadowLookups);
-        }
-    }
+    // Dim: most samples, unoccluded, are worth less than the edge and are rouletted before
+    // they are traced. Bright: the walks roulette later than under the fixed threshold.
+    test::expectPixelRelativeRouletteKeepsTheMean(
+        fixed,
+        [&](const ShadowRoulette& rule, uint64_t seed) {
+            return sampleLight(*scene, rule, samples, seed);
+        },
+        [&](bool dim, const test::LightSampleMean& relative) {
+            if (dim) {
+                EXPECT_GT(relative.counters.kinds[1].lightSamplesRouletted, uint64_t(samples / 4));
+                EXPECT_LT(relative.counters.shadowLookups, fixed.counters.shadowLookups);
+            } else {
+                EXPECT_GT(relative.counters.shadowLookups, fixed.counters.shadowLookups);
+            }
+        });
 }
 
 }  // namespace
