@@ -1,8 +1,24 @@
 #include "media/heterogeneous_medium.h"
 
+#include <cstdio>
 #include <stdexcept>
+#include <string>
+
+#include "core/log.h"
+
+#include "media/majorant_walk_cost.h"
 
 namespace ears {
+
+namespace {
+
+std::string formatSteps(double steps) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f", steps);
+    return text;
+}
+
+}  // namespace
 
 HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     : Medium(MediumKind::Grid, desc.phase), desc_(std::move(desc)) {
@@ -17,17 +33,37 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     scaleRgb_ = Rgb(desc_.scale);
     const Rgb e = desc_.emission.maxValue();
     emissive_ = desc_.emissionScale > 0 && (e.r > 0 || e.g > 0 || e.b > 0);
-    if (const SparseGrid* sparse = desc_.density.sparse()) {
-        hierarchical_ = HierarchicalMajorants(*sparse);
-        const float toCells = 1.0f / float(hierarchical_.cellVoxels());
-        cellLo_ = desc_.density.indexLo() * toCells;
-        cellHi_ = desc_.density.indexHi() * toCells;
-    } else if (!desc_.density.isConstant()) {
-        majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
-    }
+    // Set before the majorants: the walk-cost estimate below walks this medium.
     indexMatrixNorm_ = desc_.density.worldToIndexNorm();
     indexOffsetNorm_ = desc_.density.worldToIndexOffsetNorm();
     bounds_ = desc_.density.worldBounds();
+    if (const SparseGrid* sparse = desc_.density.sparse()) {
+        useHierarchical(HierarchicalMajorants(*sparse));
+        // Where 4-voxel cells fit in memory, 8-voxel ones may still walk faster: a thin
+        // medium crosses half as many cells for few more null collisions.
+        if (hierarchical_.cellVoxels() == 4 && !desc_.fixedMajorantCells) {
+            const MajorantWalkCost fine = estimateMajorantWalkCost(*this, kCostLines, kCostSeed);
+            HierarchicalMajorants fineCells = std::move(hierarchical_);
+            useHierarchical(HierarchicalMajorants(*sparse, 3));
+            const MajorantWalkCost coarse = estimateMajorantWalkCost(*this, kCostLines, kCostSeed);
+            const double fineSteps = fine.steps(kNullCollisionInSegments);
+            const double coarseSteps = coarse.steps(kNullCollisionInSegments);
+            if (!(coarseSteps < fineSteps)) useHierarchical(std::move(fineCells));
+            logInfo("sparse grid majorants: cells of " +
+                    std::to_string(hierarchical_.cellVoxels()) + " voxels (estimated " +
+                    formatSteps(fineSteps) + " segment steps per line with 4-voxel cells, " +
+                    formatSteps(coarseSteps) + " with 8)");
+        }
+    } else if (!desc_.density.isConstant()) {
+        majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
+    }
+}
+
+void HeterogeneousMedium::useHierarchical(HierarchicalMajorants majorants) {
+    hierarchical_ = std::move(majorants);
+    const float toCells = 1.0f / float(hierarchical_.cellVoxels());
+    cellLo_ = desc_.density.indexLo() * toCells;
+    cellHi_ = desc_.density.indexHi() * toCells;
 }
 
 MajorantIterator HeterogeneousMedium::majorants(const Ray& ray, float tMin, float tMax) const {

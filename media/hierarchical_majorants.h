@@ -17,7 +17,9 @@
 // follows the occupied blocks: 384 KiB (4-voxel cells) or 48 KiB (8-voxel cells) per block
 // near data, 12 bytes per empty one. Cells of 4 voxels (tighter bounds, fewer null
 // collisions) are used while their tables stay within 24 MiB (64 blocks near data), 8-voxel
-// cells beyond (large grids, where the tables' cache misses cost more).
+// cells beyond (large grids, where the tables' cache misses cost more). Within that limit
+// HeterogeneousMedium may still take 8-voxel cells, where its walks are measured to be
+// cheaper with them (media/majorant_walk_cost.h).
 #pragma once
 
 #include <cstdint>

@@ -1,0 +1,42 @@
+#include "media/majorant_walk_cost.h"
+
+#include <cmath>
+
+#include "core/rng.h"
+#include "core/warp.h"
+#include "media/heterogeneous_medium.h"
+#include "media/tracking.h"
+
+namespace ears {
+
+MajorantWalkCost estimateMajorantWalkCost(const HeterogeneousMedium& medium, int lines,
+                                          uint64_t seed) {
+    MajorantWalkCost cost;
+    const Bounds3 box = medium.bounds();
+    const Vec3 extent = box.extent();
+    const float reach = length(extent);
+    if (lines <= 0 || !(reach > 0) || !std::isfinite(reach)) return cost;
+    Pcg32 rng(seed, 1);
+    for (int i = 0; i < lines; ++i) {
+        const Vec3 u(rng.nextFloat(), rng.nextFloat(), rng.nextFloat());
+        const Vec3 d = squareToUniformSphere(rng.next2D());
+        const Ray ray{box.lo + extent * u - d * reach, d};
+        TrackingWork work;
+        uint64_t nulls = 0;
+        sampleMajorantWalk(
+            medium, ray, 0.0f, 2.0f * reach, 0, rng, work,
+            [&](const Vec3&, const MediumSample& ms, const Rgb& sigmaMaj, const Rgb&) {
+                // A real collision (probability sigma_t / sigma_maj) ends it.
+                if (rng.nextFloat() * sigmaMaj[0] < ms.sigmaT()[0]) return false;
+                ++nulls;
+                return true;
+            });
+        cost.segments += double(work.segments);
+        cost.nullCollisions += double(nulls);
+    }
+    cost.segments /= lines;
+    cost.nullCollisions /= lines;
+    return cost;
+}
+
+}  // namespace ears
