@@ -56,6 +56,32 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
         }
     } else if (!desc_.density.isConstant()) {
         majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
+        // Unless the scene sets the resolution: cells of about 4, 8 or 16 voxels, whichever
+        // the walks take fewest steps with (the first on a tie).
+        if (desc_.majorantResolution == 0 && !desc_.fixedMajorantCells) {
+            double best = estimateMajorantWalkCost(*this, kCostLines, kCostSeed)
+                              .steps(kNullCollisionInSegments);
+            std::string estimates = formatSteps(best) + " with 4";
+            int bestVoxels = 4;
+            for (const int cellVoxels : {8, 16}) {
+                MajorantGrid finer = std::move(majorantGrid_);
+                majorantGrid_ = MajorantGrid(desc_.density, 0, cellVoxels);
+                const double steps = estimateMajorantWalkCost(*this, kCostLines, kCostSeed)
+                                         .steps(kNullCollisionInSegments);
+                estimates += ", " + formatSteps(steps) + " with " + std::to_string(cellVoxels);
+                if (steps < best) {
+                    best = steps;
+                    bestVoxels = cellVoxels;
+                } else {
+                    majorantGrid_ = std::move(finer);
+                }
+            }
+            logInfo("grid majorants: " + std::to_string(majorantGrid_.res(0)) + "x" +
+                    std::to_string(majorantGrid_.res(1)) + "x" +
+                    std::to_string(majorantGrid_.res(2)) + " cells of about " +
+                    std::to_string(bestVoxels) +
+                    " voxels (estimated segment steps per line: " + estimates + ")");
+        }
     }
 }
 

@@ -47,11 +47,12 @@ IndexRounding indexRounding(const Vec3& o, const Vec3& d, const Vec3& oIndex, co
     return r;
 }
 
-MajorantGrid::MajorantGrid(const GridField& field, int resolution) {
+MajorantGrid::MajorantGrid(const GridField& field, int resolution, int cellVoxels) {
     const DenseGrid* g = field.grid();
     const int voxels[3] = {g ? g->nx() : 1, g ? g->ny() : 1, g ? g->nz() : 1};
+    const int per = std::max(cellVoxels, 1);
     for (int a = 0; a < 3; ++a)
-        res_[a] = resolution > 0 ? resolution : std::clamp((voxels[a] + 3) / 4, 1, 64);
+        res_[a] = resolution > 0 ? resolution : std::clamp((voxels[a] + per - 1) / per, 1, 64);
     const size_t n = size_t(res_[0]) * res_[1] * res_[2];
     max_.assign(n, Rgb(0.0f));
     excess_.assign(n, Rgb(0.0f));

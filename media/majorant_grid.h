@@ -57,8 +57,8 @@ class MajorantGrid {
 public:
     MajorantGrid() = default;
     // Bounds of `field` (not yet multiplied by any scale). A resolution of 0 per axis picks
-    // one cell per ~4 voxels, between 1 and 64 cells.
-    explicit MajorantGrid(const GridField& field, int resolution = 0);
+    // one cell per ~`cellVoxels` voxels, between 1 and 64 cells.
+    explicit MajorantGrid(const GridField& field, int resolution = 0, int cellVoxels = 4);
 
     int res(int axis) const { return res_[axis]; }
     // The maximum over the voxels a lookup in the cell reads; what the voxels one step

@@ -1,8 +1,8 @@
 // The walk-cost estimate that picks a sparse grid's majorant cells
-// (media/majorant_walk_cost.h): its segments and null collisions per line match an
-// independent quadrature of their expectations along random lines of the same
-// distribution (z-test), and it picks 8-voxel cells for a thin medium and 4-voxel cells
-// for a thick one.
+// and a dense grid's majorant resolution (media/majorant_walk_cost.h): its segments and
+// null collisions per line match an independent quadrature of their expectations along
+// random lines of the same distribution (z-test), and it picks coarse cells for a thin
+// medium and fine cells for a thick one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@ namespace ears {
 namespace {
 
 // A smooth blob over an empty margin: bricks and blocks partly empty, densities up to 1.
-std::shared_ptr<const SparseGrid> blobGrid(int n) {
+DenseGrid blobDensity(int n) {
     std::vector<float> data(size_t(n) * n * n, 0.0f);
     for (int z = 0; z < n; ++z)
         for (int y = 0; y < n; ++y)
@@ -32,17 +32,33 @@ std::shared_ptr<const SparseGrid> blobGrid(int n) {
                 const float r2 = dot(u, u);
                 if (r2 < 0.12f) data[(size_t(z) * n + y) * n + x] = std::exp(-r2 / 0.03f);
             }
-    return std::make_shared<const SparseGrid>(SparseGrid::fromDense(DenseGrid(n, n, n, 1, data)));
+    return DenseGrid(n, n, n, 1, std::move(data));
 }
 
-HeterogeneousMedium blobMedium(const std::shared_ptr<const SparseGrid>& grid, float scale,
-                               bool fixedCells = false) {
+std::shared_ptr<const SparseGrid> blobGrid(int n) {
+    return std::make_shared<const SparseGrid>(SparseGrid::fromDense(blobDensity(n)));
+}
+
+const Transform kPlacement = Transform::scale(Vec3(2, 1.5f, 1));
+
+HeterogeneousMedium blobMedium(GridField density, float scale, bool fixedCells) {
     HeterogeneousMediumDesc desc;
-    desc.density = GridField(grid, Transform::scale(Vec3(2, 1.5f, 1)), SampleLayout::NodeCentred);
+    desc.density = std::move(density);
     desc.scale = scale;
     desc.phase = std::make_shared<IsotropicPhase>();
     desc.fixedMajorantCells = fixedCells;
     return HeterogeneousMedium(std::move(desc));
+}
+
+HeterogeneousMedium blobMedium(const std::shared_ptr<const SparseGrid>& grid, float scale,
+                               bool fixedCells = false) {
+    return blobMedium(GridField(grid, kPlacement, SampleLayout::NodeCentred), scale, fixedCells);
+}
+
+HeterogeneousMedium denseBlobMedium(int n, float scale, bool fixedCells = false) {
+    return blobMedium(GridField(std::make_shared<const DenseGrid>(blobDensity(n)), kPlacement,
+                                SampleLayout::NodeCentred),
+                      scale, fixedCells);
 }
 
 struct LineExpectation {
@@ -76,10 +92,13 @@ LineExpectation quadrature(const HeterogeneousMedium& medium, const Ray& ray, fl
 
 TEST(MajorantWalkCost, MatchesTheExpectedSegmentsAndNullCollisionsOfItsLines) {
     const auto grid = blobGrid(48);
-    const double level = test::sidakLevel(1e-3, 2.0 * 2 * 2);
+    const double level = test::sidakLevel(1e-3, 2.0 * 2 * 2 * 2);
     for (const float scale : {2.0f, 30.0f}) {
-        for (const bool fixed : {true, false}) {
-            const HeterogeneousMedium medium = blobMedium(grid, scale, fixed);
+        for (const int variant : {0, 1, 2, 3}) {
+            // Sparse with fixed or chosen cells, dense with fixed or chosen cells.
+            const bool fixed = variant % 2 == 0;
+            const HeterogeneousMedium medium =
+                variant < 2 ? blobMedium(grid, scale, fixed) : denseBlobMedium(48, scale, fixed);
             // The estimate, over independent seeds: its mean and standard error.
             std::vector<double> segments, nulls;
             for (uint64_t seed = 0; seed < 16; ++seed) {
@@ -107,14 +126,21 @@ TEST(MajorantWalkCost, MatchesTheExpectedSegmentsAndNullCollisionsOfItsLines) {
                 const test::MeanEstimate b = test::meanAndError(reference);
                 const double se = std::hypot(a.standardError, b.standardError);
                 EXPECT_GT(test::twoSidedNormalP((a.mean - b.mean) / se), level)
-                    << what << ", scale " << scale << ", cells of "
-                    << medium.hierarchicalMajorants().cellVoxels() << ": " << a.mean << " against "
-                    << b.mean << " +- " << se;
+                    << what << ", scale " << scale << ", variant " << variant
+                    << ", sparse cells of " << medium.hierarchicalMajorants().cellVoxels() << ": "
+                    << a.mean << " against " << b.mean << " +- " << se;
             };
             check(segments, refSegments, "segments");
             check(nulls, refNulls, "null collisions");
         }
     }
+}
+
+TEST(MajorantWalkCost, ThinDenseGridsTakeCoarseCellsAndThickOnesFine) {
+    // 48 voxels per axis: cells of 4, 8 or 16 voxels are 12, 6 or 3 per axis.
+    EXPECT_EQ(denseBlobMedium(48, 0.05f).majorantGrid().res(0), 3);
+    EXPECT_EQ(denseBlobMedium(48, 100.0f).majorantGrid().res(0), 12);
+    EXPECT_EQ(denseBlobMedium(48, 0.05f, true).majorantGrid().res(0), 12);
 }
 
 TEST(MajorantWalkCost, ThinMediaTakeCoarseCellsAndThickMediaFineOnes) {
