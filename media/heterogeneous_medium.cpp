@@ -37,17 +37,20 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     indexMatrixNorm_ = desc_.density.worldToIndexNorm();
     indexOffsetNorm_ = desc_.density.worldToIndexOffsetNorm();
     bounds_ = desc_.density.worldBounds();
+    // Steps per line the walks take with the majorants in place (media/majorant_walk_cost.h).
+    const auto walkSteps = [this] {
+        return estimateMajorantWalkCost(*this, kCostLines, kCostSeed)
+            .steps(kNullCollisionInSegments);
+    };
     if (const SparseGrid* sparse = desc_.density.sparse()) {
         useHierarchical(HierarchicalMajorants(*sparse));
         // Where 4-voxel cells fit in memory, 8-voxel ones may still walk faster: a thin
         // medium crosses half as many cells for few more null collisions.
         if (hierarchical_.cellVoxels() == 4 && !desc_.fixedMajorantCells) {
-            const MajorantWalkCost fine = estimateMajorantWalkCost(*this, kCostLines, kCostSeed);
+            const double fineSteps = walkSteps();
             HierarchicalMajorants fineCells = std::move(hierarchical_);
             useHierarchical(HierarchicalMajorants(*sparse, 3));
-            const MajorantWalkCost coarse = estimateMajorantWalkCost(*this, kCostLines, kCostSeed);
-            const double fineSteps = fine.steps(kNullCollisionInSegments);
-            const double coarseSteps = coarse.steps(kNullCollisionInSegments);
+            const double coarseSteps = walkSteps();
             if (!(coarseSteps < fineSteps)) useHierarchical(std::move(fineCells));
             logInfo("sparse grid majorants: cells of " +
                     std::to_string(hierarchical_.cellVoxels()) + " voxels (estimated " +
@@ -57,23 +60,21 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
     } else if (!desc_.density.isConstant()) {
         majorantGrid_ = MajorantGrid(desc_.density, desc_.majorantResolution);
         // Unless the scene sets the resolution: cells of about 4, 8 or 16 voxels, whichever
-        // the walks take fewest steps with (the first on a tie).
+        // the walks take the fewest steps with (the finer on a tie).
         if (desc_.majorantResolution == 0 && !desc_.fixedMajorantCells) {
-            double best = estimateMajorantWalkCost(*this, kCostLines, kCostSeed)
-                              .steps(kNullCollisionInSegments);
-            std::string estimates = formatSteps(best) + " with 4";
+            double bestSteps = walkSteps();
             int bestVoxels = 4;
+            std::string estimates = formatSteps(bestSteps) + " with 4";
             for (const int cellVoxels : {8, 16}) {
-                MajorantGrid finer = std::move(majorantGrid_);
+                MajorantGrid best = std::move(majorantGrid_);
                 majorantGrid_ = MajorantGrid(desc_.density, 0, cellVoxels);
-                const double steps = estimateMajorantWalkCost(*this, kCostLines, kCostSeed)
-                                         .steps(kNullCollisionInSegments);
+                const double steps = walkSteps();
                 estimates += ", " + formatSteps(steps) + " with " + std::to_string(cellVoxels);
-                if (steps < best) {
-                    best = steps;
+                if (steps < bestSteps) {
+                    bestSteps = steps;
                     bestVoxels = cellVoxels;
                 } else {
-                    majorantGrid_ = std::move(finer);
+                    majorantGrid_ = std::move(best);
                 }
             }
             logInfo("grid majorants: " + std::to_string(majorantGrid_.res(0)) + "x" +

@@ -2,9 +2,9 @@
 // sigma_s = albedo(p) * sigma_t, sigma_a = sigma_t - sigma_s, optional emitted radiance
 // Le(p) = emissionScale * emission(p). All fields are already placed in world space (the
 // factory composes the volume's and the medium's/shape's to_world). Free-flight sampling
-// walks a MajorantGrid of a dense density, the HierarchicalMajorants of a sparse one (cells
-// of 4 or 8 voxels, whichever its walks are measured to take fewer steps with,
-// media/majorant_walk_cost.h); a constant density needs no grid at all.
+// walks a MajorantGrid of a dense density, the HierarchicalMajorants of a sparse one, each
+// with cells of the size its walks are measured to take the fewest steps with
+// (media/majorant_walk_cost.h); a constant density needs no grid at all.
 #pragma once
 
 #include <algorithm>
@@ -27,8 +27,9 @@ struct HeterogeneousMediumDesc {
     float emissionScale = 1.0f;
     PhaseRef phase;
     int majorantResolution = 0;  // cells per axis of a dense grid's majorants; 0 = adaptive
-    // A sparse grid's majorant cells by memory alone (HierarchicalMajorants' rule), not
-    // also by the estimated walk cost (media/majorant_walk_cost.h); for tests.
+    // Majorant cells by the fixed rules alone (a sparse grid's by memory, a dense grid's
+    // of about 4 voxels), not also by the estimated walk cost (media/majorant_walk_cost.h);
+    // for tests.
     bool fixedMajorantCells = false;
 };
 
@@ -61,7 +62,7 @@ public:
     const HeterogeneousMediumDesc& desc() const { return desc_; }
 
 private:
-    // The estimate that picks a sparse grid's cell size: lines through the bounds, and
+    // The estimate that picks the majorant cells' size: lines through the bounds, and
     // what a null collision costs in majorant segment steps (measured on the cloud and
     // dense-cloud scenes, docs/performance.md, "Majorant cells by the walks' cost").
     static constexpr int kCostLines = 1024;
