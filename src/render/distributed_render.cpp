@@ -122,12 +122,20 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
     if (!group.distributed()) return local;
     const RenderCounters& c = local.counters;
     // Counts travel as doubles: exact up to 2^53, far beyond any render's.
-    std::vector<double> sums = {
-        double(c.cameraSamples),     double(c.cameraRays),     double(c.shadowRays),
-        double(c.continuationRays),  double(c.depthCapHits),   double(c.nonFiniteSamples),
-        double(c.realScatterEvents), double(c.nullCollisions), double(c.majorantSteps),
-        double(c.shadowLookups),     double(c.workBoundHits),  local.costSum,
-        double(local.passes)};
+    std::vector<double> sums = {double(c.cameraSamples),
+                                double(c.cameraRays),
+                                double(c.shadowRays),
+                                double(c.continuationRays),
+                                double(c.depthCapHits),
+                                double(c.nonFiniteSamples),
+                                double(c.realScatterEvents),
+                                double(c.nullCollisions),
+                                double(c.majorantSteps),
+                                double(c.shadowLookups),
+                                double(c.workBoundHits),
+                                double(c.sceneQueriesSkipped),
+                                local.costSum,
+                                double(local.passes)};
     for (const VertexKindCounters& k : c.kinds) appendKind(sums, k);
     group.sum(sums);
     double maxima[] = {c.maxSampleCost, local.seconds, local.interrupted ? 1.0 : 0.0};
@@ -136,9 +144,10 @@ RenderRun pooledRun(const RenderRun& local, const ProcessGroup& group) {
     RenderRun out;
     RenderCounters& o = out.counters;
     size_t at = 0;
-    for (uint64_t* v : {&o.cameraSamples, &o.cameraRays, &o.shadowRays, &o.continuationRays,
-                        &o.depthCapHits, &o.nonFiniteSamples, &o.realScatterEvents,
-                        &o.nullCollisions, &o.majorantSteps, &o.shadowLookups, &o.workBoundHits})
+    for (uint64_t* v :
+         {&o.cameraSamples, &o.cameraRays, &o.shadowRays, &o.continuationRays, &o.depthCapHits,
+          &o.nonFiniteSamples, &o.realScatterEvents, &o.nullCollisions, &o.majorantSteps,
+          &o.shadowLookups, &o.workBoundHits, &o.sceneQueriesSkipped})
         *v = uint64_t(sums[at++]);
     out.costSum = sums[at++];
     out.passes = int(sums[at++]);

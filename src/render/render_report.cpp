@@ -119,6 +119,7 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
                       {"null_collisions_per_sample", double(c.nullCollisions) / samples},
                       {"majorant_steps_per_sample", double(c.majorantSteps) / samples},
                       {"shadow_lookups_per_sample", double(c.shadowLookups) / samples},
+                      {"scene_queries_skipped_per_sample", double(c.sceneQueriesSkipped) / samples},
                       {"work_bound_hits", c.workBoundHits}};
     }
     return j;

@@ -69,6 +69,9 @@ struct RenderCounters {
     // collisions count): which share of the tracking work light sampling takes.
     uint64_t shadowLookups = 0;
     uint64_t workBoundHits = 0;
+    // Scene queries a walk made unnecessary: it ended in a collision inside a medium box
+    // that no surface enters (Scene::surfaceFreeEnd), shadow walks included.
+    uint64_t sceneQueriesSkipped = 0;
     // The most expensive camera sample (its whole splitting tree, in the cost model's
     // units): what the splitting budget and the work bounds keep finite.
     double maxSampleCost = 0;
@@ -99,6 +102,7 @@ struct RenderCounters {
         majorantSteps += o.majorantSteps;
         shadowLookups += o.shadowLookups;
         workBoundHits += o.workBoundHits;
+        sceneQueriesSkipped += o.sceneQueriesSkipped;
         maxSampleCost = std::max(maxSampleCost, o.maxSampleCost);
         return *this;
     }

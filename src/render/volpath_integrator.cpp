@@ -110,17 +110,30 @@ private:
         Rgb L;
         const bool cameraRay = st.depth == 0;
         for (int crossing = 0; crossing < kMaxBoundaryCrossings; ++crossing) {
+            // A ray that starts in a medium box no surface enters walks to the box's far side
+            // before the scene is queried: most walks in a dense medium end in a collision
+            // there, and those need no query at all.
+            const float tFree = st.medium ? scene_.surfaceFreeEnd(st.medium, ray) : ray.tMin;
+            const bool walkFirst = tFree > ray.tMin;
             SurfaceInteraction si;
-            const bool hit = scene_.intersect(ray, si);
-            const float tEnd = hit ? si.t : ray.tMax;
-            // The surface vertex's decision data load during the medium walk (wasted, and
-            // cheap, when the path scatters in the medium or crosses a null boundary).
-            const int64_t surfaceSlot =
-                learns_ && hit
-                    ? policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
-                                            kSurfaceDirectionResolution)
-                    : -1;
-            if (st.medium) {
+            bool hit = false;
+            float tEnd = ray.tMax;
+            int64_t surfaceSlot = -1;
+            const auto querySurface = [&] {
+                hit = scene_.intersect(ray, si);
+                tEnd = hit ? si.t : ray.tMax;
+                // The surface vertex's decision data load during the medium walk (wasted,
+                // and cheap, when the path scatters in the medium or crosses a null
+                // boundary).
+                if (learns_ && hit)
+                    surfaceSlot =
+                        policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
+                                              kSurfaceDirectionResolution);
+            };
+            // Walks [from, to] of the ray in st.medium, before or after the scene query. False
+            // when the walk ended the segment (a real collision, zero weight or the work
+            // bound): L is then complete.
+            const auto walkMedium = [&](float from, float to, bool beforeQuery) -> bool {
                 const Medium& medium = *st.medium;
                 // Emission found on this segment belongs to a path of length depth + 1,
                 // which the caller has checked against max_depth.
@@ -148,10 +161,11 @@ private:
                     return false;
                 };
                 const Rgb Tmaj = visitMedium(medium, [&](const auto& concrete) {
-                    return sampleMajorantWalk(concrete, ray, ray.tMin, tEnd, scope.hero, scope.rng,
+                    return sampleMajorantWalk(concrete, ray, from, to, scope.hero, scope.rng,
                                               scope.work, onCollision);
                 });
-                if (scope.work.limitHit) return L;
+                if (scope.work.limitHit) return false;
+                if ((scattered || absorbed) && beforeQuery) scope.counters.sceneQueriesSkipped++;
                 if ((scattered || absorbed) && scope.auxiliary) {
                     // The camera path's first real event is in the medium: its features are
                     // the medium's (single-scattering albedo, no normal). Left unset, the
@@ -162,7 +176,7 @@ private:
                     scope.auxiliary->normal = Vec3(0.0f);
                     scope.auxiliary = nullptr;
                 }
-                if (absorbed) return L;
+                if (absorbed) return false;
                 if (scattered) {
                     if (st.depth + 1 < maxDepth_) {
                         const int resolution =
@@ -177,9 +191,23 @@ private:
                                              resolution, mediumSlot);
                     } else if (unlimited_)
                         scope.counters.depthCapHits++;
-                    return L;
+                    return false;
                 }
-                if (!applyEscape(Tmaj, scope.hero, st.weights)) return L;
+                return applyEscape(Tmaj, scope.hero, st.weights);
+            };
+            if (!walkFirst) {
+                querySurface();
+                if (st.medium && !walkMedium(ray.tMin, tEnd, false)) return L;
+            } else {
+                if (!walkMedium(ray.tMin, tFree, true)) return L;
+                querySurface();
+                // Then the rest of the segment, as a walk after the query would have it
+                // (unless the surface found lies on the box's face). It is empty but for an
+                // open boundary: past the box, either the medium's boundary was crossed or
+                // sigma_t is zero.
+                if (tEnd > tFree + 0.1f * rayOffsetScale(ray.at(tFree)) &&
+                    !walkMedium(tFree, tEnd, false))
+                    return L;
             }
             if (!hit) {
                 if (!(cameraRay && settings_.hideEmitters))

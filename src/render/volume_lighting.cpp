@@ -83,7 +83,7 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         }
         T.Tray = Rgb(survival);
     }
-    const auto trackSegment = [&](const Medium& m, const Ray& r, float tEnd) {
+    const auto trackSegment = [&](const Medium& m, const Ray& r, float tStart, float tEnd) {
         const uint64_t lookupsBefore = scope.work.collisions;
         // Each walk starts afresh at estimate 1 (1/2 under spectral MIS), so the fraction of
         // the contribution the walks before it kept scales its threshold. A homogeneous
@@ -98,12 +98,12 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         }
         if (lightOnly) {
             T.Tray *= visitMedium(m, [&](const auto& concrete) {
-                return residualRatioTransmittance(concrete, r, 0.0f, tEnd, scope.rng, scope.work,
+                return residualRatioTransmittance(concrete, r, tStart, tEnd, scope.rng, scope.work,
                                                   walkRoulette);
             });
         } else {
             const SpectralTransmittance seg = visitMedium(m, [&](const auto& concrete) {
-                return spectralMisTransmittance(concrete, r, 0.0f, tEnd, scope.hero, scope.rng,
+                return spectralMisTransmittance(concrete, r, tStart, tEnd, scope.hero, scope.rng,
                                                 scope.work, walkRoulette);
             });
             T.Tray *= seg.Tray;
@@ -112,13 +112,28 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         }
         scope.counters.shadowLookups += scope.work.collisions - lookupsBefore;
     };
+    // From inside a medium box that no surface enters, the walk to the box's exit comes
+    // first (Scene::surfaceFreeEnd): where it ends the estimate, no scene query is made.
+    // The first segment's walk then goes on from the exit, unless the segment ends on the
+    // box's face.
+    const float tFree = medium ? scene_.surfaceFreeEnd(medium, ray) : ray.tMin;
+    float restFrom = ray.tMin, restSlack = 0;
+    if (tFree > ray.tMin) {
+        trackSegment(*medium, ray, ray.tMin, tFree);
+        if (T.Tray.isBlack()) {
+            scope.counters.sceneQueriesSkipped++;
+            return {};
+        }
+        restFrom = tFree;
+        restSlack = 0.1f * rayOffsetScale(ray.at(tFree));
+    }
     if (scene_.surfacesBlockShadowRays()) {
         // No surface lets a shadow ray through, so none can change its medium either: one
         // any-hit query decides visibility, and the segment lies in `medium` throughout.
         // Tracking only runs for a visible light.
         if (scene_.occluded(ray)) return {};
-        if (medium) {
-            trackSegment(*medium, ray, ray.tMax);
+        if (medium && ray.tMax > restFrom + restSlack) {
+            trackSegment(*medium, ray, restFrom, ray.tMax);
             if (T.Tray.isBlack()) return {};
         }
     } else {
@@ -135,13 +150,16 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
                 if (through.isBlack()) return {};
                 T.Tray *= through;
             }
-            if (medium) {
-                trackSegment(*medium, ray, blockedOrCrossed ? hit.t : ray.tMax);
+            const float segmentEnd = blockedOrCrossed ? hit.t : ray.tMax;
+            if (medium && segmentEnd > restFrom + restSlack) {
+                trackSegment(*medium, ray, restFrom, segmentEnd);
                 if (T.Tray.isBlack()) return {};
             }
             if (!blockedOrCrossed) break;
             medium = mediumAfterCrossing(hit, ray.d, medium);
             ray = target.from(hit);
+            restFrom = ray.tMin;
+            restSlack = 0;
             chargeRay(RayKind::Shadow, scope.rays, scope.counters);
         }
     }

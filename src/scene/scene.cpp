@@ -71,6 +71,7 @@ void Scene::build() {
     lightDistribution_ = Distribution1D(std::vector<float>(lights_.size(), 1.0f));
 
     warnAboutOverlappingMedia();
+    findSurfaceFreeBoxes();
 
     hasNullSurfaces_ = false;
     surfacesBlockShadowRays_ = true;
@@ -110,6 +111,49 @@ void Scene::warnAboutOverlappingMedia() const {
                                           "overlap; where the interiors overlap, the medium is "
                                           "the one of the boundary crossed last"));
         }
+}
+
+void Scene::useSurfaceFreeBoxes(bool use) {
+    if (use)
+        findSurfaceFreeBoxes();
+    else
+        surfaceFreeBoxes_.clear();
+}
+
+void Scene::findSurfaceFreeBoxes() {
+    surfaceFreeBoxes_.clear();
+    for (const auto& medium : media) {
+        const Medium* m = medium.get();
+        Bounds3 box = m->bounds();
+        bool finite = box.valid();
+        for (int a = 0; a < 3; ++a)
+            finite = finite && std::isfinite(box.lo[a]) && std::isfinite(box.hi[a]);
+        if (!finite) continue;  // homogeneous media fill their boundaries: no box
+        // A medium only inside its boundaries (not the camera's, no shape's exterior) is
+        // where the boundaries' bounds meet the grid's: for a box-shaped boundary that is a
+        // box on whose faces the boundary lies.
+        bool bounded = m != cameraMedium;
+        Bounds3 boundaries;
+        for (const ShapeRef& shape : shapes) {
+            if (shape->exterior == m) bounded = false;
+            if (shape->interior == m) boundaries.expand(shape->bounds());
+        }
+        if (bounded && boundaries.valid()) {
+            box.lo = maxVec(box.lo, boundaries.lo);
+            box.hi = minVec(box.hi, boundaries.hi);
+            if (!box.valid()) continue;
+        }
+        // A boundary drawn on the box's faces may sit an ulp off them: a tenth of the offset
+        // every spawned ray takes from a surface (rayOffsetScale) is well inside the
+        // renderer's geometric tolerance.
+        const float extent = std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.lo.z),
+                                       std::abs(box.hi.x), std::abs(box.hi.y), std::abs(box.hi.z)});
+        const float planeTolerance = 0.1f * rayOffsetScale(Vec3(extent));
+        const bool entered = std::any_of(shapes.begin(), shapes.end(), [&](const ShapeRef& shape) {
+            return shape->mayEnterBox(box, planeTolerance);
+        });
+        if (!entered) surfaceFreeBoxes_.emplace_back(m, box);
+    }
 }
 
 Bounds3 Scene::computeMediaBounds(const Bounds3& withCamera) const {

@@ -4,8 +4,10 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/distribution.h"
@@ -57,6 +59,30 @@ public:
     // Invalid without media.
     const Bounds3& mediaBounds() const { return mediaBounds_; }
 
+    // How far a ray travelling in `medium` can be followed before it may meet a surface,
+    // known without a scene query: to where it leaves the medium's box, when no surface
+    // enters that box and the ray starts in it (at most ray.tMax); ray.tMin otherwise. The
+    // box is the grid's, clipped to the bounds of the medium's boundaries when it lies only
+    // inside them. A walk that ends in a collision before the box's exit needs no query.
+    float surfaceFreeEnd(const Medium* medium, const Ray& ray) const {
+        for (const auto& [m, box] : surfaceFreeBoxes_) {
+            if (m != medium) continue;
+            if (!box.contains(ray.o)) return ray.tMin;
+            float t = ray.tMax;
+            for (int a = 0; a < 3; ++a) {
+                if (ray.d[a] > 0.0f) t = std::min(t, (box.hi[a] - ray.o[a]) / ray.d[a]);
+                if (ray.d[a] < 0.0f) t = std::min(t, (box.lo[a] - ray.o[a]) / ray.d[a]);
+            }
+            return std::max(t, ray.tMin);
+        }
+        return ray.tMin;
+    }
+    // The media with such a box.
+    size_t surfaceFreeMedia() const { return surfaceFreeBoxes_.size(); }
+    // build() finds the boxes; off, every segment queries the scene first (for tests that
+    // compare renders with and without them).
+    void useSurfaceFreeBoxes(bool use);
+
     // Light selection (proportional to a per-light weight, see scene.cpp).
     const Emitter* sampleEmitter(float u, float* pmf) const;
     float emitterPmf(const Emitter* emitter) const;
@@ -71,6 +97,7 @@ public:
 private:
     void warnAboutOverlappingMedia() const;
     Bounds3 computeMediaBounds(const Bounds3& withCamera) const;
+    void findSurfaceFreeBoxes();
 
     RTCDevice device_ = nullptr;
     RTCScene rtcScene_ = nullptr;
@@ -82,6 +109,8 @@ private:
     Camera camera_;
     Bounds3 bounds_;
     Bounds3 mediaBounds_;
+    // Per grid medium whose box no surface enters: the box (surfaceFreeEnd).
+    std::vector<std::pair<const Medium*, Bounds3>> surfaceFreeBoxes_;
     bool hasNullSurfaces_ = false;
     bool surfacesBlockShadowRays_ = true;
 };

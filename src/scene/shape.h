@@ -36,6 +36,11 @@ public:
     virtual void fillInteraction(const Ray& ray, float t, unsigned primId, float u, float v,
                                  SurfaceInteraction& si) const = 0;
     virtual Bounds3 bounds() const = 0;
+    // Whether the surface may have a point inside `box` (closed) that does not lie in one of
+    // the box's face planes, within `planeTolerance`: what Scene::build asks to find boxes
+    // that rays cross without meeting a surface. Conservative: true when the shape cannot
+    // tell, as this default does wherever the bounds touch the box.
+    virtual bool mayEnterBox(const Bounds3& box, float planeTolerance) const;
     // Called once by Scene::build after the BSDF is bound (shapes may specialise on it).
     virtual void prepare() {}
     virtual float surfaceArea() const = 0;

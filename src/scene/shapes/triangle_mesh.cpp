@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "core/distribution.h"
+#include "core/triangle_box_overlap.h"
 #include "core/warp.h"
 #include "scene/shapes/shapes.h"
 
@@ -111,6 +112,16 @@ public:
 
     Bounds3 bounds() const override { return bounds_; }
     float surfaceArea() const override { return totalArea_; }
+
+    bool mayEnterBox(const Bounds3& box, float planeTolerance) const override {
+        if (!Shape::mayEnterBox(box, planeTolerance)) return false;
+        for (size_t i = 0; i < mesh_.triangleCount(); ++i) {
+            const Vec3 &a = vertex(i, 0), &b = vertex(i, 1), &c = vertex(i, 2);
+            if (triangleInBoxFacePlane(a, b, c, box, planeTolerance)) continue;
+            if (triangleOverlapsBox(a, b, c, box)) return true;
+        }
+        return false;
+    }
 
     std::optional<ShapeSample> sampleFrom(const Vec3& ref, Vec2 u) const override {
         if (areaDistribution_.empty()) return std::nullopt;

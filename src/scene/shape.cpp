@@ -1,0 +1,12 @@
+#include "scene/shape.h"
+
+namespace ears {
+
+bool Shape::mayEnterBox(const Bounds3& box, float) const {
+    const Bounds3 b = bounds();
+    for (int axis = 0; axis < 3; ++axis)
+        if (b.hi[axis] < box.lo[axis] || b.lo[axis] > box.hi[axis]) return false;
+    return true;
+}
+
+}  // namespace ears
