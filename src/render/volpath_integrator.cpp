@@ -66,6 +66,7 @@ public:
                                           : std::min(settings.maxDepth, settings.workDepthCap);
         unlimited_ = settings.maxDepth < 0;
         learns_ = policy.learns();
+        walksFirst_ = scene.surfaceFreeMedia() > 0;
     }
 
     const char* name() const override { return "volpath"; }
@@ -103,6 +104,73 @@ public:
     }
 
 private:
+    // How a walk over part of a segment ended.
+    enum class WalkEnd {
+        Escaped,    // passed its end: the segment goes on
+        Scattered,  // a real scattering collision
+        Stopped,    // absorbed, zero weight or the work bound: the path ends here
+    };
+
+    // Walks [from, to] of `ray` in the concrete medium the path is in, before or after the
+    // scene query, adding the emission it finds to L. A scattering collision's point and
+    // coefficients go to `scatterPoint` and `scatter`, for the caller's one scattering site.
+    template <class MediumT>
+    EARS_ALWAYS_INLINE WalkEnd walkSegment(const MediumT& medium, const Ray& ray, float from,
+                                           float to, bool beforeQuery, VolPathState& st,
+                                           SampleScope& scope, Rgb& L, Vec3& scatterPoint,
+                                           MediumSample& scatter) const {
+        const bool cameraRay = st.depth == 0;
+        // Emission found on this segment belongs to a path of length depth + 1,
+        // which the caller has checked against max_depth.
+        const bool emissive = medium.isEmissive() && !(cameraRay && settings_.hideEmitters);
+        bool scattered = false, absorbed = false;
+        const auto onCollision = [&](const Vec3& p, const MediumSample& ms, const Rgb& sigmaMaj,
+                                     const Rgb& Tm) {
+            if (emissive) L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
+            // Real collisions always scatter, weighted by the albedo (as in
+            // Mitsuba 3's volpath); roulette and splitting act at the vertex.
+            const MediumEvent e = chooseCollisionAlbedoWeighted(ms, sigmaMaj, Tm, scope.hero,
+                                                                scope.rng.nextFloat(), st.weights);
+            if (e == MediumEvent::Null) return true;
+            ++scope.work.realCollisions;
+            scatter = ms;  // the coefficients where the walk ended
+            if (e == MediumEvent::Absorb) {
+                absorbed = true;
+            } else {
+                scattered = true;
+                scatterPoint = p;
+            }
+            return false;
+        };
+        const Rgb Tmaj = sampleMajorantWalk(medium, ray, from, to, scope.hero, scope.rng,
+                                            scope.work, onCollision);
+        if (scope.work.limitHit) return WalkEnd::Stopped;
+        if ((scattered || absorbed) && beforeQuery) scope.counters.sceneQueriesSkipped++;
+        if ((scattered || absorbed) && scope.auxiliary) {
+            // The camera path's first real event is in the medium: its features are
+            // the medium's (single-scattering albedo, no normal). Left unset, the
+            // first surface found later in the path would stand in for them, and the
+            // denoiser would demodulate the medium's light by that surface's albedo.
+            scope.auxiliary->albedo = safeRatio(scatter.sigmaS, scatter.sigmaT());
+            scope.auxiliary->normal = Vec3(0.0f);
+            scope.auxiliary = nullptr;
+        }
+        if (absorbed) return WalkEnd::Stopped;
+        if (scattered) return WalkEnd::Scattered;
+        return applyEscape(Tmaj, scope.hero, st.weights) ? WalkEnd::Escaped : WalkEnd::Stopped;
+    }
+
+    // The walk of a ray that starts in a medium box no surface enters, to the box's exit at
+    // tFree, before the scene is queried: most walks in a dense medium end in a collision
+    // there, and those need no query at all. Out of line, so that traceSegment compiles
+    // as it would without it for scenes that have no such box.
+    [[gnu::noinline]] WalkEnd walkBeforeQuery(const Ray& ray, float tFree, VolPathState& st,
+                                              SampleScope& scope, Rgb& L, Vec3& scatterPoint,
+                                              MediumSample& scatter) const {
+        return walkSegment(static_cast<const HeterogeneousMedium&>(*st.medium), ray, ray.tMin,
+                           tFree, true, st, scope, L, scatterPoint, scatter);
+    }
+
     // Follows a ray from the last vertex to the next real event (medium scattering,
     // absorption, a surface, or escape), crossing null boundaries, and returns the pixel
     // contribution of everything found from there on.
@@ -110,16 +178,26 @@ private:
         Rgb L;
         const bool cameraRay = st.depth == 0;
         for (int crossing = 0; crossing < kMaxBoundaryCrossings; ++crossing) {
-            // A ray that starts in a medium box no surface enters walks to the box's far side
-            // before the scene is queried: most walks in a dense medium end in a collision
-            // there, and those need no query at all.
-            const float tFree = st.medium ? scene_.surfaceFreeEnd(st.medium, ray) : ray.tMin;
-            const bool walkFirst = tFree > ray.tMin;
+            Vec3 scatterPoint;
+            MediumSample scatter;
+            WalkEnd end = WalkEnd::Escaped;
+            // Where the walk after the scene query starts: past the box's exit (and a
+            // boundary that lies on its face) when the walk went there first. The rest is
+            // empty but for an open boundary: past the box, either the medium's boundary was
+            // crossed or sigma_t is zero. Only grid media have such boxes.
+            float walkFrom = ray.tMin;
+            if (walksFirst_ && st.medium && st.medium->kind() == MediumKind::Grid) {
+                const float tFree = scene_.surfaceFreeEnd(st.medium, ray);
+                if (tFree > ray.tMin) {
+                    end = walkBeforeQuery(ray, tFree, st, scope, L, scatterPoint, scatter);
+                    walkFrom = tFree + 0.1f * rayOffsetScale(ray.at(tFree));
+                }
+            }
             SurfaceInteraction si;
             bool hit = false;
             float tEnd = ray.tMax;
             int64_t surfaceSlot = -1;
-            const auto querySurface = [&] {
+            if (end == WalkEnd::Escaped) {
                 hit = scene_.intersect(ray, si);
                 tEnd = hit ? si.t : ray.tMax;
                 // The surface vertex's decision data load during the medium walk (wasted,
@@ -129,85 +207,28 @@ private:
                     surfaceSlot =
                         policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
                                               kSurfaceDirectionResolution);
-            };
-            // Walks [from, to] of the ray in st.medium, before or after the scene query. False
-            // when the walk ended the segment (a real collision, zero weight or the work
-            // bound): L is then complete.
-            const auto walkMedium = [&](float from, float to, bool beforeQuery) -> bool {
-                const Medium& medium = *st.medium;
-                // Emission found on this segment belongs to a path of length depth + 1,
-                // which the caller has checked against max_depth.
-                const bool emissive = medium.isEmissive() && !(cameraRay && settings_.hideEmitters);
-                bool scattered = false, absorbed = false;
-                Vec3 scatterPoint;
-                MediumSample scatterOrAbsorb;  // the coefficients where the walk ended
-                const auto onCollision = [&](const Vec3& p, const MediumSample& ms,
-                                             const Rgb& sigmaMaj, const Rgb& Tm) {
-                    if (emissive)
-                        L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
-                    // Real collisions always scatter, weighted by the albedo (as in
-                    // Mitsuba 3's volpath); roulette and splitting act at the vertex.
-                    const MediumEvent e = chooseCollisionAlbedoWeighted(
-                        ms, sigmaMaj, Tm, scope.hero, scope.rng.nextFloat(), st.weights);
-                    if (e == MediumEvent::Null) return true;
-                    ++scope.work.realCollisions;
-                    scatterOrAbsorb = ms;
-                    if (e == MediumEvent::Absorb) {
-                        absorbed = true;
-                    } else {
-                        scattered = true;
-                        scatterPoint = p;
-                    }
-                    return false;
-                };
-                const Rgb Tmaj = visitMedium(medium, [&](const auto& concrete) {
-                    return sampleMajorantWalk(concrete, ray, from, to, scope.hero, scope.rng,
-                                              scope.work, onCollision);
-                });
-                if (scope.work.limitHit) return false;
-                if ((scattered || absorbed) && beforeQuery) scope.counters.sceneQueriesSkipped++;
-                if ((scattered || absorbed) && scope.auxiliary) {
-                    // The camera path's first real event is in the medium: its features are
-                    // the medium's (single-scattering albedo, no normal). Left unset, the
-                    // first surface found later in the path would stand in for them, and the
-                    // denoiser would demodulate the medium's light by that surface's albedo.
-                    scope.auxiliary->albedo =
-                        safeRatio(scatterOrAbsorb.sigmaS, scatterOrAbsorb.sigmaT());
-                    scope.auxiliary->normal = Vec3(0.0f);
-                    scope.auxiliary = nullptr;
-                }
-                if (absorbed) return false;
-                if (scattered) {
-                    if (st.depth + 1 < maxDepth_) {
-                        const int resolution =
-                            settings_.mediumDirectionResolution > 0
-                                ? settings_.mediumDirectionResolution
-                                : directionResolutionForPhase(medium.phase().anisotropy());
-                        const int64_t mediumSlot =
-                            learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
-                                                            resolution)
-                                    : -1;
-                        L += scatterInMedium(scatterPoint, -ray.d, scatterOrAbsorb, st, scope,
-                                             resolution, mediumSlot);
-                    } else if (unlimited_)
-                        scope.counters.depthCapHits++;
-                    return false;
-                }
-                return applyEscape(Tmaj, scope.hero, st.weights);
-            };
-            if (!walkFirst) {
-                querySurface();
-                if (st.medium && !walkMedium(ray.tMin, tEnd, false)) return L;
-            } else {
-                if (!walkMedium(ray.tMin, tFree, true)) return L;
-                querySurface();
-                // Then the rest of the segment, as a walk after the query would have it
-                // (unless the surface found lies on the box's face). It is empty but for an
-                // open boundary: past the box, either the medium's boundary was crossed or
-                // sigma_t is zero.
-                if (tEnd > tFree + 0.1f * rayOffsetScale(ray.at(tFree)) &&
-                    !walkMedium(tFree, tEnd, false))
-                    return L;
+                if (st.medium && (walkFrom == ray.tMin || tEnd > walkFrom))
+                    end = visitMedium(*st.medium, [&](const auto& concrete) {
+                        return walkSegment(concrete, ray, walkFrom, tEnd, false, st, scope, L,
+                                           scatterPoint, scatter);
+                    });
+            }
+            if (end == WalkEnd::Stopped) return L;
+            if (end == WalkEnd::Scattered) {
+                if (st.depth + 1 < maxDepth_) {
+                    const int resolution =
+                        settings_.mediumDirectionResolution > 0
+                            ? settings_.mediumDirectionResolution
+                            : directionResolutionForPhase(st.medium->phase().anisotropy());
+                    const int64_t mediumSlot =
+                        learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
+                                                        resolution)
+                                : -1;
+                    L += scatterInMedium(scatterPoint, -ray.d, scatter, st, scope, resolution,
+                                         mediumSlot);
+                } else if (unlimited_)
+                    scope.counters.depthCapHits++;
+                return L;
             }
             if (!hit) {
                 if (!(cameraRay && settings_.hideEmitters))
@@ -394,6 +415,7 @@ private:
     int maxDepth_ = 0;
     bool unlimited_ = true;
     bool learns_ = false;
+    bool walksFirst_ = false;  // some medium has a box that no surface enters
 };
 
 }  // namespace

@@ -116,16 +116,23 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     // first (Scene::surfaceFreeEnd): where it ends the estimate, no scene query is made.
     // The first segment's walk then goes on from the exit, unless the segment ends on the
     // box's face.
-    const float tFree = medium ? scene_.surfaceFreeEnd(medium, ray) : ray.tMin;
     float restFrom = ray.tMin, restSlack = 0;
-    if (tFree > ray.tMin) {
-        trackSegment(*medium, ray, ray.tMin, tFree);
-        if (T.Tray.isBlack()) {
-            scope.counters.sceneQueriesSkipped++;
-            return {};
+    if (medium && medium->kind() == MediumKind::Grid && scene_.surfaceFreeMedia() > 0) {
+        // Out of line, to keep the light sample's code as small as it is without such boxes.
+        const bool ended = [&]() __attribute__((noinline)) {
+            const float tFree = scene_.surfaceFreeEnd(medium, ray);
+            if (!(tFree > ray.tMin)) return false;
+            trackSegment(*medium, ray, ray.tMin, tFree);
+            if (T.Tray.isBlack()) {
+                scope.counters.sceneQueriesSkipped++;
+                return true;
+            }
+            restFrom = tFree;
+            restSlack = 0.1f * rayOffsetScale(ray.at(tFree));
+            return false;
         }
-        restFrom = tFree;
-        restSlack = 0.1f * rayOffsetScale(ray.at(tFree));
+        ();
+        if (ended) return {};
     }
     if (scene_.surfacesBlockShadowRays()) {
         // No surface lets a shadow ray through, so none can change its medium either: one
