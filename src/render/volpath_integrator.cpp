@@ -111,9 +111,9 @@ private:
         Stopped,    // absorbed, zero weight or the work bound: the path ends here
     };
 
-    // Walks [from, to] of `ray` in the concrete medium the path is in, before or after the
-    // scene query, adding the emission it finds to L. A scattering collision's point and
-    // coefficients go to `scatterPoint` and `scatter`, for the caller's one scattering site.
+    // Walks [from, to] of `ray` in the concrete medium the path is in, adding the emission it
+    // finds to L (the walk of traceSegment's loop, for walkBeforeQuery). A scattering
+    // collision's point and coefficients go to `scatterPoint` and `scatter`.
     template <class MediumT>
     EARS_ALWAYS_INLINE WalkEnd walkSegment(const MediumT& medium, const Ray& ray, float from,
                                            float to, bool beforeQuery, VolPathState& st,
@@ -162,13 +162,33 @@ private:
 
     // The walk of a ray that starts in a medium box no surface enters, to the box's exit at
     // tFree, before the scene is queried: most walks in a dense medium end in a collision
-    // there, and those need no query at all. Out of line, so that traceSegment compiles
-    // as it would without it for scenes that have no such box.
-    [[gnu::noinline]] WalkEnd walkBeforeQuery(const Ray& ray, float tFree, VolPathState& st,
-                                              SampleScope& scope, Rgb& L, Vec3& scatterPoint,
-                                              MediumSample& scatter) const {
-        return walkSegment(static_cast<const HeterogeneousMedium&>(*st.medium), ray, ray.tMin,
-                           tFree, true, st, scope, L, scatterPoint, scatter);
+    // there, and those need no query at all (true: the segment ended, L has its light).
+    // Out of line, and traceSegment keeps its own copy of the walk's end: every arrangement
+    // that shared walkSegment with traceSegment's loop ran homogeneous fog 1-9 % slower
+    // (docs/performance.md, "Walks before scene queries").
+    [[gnu::noinline]] bool walkBeforeQuery(const Ray& ray, float tFree, VolPathState& st,
+                                           SampleScope& scope, Rgb& L) const {
+        Vec3 scatterPoint;
+        MediumSample scatter;
+        const WalkEnd end = walkSegment(static_cast<const HeterogeneousMedium&>(*st.medium), ray,
+                                        ray.tMin, tFree, true, st, scope, L, scatterPoint, scatter);
+        if (end == WalkEnd::Escaped) return false;
+        if (end == WalkEnd::Scattered) {
+            if (st.depth + 1 < maxDepth_) {
+                const int resolution =
+                    settings_.mediumDirectionResolution > 0
+                        ? settings_.mediumDirectionResolution
+                        : directionResolutionForPhase(st.medium->phase().anisotropy());
+                const int64_t mediumSlot =
+                    learns_
+                        ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d, resolution)
+                        : -1;
+                L += scatterInMedium(scatterPoint, -ray.d, scatter, st, scope, resolution,
+                                     mediumSlot);
+            } else if (unlimited_)
+                scope.counters.depthCapHits++;
+        }
+        return true;
     }
 
     // Follows a ray from the last vertex to the next real event (medium scattering,
@@ -178,9 +198,6 @@ private:
         Rgb L;
         const bool cameraRay = st.depth == 0;
         for (int crossing = 0; crossing < kMaxBoundaryCrossings; ++crossing) {
-            Vec3 scatterPoint;
-            MediumSample scatter;
-            WalkEnd end = WalkEnd::Escaped;
             // Where the walk after the scene query starts: past the box's exit (and a
             // boundary that lies on its face) when the walk went there first. The rest is
             // empty but for an open boundary: past the box, either the medium's boundary was
@@ -189,46 +206,80 @@ private:
             if (walksFirst_ && st.medium && st.medium->kind() == MediumKind::Grid) {
                 const float tFree = scene_.surfaceFreeEnd(st.medium, ray);
                 if (tFree > ray.tMin) {
-                    end = walkBeforeQuery(ray, tFree, st, scope, L, scatterPoint, scatter);
+                    if (walkBeforeQuery(ray, tFree, st, scope, L)) return L;
                     walkFrom = tFree + 0.1f * rayOffsetScale(ray.at(tFree));
                 }
             }
             SurfaceInteraction si;
-            bool hit = false;
-            float tEnd = ray.tMax;
-            int64_t surfaceSlot = -1;
-            if (end == WalkEnd::Escaped) {
-                hit = scene_.intersect(ray, si);
-                tEnd = hit ? si.t : ray.tMax;
-                // The surface vertex's decision data load during the medium walk (wasted,
-                // and cheap, when the path scatters in the medium or crosses a null
-                // boundary).
-                if (learns_ && hit)
-                    surfaceSlot =
-                        policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
-                                              kSurfaceDirectionResolution);
-                if (st.medium && (walkFrom == ray.tMin || tEnd > walkFrom))
-                    end = visitMedium(*st.medium, [&](const auto& concrete) {
-                        return walkSegment(concrete, ray, walkFrom, tEnd, false, st, scope, L,
-                                           scatterPoint, scatter);
-                    });
-            }
-            if (end == WalkEnd::Stopped) return L;
-            if (end == WalkEnd::Scattered) {
-                if (st.depth + 1 < maxDepth_) {
-                    const int resolution =
-                        settings_.mediumDirectionResolution > 0
-                            ? settings_.mediumDirectionResolution
-                            : directionResolutionForPhase(st.medium->phase().anisotropy());
-                    const int64_t mediumSlot =
-                        learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
-                                                        resolution)
-                                : -1;
-                    L += scatterInMedium(scatterPoint, -ray.d, scatter, st, scope, resolution,
-                                         mediumSlot);
-                } else if (unlimited_)
-                    scope.counters.depthCapHits++;
-                return L;
+            const bool hit = scene_.intersect(ray, si);
+            const float tEnd = hit ? si.t : ray.tMax;
+            // The surface vertex's decision data load during the medium walk (wasted, and
+            // cheap, when the path scatters in the medium or crosses a null boundary).
+            const int64_t surfaceSlot =
+                learns_ && hit
+                    ? policy_.prepareVertex(VertexKind::Surface, si.p, surfaceBinDirection(si),
+                                            kSurfaceDirectionResolution)
+                    : -1;
+            if (st.medium && (walkFrom == ray.tMin || tEnd > walkFrom)) {
+                const Medium& medium = *st.medium;
+                // Emission found on this segment belongs to a path of length depth + 1,
+                // which the caller has checked against max_depth.
+                const bool emissive = medium.isEmissive() && !(cameraRay && settings_.hideEmitters);
+                bool scattered = false, absorbed = false;
+                Vec3 scatterPoint;
+                MediumSample scatterOrAbsorb;  // the coefficients where the walk ended
+                const auto onCollision = [&](const Vec3& p, const MediumSample& ms,
+                                             const Rgb& sigmaMaj, const Rgb& Tm) {
+                    if (emissive)
+                        L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
+                    // Real collisions always scatter, weighted by the albedo (as in
+                    // Mitsuba 3's volpath); roulette and splitting act at the vertex.
+                    const MediumEvent e = chooseCollisionAlbedoWeighted(
+                        ms, sigmaMaj, Tm, scope.hero, scope.rng.nextFloat(), st.weights);
+                    if (e == MediumEvent::Null) return true;
+                    ++scope.work.realCollisions;
+                    scatterOrAbsorb = ms;
+                    if (e == MediumEvent::Absorb) {
+                        absorbed = true;
+                    } else {
+                        scattered = true;
+                        scatterPoint = p;
+                    }
+                    return false;
+                };
+                const Rgb Tmaj = visitMedium(medium, [&](const auto& concrete) {
+                    return sampleMajorantWalk(concrete, ray, walkFrom, tEnd, scope.hero, scope.rng,
+                                              scope.work, onCollision);
+                });
+                if (scope.work.limitHit) return L;
+                if ((scattered || absorbed) && scope.auxiliary) {
+                    // The camera path's first real event is in the medium: its features are
+                    // the medium's (single-scattering albedo, no normal). Left unset, the
+                    // first surface found later in the path would stand in for them, and the
+                    // denoiser would demodulate the medium's light by that surface's albedo.
+                    scope.auxiliary->albedo =
+                        safeRatio(scatterOrAbsorb.sigmaS, scatterOrAbsorb.sigmaT());
+                    scope.auxiliary->normal = Vec3(0.0f);
+                    scope.auxiliary = nullptr;
+                }
+                if (absorbed) return L;
+                if (scattered) {
+                    if (st.depth + 1 < maxDepth_) {
+                        const int resolution =
+                            settings_.mediumDirectionResolution > 0
+                                ? settings_.mediumDirectionResolution
+                                : directionResolutionForPhase(medium.phase().anisotropy());
+                        const int64_t mediumSlot =
+                            learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d,
+                                                            resolution)
+                                    : -1;
+                        L += scatterInMedium(scatterPoint, -ray.d, scatterOrAbsorb, st, scope,
+                                             resolution, mediumSlot);
+                    } else if (unlimited_)
+                        scope.counters.depthCapHits++;
+                    return L;
+                }
+                if (!applyEscape(Tmaj, scope.hero, st.weights)) return L;
             }
             if (!hit) {
                 if (!(cameraRay && settings_.hideEmitters))
@@ -282,10 +333,11 @@ private:
     }
 
     // `directionResolution`, `cacheSlot`: the vertex's direction bins and what
-    // RrsPolicy::prepareVertex returned for it (-1: not asked).
-    Rgb scatterInMedium(const Vec3& p, const Vec3& wo, const MediumSample& ms,
-                        const VolPathState& st, SampleScope& scope, int directionResolution,
-                        int64_t cacheSlot) const {
+    // RrsPolicy::prepareVertex returned for it (-1: not asked). Inlined into both callers
+    // (traceSegment and walkBeforeQuery), as it was into traceSegment alone.
+    EARS_ALWAYS_INLINE Rgb scatterInMedium(const Vec3& p, const Vec3& wo, const MediumSample& ms,
+                                           const VolPathState& st, SampleScope& scope,
+                                           int directionResolution, int64_t cacheSlot) const {
         const int vertexDepth = st.depth + 1;
         const PhaseFunction& phase = st.medium->phase();
         VertexContext ctx;
