@@ -104,89 +104,54 @@ public:
     }
 
 private:
-    // How a walk over part of a segment ended.
-    enum class WalkEnd {
-        Escaped,    // passed its end: the segment goes on
-        Scattered,  // a real scattering collision
-        Stopped,    // absorbed, zero weight or the work bound: the path ends here
-    };
-
-    // Walks [from, to] of `ray` in the concrete medium the path is in, adding the emission it
-    // finds to L (the walk of traceSegment's loop, for walkBeforeQuery). A scattering
-    // collision's point and coefficients go to `scatterPoint` and `scatter`.
-    template <class MediumT>
-    EARS_ALWAYS_INLINE WalkEnd walkSegment(const MediumT& medium, const Ray& ray, float from,
-                                           float to, bool beforeQuery, VolPathState& st,
-                                           SampleScope& scope, Rgb& L, Vec3& scatterPoint,
-                                           MediumSample& scatter) const {
-        const bool cameraRay = st.depth == 0;
+    // The walk of a ray that starts in a medium box no surface enters, to the box's exit at
+    // tFree, before the scene is queried: most walks in a dense medium end in a collision
+    // there, and those need no query at all (true: the segment ended, L has its light).
+    // Out of line, with its own copy of traceSegment's walk: every arrangement that shared
+    // the walk with traceSegment's loop ran homogeneous fog 1-9 % slower
+    // (docs/performance.md, "Walks before scene queries").
+    [[gnu::noinline]] bool walkBeforeQuery(const Ray& ray, float tFree, VolPathState& st,
+                                           SampleScope& scope, Rgb& L) const {
+        const auto& medium = static_cast<const HeterogeneousMedium&>(*st.medium);
         // Emission found on this segment belongs to a path of length depth + 1,
         // which the caller has checked against max_depth.
-        const bool emissive = medium.isEmissive() && !(cameraRay && settings_.hideEmitters);
+        const bool emissive = medium.isEmissive() && !(st.depth == 0 && settings_.hideEmitters);
         bool scattered = false, absorbed = false;
+        Vec3 scatterPoint;
+        MediumSample scatter;  // the coefficients where the walk ended
         const auto onCollision = [&](const Vec3& p, const MediumSample& ms, const Rgb& sigmaMaj,
                                      const Rgb& Tm) {
             if (emissive) L += emissionAtCollision(ms, sigmaMaj, Tm, scope.hero, st.weights);
-            // Real collisions always scatter, weighted by the albedo (as in
-            // Mitsuba 3's volpath); roulette and splitting act at the vertex.
             const MediumEvent e = chooseCollisionAlbedoWeighted(ms, sigmaMaj, Tm, scope.hero,
                                                                 scope.rng.nextFloat(), st.weights);
             if (e == MediumEvent::Null) return true;
             ++scope.work.realCollisions;
-            scatter = ms;  // the coefficients where the walk ended
-            if (e == MediumEvent::Absorb) {
-                absorbed = true;
-            } else {
-                scattered = true;
-                scatterPoint = p;
-            }
+            scatter = ms;
+            (e == MediumEvent::Absorb ? absorbed : scattered) = true;
+            scatterPoint = p;
             return false;
         };
-        const Rgb Tmaj = sampleMajorantWalk(medium, ray, from, to, scope.hero, scope.rng,
+        const Rgb Tmaj = sampleMajorantWalk(medium, ray, ray.tMin, tFree, scope.hero, scope.rng,
                                             scope.work, onCollision);
-        if (scope.work.limitHit) return WalkEnd::Stopped;
-        if ((scattered || absorbed) && beforeQuery) scope.counters.sceneQueriesSkipped++;
-        if ((scattered || absorbed) && scope.auxiliary) {
-            // The camera path's first real event is in the medium: its features are
-            // the medium's (single-scattering albedo, no normal). Left unset, the
-            // first surface found later in the path would stand in for them, and the
-            // denoiser would demodulate the medium's light by that surface's albedo.
+        if (scope.work.limitHit) return true;
+        if (!scattered && !absorbed) return !applyEscape(Tmaj, scope.hero, st.weights);
+        scope.counters.sceneQueriesSkipped++;
+        if (scope.auxiliary) {  // as in traceSegment: the medium's features
             scope.auxiliary->albedo = safeRatio(scatter.sigmaS, scatter.sigmaT());
             scope.auxiliary->normal = Vec3(0.0f);
             scope.auxiliary = nullptr;
         }
-        if (absorbed) return WalkEnd::Stopped;
-        if (scattered) return WalkEnd::Scattered;
-        return applyEscape(Tmaj, scope.hero, st.weights) ? WalkEnd::Escaped : WalkEnd::Stopped;
-    }
-
-    // The walk of a ray that starts in a medium box no surface enters, to the box's exit at
-    // tFree, before the scene is queried: most walks in a dense medium end in a collision
-    // there, and those need no query at all (true: the segment ended, L has its light).
-    // Out of line, and traceSegment keeps its own copy of the walk's end: every arrangement
-    // that shared walkSegment with traceSegment's loop ran homogeneous fog 1-9 % slower
-    // (docs/performance.md, "Walks before scene queries").
-    [[gnu::noinline]] bool walkBeforeQuery(const Ray& ray, float tFree, VolPathState& st,
-                                           SampleScope& scope, Rgb& L) const {
-        Vec3 scatterPoint;
-        MediumSample scatter;
-        const WalkEnd end = walkSegment(static_cast<const HeterogeneousMedium&>(*st.medium), ray,
-                                        ray.tMin, tFree, true, st, scope, L, scatterPoint, scatter);
-        if (end == WalkEnd::Escaped) return false;
-        if (end == WalkEnd::Scattered) {
-            if (st.depth + 1 < maxDepth_) {
-                const int resolution =
-                    settings_.mediumDirectionResolution > 0
-                        ? settings_.mediumDirectionResolution
-                        : directionResolutionForPhase(st.medium->phase().anisotropy());
-                const int64_t mediumSlot =
-                    learns_
-                        ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d, resolution)
+        if (absorbed) return true;
+        if (st.depth + 1 < maxDepth_) {
+            const int resolution = settings_.mediumDirectionResolution > 0
+                                       ? settings_.mediumDirectionResolution
+                                       : directionResolutionForPhase(medium.phase().anisotropy());
+            const int64_t mediumSlot =
+                learns_ ? policy_.prepareVertex(VertexKind::Medium, scatterPoint, ray.d, resolution)
                         : -1;
-                L += scatterInMedium(scatterPoint, -ray.d, scatter, st, scope, resolution,
-                                     mediumSlot);
-            } else if (unlimited_)
-                scope.counters.depthCapHits++;
+            L += scatterInMedium(scatterPoint, -ray.d, scatter, st, scope, resolution, mediumSlot);
+        } else if (unlimited_) {
+            scope.counters.depthCapHits++;
         }
         return true;
     }
