@@ -58,4 +58,28 @@ inline bool triangleInBoxFacePlane(const Vec3& a, const Vec3& b, const Vec3& c, 
     return false;
 }
 
+// The face of the box that holds the whole triangle, within `tolerance` (of its plane and
+// of its edges): 2 * axis for the face at box.lo[axis], 2 * axis + 1 for box.hi[axis];
+// -1 when no face does. What tells a boundary drawn exactly on the box's faces.
+inline int boxFaceHoldingTriangle(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box,
+                                  float tolerance) {
+    const auto within = [&](const Vec3& p, int axis) {
+        for (int other = 0; other < 3; ++other)
+            if (other != axis &&
+                (p[other] < box.lo[other] - tolerance || p[other] > box.hi[other] + tolerance))
+                return false;
+        return true;
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+        for (int side = 0; side < 2; ++side) {
+            const float plane = side ? box.hi[axis] : box.lo[axis];
+            if (std::abs(a[axis] - plane) <= tolerance && std::abs(b[axis] - plane) <= tolerance &&
+                std::abs(c[axis] - plane) <= tolerance && within(a, axis) && within(b, axis) &&
+                within(c, axis))
+                return 2 * axis + side;
+        }
+    }
+    return -1;
+}
+
 }  // namespace ears

@@ -104,14 +104,23 @@ public:
     }
 
 private:
+    // How a walk before the scene query ended.
+    enum class WalkFirst {
+        Ended,    // in the box: the segment is done, L has its light
+        Crossed,  // at the box's exit, which is the medium's boundary: ray and medium are
+                  // those past it, and the next segment starts there
+        Reached,  // at the box's exit: the query follows, and the walk goes on past it
+    };
+
     // The walk of a ray that starts in a medium box no surface enters, to the box's exit at
     // tFree, before the scene is queried: most walks in a dense medium end in a collision
-    // there, and those need no query at all (true: the segment ended, L has its light).
+    // there, and those need no query at all. When the box's faces are the medium's
+    // boundary, a walk that reaches the exit needs none either.
     // Out of line, with its own copy of traceSegment's walk: every arrangement that shared
     // the walk with traceSegment's loop ran homogeneous fog 1-9 % slower
     // (docs/performance.md, "Walks before scene queries").
-    [[gnu::noinline]] bool walkBeforeQuery(const Ray& ray, float tFree, VolPathState& st,
-                                           SampleScope& scope, Rgb& L) const {
+    [[gnu::noinline]] WalkFirst walkBeforeQuery(Ray& ray, float tFree, VolPathState& st,
+                                                SampleScope& scope, Rgb& L) const {
         const auto& medium = static_cast<const HeterogeneousMedium&>(*st.medium);
         // Emission found on this segment belongs to a path of length depth + 1,
         // which the caller has checked against max_depth.
@@ -133,15 +142,28 @@ private:
         };
         const Rgb Tmaj = sampleMajorantWalk(medium, ray, ray.tMin, tFree, scope.hero, scope.rng,
                                             scope.work, onCollision);
-        if (scope.work.limitHit) return true;
-        if (!scattered && !absorbed) return !applyEscape(Tmaj, scope.hero, st.weights);
+        if (scope.work.limitHit) return WalkFirst::Ended;
+        if (!scattered && !absorbed) {
+            if (!applyEscape(Tmaj, scope.hero, st.weights)) return WalkFirst::Ended;
+            const SurfaceFreeBox* boundary = scene_.boundaryBox(st.medium);
+            if (!boundary || !(tFree < ray.tMax)) return WalkFirst::Reached;
+            // The index-matched crossing traceSegment makes at a null boundary, without the
+            // query that would find it.
+            scope.counters.sceneQueriesSkipped++;
+            st.medium = boundary->outside;
+            ray.o = boundary->originPastExit(ray, tFree);
+            ray.tMin = 0;
+            ray.tMax = kInfinity;
+            chargeRay(RayKind::Continuation, scope.rays, scope.counters);
+            return WalkFirst::Crossed;
+        }
         scope.counters.sceneQueriesSkipped++;
         if (scope.auxiliary) {  // as in traceSegment: the medium's features
             scope.auxiliary->albedo = safeRatio(scatter.sigmaS, scatter.sigmaT());
             scope.auxiliary->normal = Vec3(0.0f);
             scope.auxiliary = nullptr;
         }
-        if (absorbed) return true;
+        if (absorbed) return WalkFirst::Ended;
         if (st.depth + 1 < maxDepth_) {
             const int resolution = settings_.mediumDirectionResolution > 0
                                        ? settings_.mediumDirectionResolution
@@ -153,7 +175,7 @@ private:
         } else if (unlimited_) {
             scope.counters.depthCapHits++;
         }
-        return true;
+        return WalkFirst::Ended;
     }
 
     // Follows a ray from the last vertex to the next real event (medium scattering,
@@ -171,7 +193,9 @@ private:
             if (walksFirst_ && st.medium && st.medium->kind() == MediumKind::Grid) {
                 const float tFree = scene_.surfaceFreeEnd(st.medium, ray);
                 if (tFree > ray.tMin) {
-                    if (walkBeforeQuery(ray, tFree, st, scope, L)) return L;
+                    const WalkFirst walk = walkBeforeQuery(ray, tFree, st, scope, L);
+                    if (walk == WalkFirst::Ended) return L;
+                    if (walk == WalkFirst::Crossed) continue;
                     walkFrom = tFree + 0.1f * rayOffsetScale(ray.at(tFree));
                 }
             }

@@ -115,7 +115,7 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     // From inside a medium box that no surface enters, the walk to the box's exit comes
     // first (Scene::surfaceFreeEnd): where it ends the estimate, no scene query is made.
     // The first segment's walk then goes on from the exit, unless the segment ends on the
-    // box's face.
+    // box's face; where the box's faces are the medium's boundary, the ray crosses there.
     float restFrom = ray.tMin, restSlack = 0;
     if (medium && medium->kind() == MediumKind::Grid && scene_.surfaceFreeMedia() > 0) {
         // Out of line, to keep the light sample's code as small as it is without such boxes.
@@ -126,6 +126,16 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
             if (T.Tray.isBlack()) {
                 scope.counters.sceneQueriesSkipped++;
                 return true;
+            }
+            const SurfaceFreeBox* boundary = scene_.boundaryBox(medium);
+            if (boundary && tFree < ray.tMax) {
+                // The box's exit is the medium's boundary: cross it as the loop below would,
+                // without the query that finds it.
+                scope.counters.sceneQueriesSkipped++;
+                medium = boundary->outside;
+                ray = target.from(boundary->originPastExit(ray, tFree));
+                chargeRay(RayKind::Shadow, scope.rays, scope.counters);
+                return false;
             }
             restFrom = tFree;
             restSlack = 0.1f * rayOffsetScale(ray.at(tFree));

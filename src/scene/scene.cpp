@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -122,6 +123,21 @@ void Scene::useSurfaceFreeBoxes(bool use) {
 
 void Scene::findSurfaceFreeBoxes() {
     surfaceFreeBoxes_.clear();
+    // A box no surface enters but for pieces lying in its face planes. A boundary drawn on
+    // the box's faces may sit an ulp off them: a tenth of the offset every spawned ray
+    // takes from a surface (rayOffsetScale) is well inside the renderer's geometric
+    // tolerance.
+    const auto planeTolerance = [](const Bounds3& box) {
+        const float extent = std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.lo.z),
+                                       std::abs(box.hi.x), std::abs(box.hi.y), std::abs(box.hi.z)});
+        return 0.1f * rayOffsetScale(Vec3(extent));
+    };
+    const auto isFree = [&](const Bounds3& box) {
+        const float tolerance = planeTolerance(box);
+        return std::none_of(shapes.begin(), shapes.end(), [&](const ShapeRef& shape) {
+            return shape->mayEnterBox(box, tolerance);
+        });
+    };
     for (const auto& medium : media) {
         const Medium* m = medium.get();
         Bounds3 box = m->bounds();
@@ -129,31 +145,66 @@ void Scene::findSurfaceFreeBoxes() {
         for (int a = 0; a < 3; ++a)
             finite = finite && std::isfinite(box.lo[a]) && std::isfinite(box.hi[a]);
         if (!finite) continue;  // homogeneous media fill their boundaries: no box
-        // A medium only inside its boundaries (not the camera's, no shape's exterior) is
-        // where the boundaries' bounds meet the grid's: for a box-shaped boundary that is a
-        // box on whose faces the boundary lies.
+        // A medium only inside its boundaries (not the camera's, no shape's exterior) lies
+        // within the boundaries' bounds.
         bool bounded = m != cameraMedium;
         Bounds3 boundaries;
         for (const ShapeRef& shape : shapes) {
             if (shape->exterior == m) bounded = false;
             if (shape->interior == m) boundaries.expand(shape->bounds());
         }
-        if (bounded && boundaries.valid()) {
+        bounded = bounded && boundaries.valid();
+        // Boundaries on the faces of their bounds leave those bounds free: the box is the
+        // bounds, where the grid is zero outside its own (walks cross that part at no
+        // cost), and a walk that leaves the box may cross the boundary right there.
+        if (bounded && isFree(boundaries)) {
+            SurfaceFreeBox free{m, boundaries};
+            free.exitCrossesBoundary =
+                boundaryIsBox(m, boundaries, planeTolerance(boundaries), &free.outside);
+            surfaceFreeBoxes_.push_back(free);
+            continue;
+        }
+        // Otherwise the grid's box, clipped to the boundaries' bounds.
+        if (bounded) {
             box.lo = maxVec(box.lo, boundaries.lo);
             box.hi = minVec(box.hi, boundaries.hi);
             if (!box.valid()) continue;
         }
-        // A boundary drawn on the box's faces may sit an ulp off them: a tenth of the offset
-        // every spawned ray takes from a surface (rayOffsetScale) is well inside the
-        // renderer's geometric tolerance.
-        const float extent = std::max({std::abs(box.lo.x), std::abs(box.lo.y), std::abs(box.lo.z),
-                                       std::abs(box.hi.x), std::abs(box.hi.y), std::abs(box.hi.z)});
-        const float planeTolerance = 0.1f * rayOffsetScale(Vec3(extent));
-        const bool entered = std::any_of(shapes.begin(), shapes.end(), [&](const ShapeRef& shape) {
-            return shape->mayEnterBox(box, planeTolerance);
-        });
-        if (!entered) surfaceFreeBoxes_.emplace_back(m, box);
+        if (isFree(box)) surfaceFreeBoxes_.push_back(SurfaceFreeBox{m, box});
     }
+}
+
+bool Scene::boundaryIsBox(const Medium* medium, const Bounds3& box, float tolerance,
+                          const Medium** outside) const {
+    // Any other surface within a few spawn offsets of the box could be met where a ray
+    // leaves it, before the boundary or in its place.
+    const float margin = 20 * tolerance;
+    Bounds3 near = box;
+    near.lo = near.lo - Vec3(margin);
+    near.hi = near.hi + Vec3(margin);
+    std::array<double, 6> areaOnFace{};
+    bool first = true;
+    for (const ShapeRef& shape : shapes) {
+        if (shape->interior != medium) {
+            if (shape->mayEnterBox(near, 0.0f)) return false;
+            continue;
+        }
+        if (!shape->bsdf->isNull() || shape->emitter) return false;
+        if (!first && shape->exterior != *outside) return false;
+        *outside = shape->exterior;
+        first = false;
+        if (!shape->addAreaOnBoxFaces(box, tolerance, areaOnFace)) return false;
+    }
+    // Every face covered: pieces that all lie on the faces and add up to the faces' areas
+    // leave no hole (short of overlaps that cancel holes exactly).
+    const Vec3 e = box.extent();
+    for (int axis = 0; axis < 3; ++axis) {
+        const double faceArea = double(e[(axis + 1) % 3]) * double(e[(axis + 2) % 3]);
+        for (int side = 0; side < 2; ++side)
+            if (!(std::abs(areaOnFace[size_t(2 * axis + side)] - faceArea) <= 1e-4 * faceArea))
+                return false;
+    }
+    return !first;
 }
 
 Bounds3 Scene::computeMediaBounds(const Bounds3& withCamera) const {

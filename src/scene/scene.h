@@ -15,6 +15,7 @@
 #include "scene/emitter.h"
 #include "scene/settings.h"
 #include "scene/shape.h"
+#include "scene/surface_free_box.h"
 
 namespace ears {
 
@@ -65,8 +66,9 @@ public:
     // box is the grid's, clipped to the bounds of the medium's boundaries when it lies only
     // inside them. A walk that ends in a collision before the box's exit needs no query.
     float surfaceFreeEnd(const Medium* medium, const Ray& ray) const {
-        for (const auto& [m, box] : surfaceFreeBoxes_) {
-            if (m != medium) continue;
+        for (const SurfaceFreeBox& free : surfaceFreeBoxes_) {
+            if (free.medium != medium) continue;
+            const Bounds3& box = free.box;
             if (!box.contains(ray.o)) return ray.tMin;
             float t = ray.tMax;
             for (int a = 0; a < 3; ++a) {
@@ -79,6 +81,13 @@ public:
     }
     // The media with such a box.
     size_t surfaceFreeMedia() const { return surfaceFreeBoxes_.size(); }
+    // The box of `medium` when its faces are the medium's whole boundary (a ray that walked
+    // to the box's exit crosses into SurfaceFreeBox::outside there); null otherwise.
+    const SurfaceFreeBox* boundaryBox(const Medium* medium) const {
+        for (const SurfaceFreeBox& free : surfaceFreeBoxes_)
+            if (free.medium == medium) return free.exitCrossesBoundary ? &free : nullptr;
+        return nullptr;
+    }
     // build() finds the boxes; off, every segment queries the scene first (for tests that
     // compare renders with and without them).
     void useSurfaceFreeBoxes(bool use);
@@ -98,6 +107,8 @@ private:
     void warnAboutOverlappingMedia() const;
     Bounds3 computeMediaBounds(const Bounds3& withCamera) const;
     void findSurfaceFreeBoxes();
+    bool boundaryIsBox(const Medium* medium, const Bounds3& box, float tolerance,
+                       const Medium** outside) const;
 
     RTCDevice device_ = nullptr;
     RTCScene rtcScene_ = nullptr;
@@ -110,7 +121,7 @@ private:
     Bounds3 bounds_;
     Bounds3 mediaBounds_;
     // Per grid medium whose box no surface enters: the box (surfaceFreeEnd).
-    std::vector<std::pair<const Medium*, Bounds3>> surfaceFreeBoxes_;
+    std::vector<SurfaceFreeBox> surfaceFreeBoxes_;
     bool hasNullSurfaces_ = false;
     bool surfacesBlockShadowRays_ = true;
 };

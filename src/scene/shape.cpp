@@ -9,4 +9,6 @@ bool Shape::mayEnterBox(const Bounds3& box, float) const {
     return true;
 }
 
+bool Shape::addAreaOnBoxFaces(const Bounds3&, float, std::array<double, 6>&) const { return false; }
+
 }  // namespace ears

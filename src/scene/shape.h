@@ -5,6 +5,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +42,12 @@ public:
     // that rays cross without meeting a surface. Conservative: true when the shape cannot
     // tell, as this default does wherever the bounds touch the box.
     virtual bool mayEnterBox(const Bounds3& box, float planeTolerance) const;
+    // If the whole surface lies on the box's faces (within `tolerance`) with its normals
+    // pointing out of the box, adds its area on each face to `areaOnFace` (indexed as
+    // boxFaceHoldingTriangle) and returns true; false otherwise, or when the shape cannot
+    // tell, as this default. What Scene::build asks to find media bounded by their box.
+    virtual bool addAreaOnBoxFaces(const Bounds3& box, float tolerance,
+                                   std::array<double, 6>& areaOnFace) const;
     // Called once by Scene::build after the BSDF is bound (shapes may specialise on it).
     virtual void prepare() {}
     virtual float surfaceArea() const = 0;

@@ -98,5 +98,35 @@ TEST(TriangleBoxOverlap, FacePlaneWithinTheTolerance) {
     EXPECT_FALSE(triangleInBoxFacePlane(Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), box, tol));
 }
 
+TEST(TriangleBoxOverlap, FaceHoldingTheTriangle) {
+    const Bounds3 box{Vec3(-1.0f, 0.0f, -2.0f), Vec3(1.0f, 1.0f, 2.0f)};
+    const float tol = 1e-5f;
+    // Each face, numbered 2 * axis (+1 for the high side), within the tolerance.
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(-1, 0, 0), Vec3(-1, 1, 0), Vec3(-1, 0.5f, 2), box, tol),
+              0);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(1, 0, -2), Vec3(1 + 0.5f * tol, 1, 2), Vec3(1, 1, -2),
+                                     box, tol),
+              1);
+    EXPECT_EQ(
+        boxFaceHoldingTriangle(Vec3(-1, 0, -2), Vec3(1, 0, 2), Vec3(1, -0.5f * tol, -2), box, tol),
+        2);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(0, 1, 0), Vec3(0.5f, 1, 0), Vec3(0, 1, 0.5f), box, tol),
+              3);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(0, 0, -2), Vec3(1, 0, -2), Vec3(0, 1, -2), box, tol), 4);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(0, 0, 2), Vec3(1, 1, 2), Vec3(-1, 1, 2), box, tol), 5);
+    // In a face's plane but reaching past its edges, off the plane, or inside the box.
+    EXPECT_EQ(
+        boxFaceHoldingTriangle(Vec3(0, 1, 0), Vec3(1 + 2 * tol, 1, 0), Vec3(0, 1, 1), box, tol),
+        -1);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(0, 1, 0), Vec3(0.5f, 1, 0), Vec3(0, 1, -2.5f), box, tol),
+              -1);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(0, 1 + 2 * tol, 0), Vec3(0.5f, 1, 0), Vec3(0, 1, 0.5f),
+                                     box, tol),
+              -1);
+    EXPECT_EQ(boxFaceHoldingTriangle(Vec3(0, 0.5f, 0), Vec3(0.5f, 0.5f, 0), Vec3(0, 0.5f, 0.5f),
+                                     box, tol),
+              -1);
+}
+
 }  // namespace
 }  // namespace ears

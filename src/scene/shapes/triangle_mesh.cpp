@@ -123,6 +123,21 @@ public:
         return false;
     }
 
+    bool addAreaOnBoxFaces(const Bounds3& box, float tolerance,
+                           std::array<double, 6>& areaOnFace) const override {
+        std::array<double, 6> area{};
+        for (size_t i = 0; i < mesh_.triangleCount(); ++i) {
+            const Vec3 &a = vertex(i, 0), &b = vertex(i, 1), &c = vertex(i, 2);
+            const int face = boxFaceHoldingTriangle(a, b, c, box, tolerance);
+            if (face < 0) return false;
+            const float outward = (face & 1) ? 1.0f : -1.0f;
+            if (!(faceNormals_[i][face / 2] * outward > 0.5f)) return false;
+            area[size_t(face)] += 0.5 * double(length(cross(b - a, c - a)));
+        }
+        for (size_t f = 0; f < 6; ++f) areaOnFace[f] += area[f];
+        return true;
+    }
+
     std::optional<ShapeSample> sampleFrom(const Vec3& ref, Vec2 u) const override {
         if (areaDistribution_.empty()) return std::nullopt;
         float ux = u.x;
