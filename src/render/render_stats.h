@@ -70,7 +70,9 @@ struct RenderCounters {
     uint64_t shadowLookups = 0;
     uint64_t workBoundHits = 0;
     // Scene queries a walk made unnecessary: it ended in a collision inside a medium box
-    // that no surface enters (Scene::surfaceFreeEnd), shadow walks included.
+    // that no surface enters (Scene::surfaceFreeEnd), or reached the face of a box that is
+    // the medium's whole boundary and crossed it there (Scene::boundaryBox); shadow walks
+    // included.
     uint64_t sceneQueriesSkipped = 0;
     // The most expensive camera sample (its whole splitting tree, in the cost model's
     // units): what the splitting budget and the work bounds keep finite.
