@@ -62,9 +62,10 @@ public:
 
     // How far a ray travelling in `medium` can be followed before it may meet a surface,
     // known without a scene query: to where it leaves the medium's box, when no surface
-    // enters that box and the ray starts in it (at most ray.tMax); ray.tMin otherwise. The
-    // box is the grid's, clipped to the bounds of the medium's boundaries when it lies only
-    // inside them. A walk that ends in a collision before the box's exit needs no query.
+    // enters that box and the ray starts in it (at most ray.tMax); ray.tMin otherwise. For
+    // a medium only inside its boundaries the box is their bounds where no surface enters
+    // those, else the grid's bounds clipped to them; the grid's bounds for other media
+    // (Scene::build). A walk that ends in a collision before the box's exit needs no query.
     float surfaceFreeEnd(const Medium* medium, const Ray& ray) const {
         for (const SurfaceFreeBox& free : surfaceFreeBoxes_) {
             if (free.medium != medium) continue;
