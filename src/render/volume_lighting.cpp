@@ -117,6 +117,7 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
     // The first segment's walk then goes on from the exit, unless the segment ends on the
     // box's face; where the box's faces are the medium's boundary, the ray crosses there.
     float restFrom = ray.tMin, restSlack = 0;
+    bool onlyBlockersLeft = scene_.surfacesBlockShadowRays();
     if (medium && medium->kind() == MediumKind::Grid && scene_.surfaceFreeMedia() > 0) {
         // Out of line, to keep the light sample's code as small as it is without such boxes.
         const bool ended = [&]() __attribute__((noinline)) {
@@ -134,6 +135,8 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
                 scope.counters.sceneQueriesSkipped++;
                 medium = boundary->outside;
                 ray = target.from(boundary->originPastExit(ray, tFree));
+                restFrom = ray.tMin;
+                onlyBlockersLeft = boundary->onlyPassThrough;
                 chargeRay(RayKind::Shadow, scope.rays, scope.counters);
                 return false;
             }
@@ -144,10 +147,11 @@ Rgb VolumeLighting::nextEvent(const LightingVertex& v, const SpectralMisPath& we
         ();
         if (ended) return {};
     }
-    if (scene_.surfacesBlockShadowRays()) {
-        // No surface lets a shadow ray through, so none can change its medium either: one
-        // any-hit query decides visibility, and the segment lies in `medium` throughout.
-        // Tracking only runs for a visible light.
+    if (onlyBlockersLeft) {
+        // No surface lets a shadow ray through (in the scene, or past the boundary box it
+        // has left), so none can change its medium either: one any-hit query decides
+        // visibility, and the segment lies in `medium` throughout. Tracking only runs for a
+        // visible light.
         if (scene_.occluded(ray)) return {};
         if (medium && ray.tMax > restFrom + restSlack) {
             trackSegment(*medium, ray, restFrom, ray.tMax);

@@ -161,6 +161,11 @@ void Scene::findSurfaceFreeBoxes() {
             SurfaceFreeBox free{m, boundaries};
             free.exitCrossesBoundary =
                 boundaryIsBox(m, boundaries, planeTolerance(boundaries), &free.outside);
+            free.onlyPassThrough =
+                free.exitCrossesBoundary &&
+                std::none_of(shapes.begin(), shapes.end(), [&](const ShapeRef& shape) {
+                    return (shape->bsdf->lobes() & kLobeNull) && shape->interior != m;
+                });
             surfaceFreeBoxes_.push_back(free);
             continue;
         }

@@ -18,6 +18,10 @@ struct SurfaceFreeBox {
     // the scene query would find, and that query can be skipped too.
     bool exitCrossesBoundary = false;
     const Medium* outside = nullptr;
+    // With exitCrossesBoundary: the boundary's shapes are the only surfaces in the scene a
+    // shadow ray can pass. A ray that left the (convex) box meets none of them again, so
+    // past the crossing one any-hit query decides its visibility, all in `outside`.
+    bool onlyPassThrough = false;
 
     // Where a ray leaving the box at `tExit` (its distance to the box's exit) goes on from:
     // the exit point on the face it leaves through, offset out of the box as a ray spawned

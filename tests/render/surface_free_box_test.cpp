@@ -234,6 +234,12 @@ TEST(SurfaceFreeBox, BoundaryBoxOnlyWhereTheBoxFacesAreTheWholeBoundary) {
     ASSERT_NE(box, nullptr);
     EXPECT_NE(fogOf(*inFog), nullptr);
     EXPECT_EQ(box->outside, fogOf(*inFog));
+    // The fog's own boundary lets shadow rays through too: past the crossing they still
+    // need closest-hit queries. Without it the cube is the only such surface.
+    EXPECT_FALSE(box->onlyPassThrough);
+    const auto alone = test::sceneFromXml(cloudScene(0.5f));
+    ASSERT_NE(alone->boundaryBox(smokeOf(*alone)), nullptr);
+    EXPECT_TRUE(alone->boundaryBox(smokeOf(*alone))->onlyPassThrough);
 }
 
 TEST(SurfaceFreeBox, RaysGoOnFromJustPastTheFaceTheyLeaveThrough) {
