@@ -49,14 +49,15 @@ std::string boundaryCube(float halfY, const std::string& bsdf = "null",
   </shape>)";
 }
 
-// The faces of the grid's box, [-1, 1] x [0, 1] x [-1, 1], as an OBJ mesh with outward
-// winding; `skipFace` (0-5: -x, +x, -y, +y, -z, +z) leaves one face open.
-std::string boxObj(int skipFace = -1) {
-    const std::string path =
-        ::testing::TempDir() + "/surface_free_box_" + std::to_string(skipFace + 1) + ".obj";
+// The faces of the box [-1, 1] x [0, top] x [-1, 1] (the grid's for top = 1) as an OBJ mesh
+// with outward winding; `skipFace` (0-5: -x, +x, -y, +y, -z, +z) leaves one face open.
+std::string boxObj(int skipFace = -1, float top = 1.0f) {
+    const std::string path = ::testing::TempDir() + "/surface_free_box_" +
+                             std::to_string(skipFace + 1) + "_" + std::to_string(top) + ".obj";
     std::FILE* f = std::fopen(path.c_str(), "w");
     for (int i = 0; i < 8; ++i)
-        std::fprintf(f, "v %d %d %d\n", (i & 1) ? 1 : -1, (i >> 1) & 1, (i & 4) ? 1 : -1);
+        std::fprintf(f, "v %d %g %d\n", (i & 1) ? 1 : -1, double((i >> 1) & 1) * top,
+                     (i & 4) ? 1 : -1);
     // Vertex i has x from bit 0, y from bit 1, z from bit 2 (OBJ indices from 1).
     const int faces[6][4] = {{1, 5, 7, 3}, {2, 4, 8, 6}, {1, 2, 6, 5},
                              {3, 7, 8, 4}, {1, 3, 4, 2}, {5, 6, 8, 7}};
@@ -69,10 +70,10 @@ std::string boxObj(int skipFace = -1) {
     return path;
 }
 
-std::string boundaryObj(int skipFace = -1, const std::string& more = "") {
+std::string boundaryObj(int skipFace = -1, const std::string& more = "", float top = 1.0f) {
     return R"(
   <shape type="obj"><string name="filename" value=")" +
-           boxObj(skipFace) + R"("/>
+           boxObj(skipFace, top) + R"("/>
     <bsdf type="null"/><ref name="interior" id="smoke"/>)" +
            more + R"(
   </shape>)";
@@ -278,7 +279,8 @@ TEST(SurfaceFreeBox, RaysGoOnFromJustPastTheFaceTheyLeaveThrough) {
 // grid, and taller than it (all three crossed without a query where the walks leave the
 // box); taller than the grid with a sphere above it (the box is the grid's: walks leaving
 // its top go on to the boundary the query finds farther away); and on the grid's faces
-// with fog outside, which the crossings enter.
+// with fog outside, which the crossings enter; and a boundary lower than the grid with its
+// top open, through which the medium and its grid go on past the box.
 TEST(SurfaceFreeBox, RendersAgreeWithRendersThatQueryFirst) {
     struct Case {
         std::string what, xml;
@@ -293,6 +295,7 @@ TEST(SurfaceFreeBox, RendersAgreeWithRendersThatQueryFirst) {
          sceneWithBoundary(boundaryCube(0.5f, "null", R"(<ref name="exterior" id="fog"/>)"), "",
                            true),
          0.2},
+        {"open top", sceneWithBoundary(boundaryObj(3, "", 0.6f)), 0.5},
     };
     for (const auto& [what, xml, skippedPerMediumVertex] : cases) {
         auto scene = test::sceneFromXml(xml);
