@@ -43,18 +43,23 @@ inline bool triangleOverlapsBox(const Vec3& a, const Vec3& b, const Vec3& c, con
     return true;
 }
 
+// Whether all three vertices lie within `tolerance` of the plane where coordinate `axis`
+// equals `plane`.
+inline bool triangleInPlane(const Vec3& a, const Vec3& b, const Vec3& c, int axis, float plane,
+                            float tolerance) {
+    return std::abs(a[axis] - plane) <= tolerance && std::abs(b[axis] - plane) <= tolerance &&
+           std::abs(c[axis] - plane) <= tolerance;
+}
+
 // Whether all three vertices lie within `tolerance` of the same face plane of the box (a
 // boundary mesh drawn on the box's faces, which a ray inside the box meets only where it
 // leaves the box).
 inline bool triangleInBoxFacePlane(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box,
                                    float tolerance) {
-    for (int axis = 0; axis < 3; ++axis) {
-        for (const float plane : {box.lo[axis], box.hi[axis]}) {
-            if (std::abs(a[axis] - plane) <= tolerance && std::abs(b[axis] - plane) <= tolerance &&
-                std::abs(c[axis] - plane) <= tolerance)
-                return true;
-        }
-    }
+    for (int axis = 0; axis < 3; ++axis)
+        if (triangleInPlane(a, b, c, axis, box.lo[axis], tolerance) ||
+            triangleInPlane(a, b, c, axis, box.hi[axis], tolerance))
+            return true;
     return false;
 }
 
@@ -63,7 +68,7 @@ inline bool triangleInBoxFacePlane(const Vec3& a, const Vec3& b, const Vec3& c, 
 // -1 when no face does. What tells a boundary drawn exactly on the box's faces.
 inline int boxFaceHoldingTriangle(const Vec3& a, const Vec3& b, const Vec3& c, const Bounds3& box,
                                   float tolerance) {
-    const auto within = [&](const Vec3& p, int axis) {
+    const auto withinFace = [&](const Vec3& p, int axis) {
         for (int other = 0; other < 3; ++other)
             if (other != axis &&
                 (p[other] < box.lo[other] - tolerance || p[other] > box.hi[other] + tolerance))
@@ -72,10 +77,8 @@ inline int boxFaceHoldingTriangle(const Vec3& a, const Vec3& b, const Vec3& c, c
     };
     for (int axis = 0; axis < 3; ++axis) {
         for (int side = 0; side < 2; ++side) {
-            const float plane = side ? box.hi[axis] : box.lo[axis];
-            if (std::abs(a[axis] - plane) <= tolerance && std::abs(b[axis] - plane) <= tolerance &&
-                std::abs(c[axis] - plane) <= tolerance && within(a, axis) && within(b, axis) &&
-                within(c, axis))
+            if (triangleInPlane(a, b, c, axis, side ? box.hi[axis] : box.lo[axis], tolerance) &&
+                withinFace(a, axis) && withinFace(b, axis) && withinFace(c, axis))
                 return 2 * axis + side;
         }
     }
