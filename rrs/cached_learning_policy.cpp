@@ -13,6 +13,7 @@ CacheParams cacheParamsFrom(const RrsParams& params) {
     c.historyWeight = params.cacheHistoryWeight;
     c.withinVertexVariance = params.withinVertexVariance;
     c.minDecisionSamples = params.minDecisionSamples;
+    c.earlyUseMinSamples = params.earlyUseMinSamples;
     // A scene without media has no medium node to pool: it pays neither the memory nor the
     // scoring.
     c.adaptiveMediumPooling = params.adaptiveMediumPooling && params.mediumVertices;

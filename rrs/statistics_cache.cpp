@@ -116,6 +116,7 @@ void StatisticsCache::buildInitialTree() {
     decltype(resolved_)().swap(resolved_);
     decltype(decisions_)().swap(decisions_);
     decltype(pooling_)().swap(pooling_);
+    decltype(earlyUse_)().swap(earlyUse_);
     decltype(pooledEstimates_)().swap(pooledEstimates_);
     for (int k = 0; k < kKindCount; ++k) {
         if (params_.adaptiveMediumPooling) pooling_.push_back(PoolingState::fresh(false));
@@ -366,6 +367,11 @@ uint64_t StatisticsCache::contentHash() const {
         f.add(e.depth);
     }
     for (const BinDecision& d : decisions_) f.add(d);
+    for (const EarlyUseState& e : earlyUse_) {
+        f.add(e.own);
+        f.add(e.fallback);
+        f.add(e.score);
+    }
     for (const PoolingState& p : pooling_) {
         for (float d : p.directional) f.add(d);
         f.add(p.pooled);
@@ -383,15 +389,27 @@ BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position, const
 void StatisticsCache::resolve(
     int node, std::array<const BinEstimate*, kBinCount> best,
     const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived, bool choosePooling,
-    uint32_t pooledBins) {
+    bool earlyUse, uint32_t pooledBins) {
     const Node& n = nodes_[node];
     const double usable = double(params_.usableThreshold);
     // The root itself is never used; its children are the coarsest level used, whatever
     // their count; deeper nodes replace them once their bin is usable.
     if (n.depth >= 1) {
         for (int b = 0; b < kBinCount; ++b) {
-            const BinEstimate& e = derived[size_t(node) * kBinCount + b];
-            if (n.depth == 1 || (e.valid && e.count >= usable)) {
+            const size_t slot = size_t(node) * kBinCount + b;
+            const BinEstimate& e = derived[slot];
+            bool use = n.depth == 1 || (e.valid && e.count >= usable);
+            if (!use && earlyUse) {
+                // Below the count: its own estimate against the coarser one, scored by the
+                // next iteration's samples (rebuild()); used once its own predicted better.
+                EarlyUseState& state = earlyUse_[slot];
+                const bool candidate =
+                    e.valid && e.count >= double(params_.earlyUseMinSamples) && best[b];
+                state.own = candidate ? secondMomentOf(e) : NAN;
+                state.fallback = candidate ? secondMomentOf(*best[b]) : NAN;
+                use = candidate && state.score > 0;
+            }
+            if (use) {
                 best[b] = &e;
                 pooledBins &= ~(1u << b);
             }
@@ -421,7 +439,8 @@ void StatisticsCache::resolve(
         pooledLeafBins_ += size_t(std::popcount(pooledBins));
         return;
     }
-    for (int i = 0; i < 8; ++i) resolve(first + i, best, derived, choosePooling, pooledBins);
+    for (int i = 0; i < 8; ++i)
+        resolve(first + i, best, derived, choosePooling, earlyUse, pooledBins);
 }
 
 void StatisticsCache::accumulate(int node) {
@@ -453,7 +472,7 @@ void StatisticsCache::collectLeaves(int node, std::vector<int>& leaves) const {
 
 size_t StatisticsCache::bytesFor(size_t nodes) const {
     return nodes * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, threads_,
-                             params_.adaptiveMediumPooling) +
+                             params_.adaptiveMediumPooling, params_.earlyUseMinSamples > 0) +
            gridBytes() + splatLogBytes(threads_);
 }
 
@@ -490,9 +509,17 @@ void StatisticsCache::rebuild() {
         for (size_t i = 0; i < mediumNodes.size(); ++i)
             before[i] = secondMoments(mediumNodes[i], params_.historyWeight);
     }
+    const bool earlyUse = params_.earlyUseMinSamples > 0;
+    std::vector<std::array<BinSecondMoment, kBinCount>> beforeAll;
+    if (earlyUse) {
+        beforeAll.resize(earlyUse_.size() / kBinCount);
+        for (size_t i = 0; i < beforeAll.size(); ++i)
+            beforeAll[i] = secondMoments(int(i), params_.historyWeight);
+    }
     flushThreadBins();
     for (int k = 0; k < kKindCount; ++k) accumulate(k);
     if (pooling) scorePooling(mediumNodes, before);
+    if (earlyUse) scoreEarlyUse(beforeAll);
 
     // Leaves whose busiest bin passed the split threshold; the busiest split first, so that
     // the memory cap, when it bites, keeps the resolution where the samples are.
@@ -528,6 +555,7 @@ void StatisticsCache::rebuild() {
 
     // New children start empty (count 0, invalid), so lookups fall back to their parent.
     growExactly(derived_, nodes_.size() * kBinCount);
+    if (earlyUse) growExactly(earlyUse_, nodes_.size() * kBinCount);
     if (pooling) {
         // Only medium nodes read a pooled estimate (those split off just now included).
         growExactly(pooledEstimates_, nodes_.size());
@@ -559,7 +587,8 @@ void StatisticsCache::rebuild() {
     growExactly(resolved_, nodes_.size() * kBinCount);
     pooledLeafBins_ = 0;
     for (int k = 0; k < kKindCount; ++k)
-        resolve(k, {}, derived_, pooling && k == root(VertexKind::Medium), 0);
+        resolve(k, {}, derived_, pooling && k == root(VertexKind::Medium),
+                earlyUse && k == root(VertexKind::Surface), 0);
     if (pooling)
         pooledMediumBinFraction_ =
             double(pooledLeafBins_) / double(leafCount(VertexKind::Medium) * kBinCount);
@@ -620,6 +649,21 @@ void StatisticsCache::scorePooling(
     });
 }
 
+void StatisticsCache::scoreEarlyUse(
+    const std::vector<std::array<BinSecondMoment, kBinCount>>& before) {
+    parallelFor(before.size(), [&](size_t i) {
+        std::array<BinSecondMoment, kBinCount> iteration = secondMoments(int(i));
+        for (size_t b = 0; b < kBinCount; ++b) {
+            EarlyUseState& state = earlyUse_[i * kBinCount + b];
+            iteration[b].count -= before[i][b].count;
+            iteration[b].sumSq -= before[i][b].sumSq;
+            state.score = state.score * params_.historyWeight +
+                          poolingScoreChange(std::span<const float>(&state.own, 1), state.fallback,
+                                             std::span(&iteration[b], 1));
+        }
+    });
+}
+
 size_t StatisticsCache::leafCount(VertexKind kind) const {
     std::vector<int> leaves;
     collectLeaves(root(kind), leaves);
@@ -627,13 +671,14 @@ size_t StatisticsCache::leafCount(VertexKind kind) const {
 }
 
 size_t StatisticsCache::nodeBytes(bool withinVertexVariance, bool earsDecisions, int threads,
-                                  bool adaptiveMediumPooling) {
+                                  bool adaptiveMediumPooling, bool earlyUse) {
     const size_t within = withinVertexVariance ? 2 * kBinCount * sizeof(SplitTotals) : 0;
     const size_t pooling = adaptiveMediumPooling ? sizeof(PoolingState) + sizeof(BinEstimate) : 0;
     const size_t decisions = earsDecisions ? kBinCount * sizeof(BinDecision) : 0;
+    const size_t early = earlyUse ? kBinCount * sizeof(EarlyUseState) : 0;
     // resolved_ and derived_ hold one estimate per bin each.
     const size_t estimates = 2 * kBinCount * sizeof(BinEstimate);
-    return sizeof(Node) + sizeof(TraversalNode) + estimates + within + decisions + pooling +
+    return sizeof(Node) + sizeof(TraversalNode) + estimates + within + decisions + pooling + early +
            size_t(std::max(threads, 0)) * threadBinBytes(withinVertexVariance);
 }
 
@@ -647,8 +692,9 @@ size_t StatisticsCache::threadBinBytes(bool withinVertexVariance) {
 }
 
 size_t StatisticsCache::memoryBytes() const {
-    size_t bytes = nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, 0,
-                                             params_.adaptiveMediumPooling);
+    size_t bytes =
+        nodes_.size() * nodeBytes(params_.withinVertexVariance, params_.earsDecisions, 0,
+                                  params_.adaptiveMediumPooling, params_.earlyUseMinSamples > 0);
     // The splat bins as allocated (each thread grows its own on demand).
     for (const ThreadSplats& t : threadBins_)
         bytes += t.bins.capacity() * sizeof(BinTotals) +

@@ -46,9 +46,19 @@
 namespace ears {
 
 struct CacheParams {
-    Bounds3 bounds;                            // scene bounds; invalid -> unit cube
-    Bounds3 mediumBounds;                      // the medium root's; invalid -> `bounds`
-    uint64_t usableThreshold = 40000;          // samples before a bin is used for decisions
+    Bounds3 bounds;                    // scene bounds; invalid -> unit cube
+    Bounds3 mediumBounds;              // the medium root's; invalid -> `bounds`
+    uint64_t usableThreshold = 40000;  // samples before a bin is used for decisions
+    // A surface bin of fewer than usableThreshold samples is used all the same once it
+    // holds this many and its estimate has predicted its next samples better than the
+    // coarser estimate its vertices read instead (the score of rrs/direction_pooling.h,
+    // per bin). 0: the count alone decides, as the authors'. Their count suits their sample
+    // rate; on a small or short render the bins pass it late and decide from coarse nodes.
+    // Medium bins keep the count: their second moments are heavy-tailed where light
+    // scatters many times, and a thin estimate that misses the tail scores as the better
+    // predictor of samples that miss it too (docs/performance.md, "Early use of surface
+    // bins"); adaptive pooling gives them their samples sooner instead.
+    uint64_t earlyUseMinSamples = 0;
     uint64_t splitThreshold = 20000;           // a leaf splits when one of its bins has this many
     size_t memoryCapBytes = size_t(24) << 20;  // no split beyond it
     // Initial uniform 8^3 grid of leaves; fewer levels when the memory cap cannot hold them
@@ -264,7 +274,8 @@ public:
     // Bytes per node counted against the memory cap (the within-vertex sums add to it),
     // including one set of splat bins per render thread.
     static size_t nodeBytes(bool withinVertexVariance = false, bool earsDecisions = false,
-                            int threads = 1, bool adaptiveMediumPooling = false);
+                            int threads = 1, bool adaptiveMediumPooling = false,
+                            bool earlyUse = false);
     // One render thread's splat bins of one node.
     static size_t threadBinBytes(bool withinVertexVariance);
     // The logs of pending splats of `threads` render threads (one batch each).
@@ -339,13 +350,16 @@ private:
     // JSON reports).
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
                  const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived,
-                 bool choosePooling, uint32_t pooledBins);
+                 bool choosePooling, bool earlyUse, uint32_t pooledBins);
     void collectLeaves(int node, std::vector<int>& leaves) const;
     void collectSubtree(int node, std::vector<int>& nodes) const;
     // adaptiveMediumPooling: adds the iteration's samples of the medium nodes `nodes`
     // (their totals now, minus `before`, the totals they had, as decayed) to their scores.
     void scorePooling(const std::vector<int>& nodes,
                       const std::vector<std::array<BinSecondMoment, kBinCount>>& before);
+    // earlyUseMinSamples: the same for every node's bins below the usable count (their
+    // totals before this iteration's samples are `before`, indexed by node).
+    void scoreEarlyUse(const std::vector<std::array<BinSecondMoment, kBinCount>>& before);
     // A node's totals as second moments (the mean of Lr^2 over the colour channels).
     std::array<BinSecondMoment, kBinCount> secondMoments(int node, double weight = 1.0) const;
     // The roots and the uniform pre-split that fits under the memory cap.
@@ -396,6 +410,15 @@ private:
         }
     };
     std::vector<PoolingState> pooling_;
+    // With earlyUseMinSamples, per node and bin below the usable count: the E[Lr^2] of its
+    // own estimate and of the coarser one its vertices read, as of the last rebuild, and
+    // the score of the two against the bin's later samples (> 0: its own predicted better).
+    struct EarlyUseState {
+        float own = NAN;
+        float fallback = NAN;
+        double score = 0;
+    };
+    std::vector<EarlyUseState> earlyUse_;
     std::vector<BinEstimate, HugePageAllocator<BinEstimate>> pooledEstimates_;
     double pooledMediumBinFraction_ = 0;
     size_t pooledLeafBins_ = 0;  // resolve()'s count for pooledMediumBinFraction_

@@ -114,6 +114,8 @@ struct CommonOptions {
     long long minIterationSamples = 0;
     int earsStartDepth = 0;
     int64_t earsMinSamples = -1;
+    int64_t cacheUsableSamples = 0;
+    int64_t cacheEarlyUse = -1;
     std::string checkpoints;  // "5,10,20"
     std::optional<uint64_t> seed;
     bool quiet = false;
@@ -231,6 +233,17 @@ struct CommonOptions {
                         "(default 256; a thinner bin gives factor 1, as an empty one does; 0 "
                         "decides from any bin with samples)")
             ->check(integerIn(0, 1LL << 40, "a whole number of samples from 0 to 2^40"));
+        app->add_option(
+               "--cache-usable-samples", cacheUsableSamples,
+               "Samples a statistics-cache bin needs before the learning methods decide "
+               "from it (default 40,000, the EARS authors'; a leaf splits at half as many)")
+            ->check(integerIn(1, 1LL << 40, "a whole number of samples from 1 to 2^40"));
+        app->add_option("--cache-early-use", cacheEarlyUse,
+                        "Fewest samples a statistics-cache bin below the usable count needs "
+                        "to be used before it, once its estimate has predicted its next "
+                        "samples better than the coarser node's (default 256; 0: the count "
+                        "alone decides, as the EARS authors')")
+            ->check(integerIn(0, 1LL << 40, "a whole number of samples from 0 to 2^40"));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
                         "stopped then would output is written as <stem>_t<time>.exr (render) or "
@@ -328,6 +341,11 @@ struct CommonOptions {
         if (minIterationSamples > 0) o.minIterationSamples = minIterationSamples;
         if (earsStartDepth > 0) o.earsStartDepth = earsStartDepth;
         if (earsMinSamples >= 0) o.earsMinSamples = uint64_t(earsMinSamples);
+        if (cacheEarlyUse >= 0) o.cacheEarlyUse = uint64_t(cacheEarlyUse);
+        if (cacheUsableSamples > 0) {
+            o.cacheUsableThreshold = uint64_t(cacheUsableSamples);
+            o.cacheSplitThreshold = std::max<uint64_t>(uint64_t(cacheUsableSamples) / 2, 1);
+        }
         o.seed = seed;
         o.progress = !quiet;
         return o;

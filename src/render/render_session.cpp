@@ -69,6 +69,8 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     if (options.earsMinSamples) p.minDecisionSamples = *options.earsMinSamples;
     if (options.adaptiveMediumPooling) p.adaptiveMediumPooling = *options.adaptiveMediumPooling;
     if (options.cacheUsableThreshold) p.usableThreshold = *options.cacheUsableThreshold;
+    if (options.cacheSplitThreshold) p.splitThreshold = *options.cacheSplitThreshold;
+    if (options.cacheEarlyUse) p.earlyUseMinSamples = *options.cacheEarlyUse;
     p.sceneBounds = scene.bounds();
     p.mediaBounds = scene.mediaBounds();
     // Invalid exactly when no medium is ever entered: no medium vertex can occur.
@@ -331,6 +333,8 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                                      {"surface_leaves", cache->leafCount(VertexKind::Surface)},
                                      {"medium_leaves", cache->leafCount(VertexKind::Medium)}};
             const Bounds3& mb = cache->rootBounds(VertexKind::Medium);
+            result.stats["cache"]["usable_samples"] = cache->params().usableThreshold;
+            result.stats["cache"]["early_use_min_samples"] = cache->params().earlyUseMinSamples;
             result.stats["cache"]["medium_root_bounds"] = {{mb.lo.x, mb.lo.y, mb.lo.z},
                                                            {mb.hi.x, mb.hi.y, mb.hi.z}};
             // The direction bins of each medium's vertices (rrs/direction_bins.h).

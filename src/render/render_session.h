@@ -54,9 +54,11 @@ struct SessionOptions {
     // The samples a statistics-cache bin needs to be used (RrsParams::usableThreshold): for
     // tests, whose small renders would otherwise decide from the coarsest nodes only.
     std::optional<uint64_t> cacheUsableThreshold;
-    CheckpointRequest checkpoints;  // --checkpoints: images at these times
-    int threads = 0;                // for the report; the caller sets TBB's limit
-    bool auxiliary = false;         // albedo + normal layers
+    std::optional<uint64_t> cacheSplitThreshold;  // RrsParams::splitThreshold
+    std::optional<uint64_t> cacheEarlyUse;        // RrsParams::earlyUseMinSamples
+    CheckpointRequest checkpoints;                // --checkpoints: images at these times
+    int threads = 0;                              // for the report; the caller sets TBB's limit
+    bool auxiliary = false;                       // albedo + normal layers
     bool varianceLayer = false;
     bool factorMaps = false;  // false-colour RRS factor maps at depths 1..3
     bool progress = false;    // progress bar on stderr

@@ -759,6 +759,76 @@ TEST(StatisticsCache, WithoutAdaptivePoolingMediumBinsDecideAlone) {
               StatisticsCache::nodeBytes(false, false, 1, true));
 }
 
+// Early use (CacheParams::earlyUseMinSamples): a bin below the usable count decides from
+// its own samples once it holds the minimum and its estimate predicted its next samples
+// better than the coarser one. The two leaves of PoolingScene at surfaces, 50 samples per
+// bin and iteration, a usable count no bin reaches, and a minimum of 100.
+CacheParams earlyUseParams() {
+    CacheParams p = noSplitParams();
+    p.usableThreshold = 1000000;
+    p.earlyUseMinSamples = 100;
+    return p;
+}
+
+// The same samples at surface and at medium vertices.
+void splatLeaves(StatisticsCache& cache, const PoolingScene& scene, float a, float b) {
+    for (VertexKind kind : {VertexKind::Surface, VertexKind::Medium}) {
+        PoolingScene::splatAllDirections(cache, kind, scene.a, [a](const Vec3&) { return a; });
+        PoolingScene::splatAllDirections(cache, kind, scene.b, [b](const Vec3&) { return b; });
+    }
+}
+
+// Leaves of E[Lr^2] 1 and 100: the coarser nodes mix them (50.5), which predicts neither.
+// Each surface leaf is used from the rebuild after the one at which it first held the minimum
+// (there it made its first prediction), not before.
+TEST(StatisticsCache, EarlyUseTakesABinThatPredictsItsSamplesBetter) {
+    const PoolingScene scene;
+    StatisticsCache cache(earlyUseParams());
+    const Vec3 d(0, 0, 1);
+    splatLeaves(cache, scene, 1.0f, 10.0f);
+    cache.rebuild();  // 50 samples a bin: below the minimum
+    EXPECT_EQ(cache.lookup(VertexKind::Surface, scene.a, d).depth, 1);
+    splatLeaves(cache, scene, 1.0f, 10.0f);
+    cache.rebuild();  // 100: the leaves predict, nothing scored yet
+    EXPECT_EQ(cache.lookup(VertexKind::Surface, scene.a, d).depth, 1);
+    EXPECT_NEAR(cache.lookup(VertexKind::Surface, scene.a, d).factorR.r, 50.5, 1e-3);
+    splatLeaves(cache, scene, 1.0f, 10.0f);
+    cache.rebuild();  // scored: the leaves predicted their samples exactly
+    for (const Vec3& dir : {d, Vec3(0.6f, -0.8f, 0)}) {
+        const BinEstimate a = cache.lookup(VertexKind::Surface, scene.a, dir);
+        EXPECT_EQ(a.depth, 3);
+        EXPECT_NEAR(a.factorR.r, 1.0, 1e-5);
+        EXPECT_NEAR(cache.lookup(VertexKind::Surface, scene.b, dir).factorR.r, 100.0, 1e-3);
+        // Medium bins keep the count (CacheParams::earlyUseMinSamples says why).
+        EXPECT_EQ(cache.lookup(VertexKind::Medium, scene.a, dir).depth, 1);
+    }
+    // Without early use the same samples decide from the root's child.
+    CacheParams countOnly = earlyUseParams();
+    countOnly.earlyUseMinSamples = 0;
+    StatisticsCache byCount(countOnly);
+    for (int iteration = 0; iteration < 3; ++iteration) {
+        splatLeaves(byCount, scene, 1.0f, 10.0f);
+        byCount.rebuild();
+    }
+    EXPECT_EQ(byCount.lookup(VertexKind::Surface, scene.a, d).depth, 1);
+    EXPECT_LT(StatisticsCache::nodeBytes(false, false, 1, false, false),
+              StatisticsCache::nodeBytes(false, false, 1, false, true));
+}
+
+// Where a leaf's samples are what the coarser node predicts already, its own estimate is
+// no better: the coarser node keeps deciding.
+TEST(StatisticsCache, EarlyUseKeepsTheCoarserNodeWhereTheBinAddsNothing) {
+    const PoolingScene scene;
+    StatisticsCache cache(earlyUseParams());
+    for (int iteration = 0; iteration < 5; ++iteration) {
+        splatLeaves(cache, scene, 3.0f, 3.0f);
+        cache.rebuild();
+    }
+    const BinEstimate a = cache.lookup(VertexKind::Surface, scene.a, Vec3(0, 0, 1));
+    EXPECT_EQ(a.depth, 1);
+    EXPECT_NEAR(a.factorR.r, 9.0, 1e-4);
+}
+
 // The memory the cache reports counts the render threads' splat bins once they exist.
 TEST(StatisticsCache, MemoryCountsTheThreadsSplatBins) {
     StatisticsCache cache(noSplitParams());
