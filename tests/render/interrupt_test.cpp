@@ -287,6 +287,8 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --split-rounding exact", "model"},
         {scene + " --image-factor-scale 0", "factor from 0.001 to 1000"},
         {scene + " --medium-bin-pooling sometimes", "adaptive"},
+        {scene + " --cache-early-use -1", "whole number of samples from 0 to 2^40"},
+        {scene + " --cache-usable-samples 0", "whole number of samples from 1 to 2^40"},
         {scene + " --res 100000x100000", "2^28"},
         {"/dev/zero", "not a regular file"},
         {dir.string(), "directory"},
@@ -325,6 +327,16 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs ears-rr --image-factor-scale 0.5"), 0)
         << readText(log);
     EXPECT_EQ(nlohmann::json::parse(readText(dir / "x.json"))["image_factor_scale"], 0.5);
+    // The cache records its usable count and the early use of surface bins (on by default).
+    EXPECT_EQ(capped["cache"]["usable_samples"], 40000) << capped.dump();
+    EXPECT_EQ(capped["cache"]["early_use_min_samples"], 256) << capped.dump();
+    EXPECT_EQ(run(scene + " --res 8x8 --spp 4 --rrs adrrs --cache-early-use 0 " +
+                  "--cache-usable-samples 5000"),
+              0)
+        << readText(log);
+    const nlohmann::json byCount = nlohmann::json::parse(readText(dir / "x.json"));
+    EXPECT_EQ(byCount["cache"]["early_use_min_samples"], 0) << byCount.dump();
+    EXPECT_EQ(byCount["cache"]["usable_samples"], 5000) << byCount.dump();
     // The cache records whether its medium nodes choose their pooling: adaptively by
     // default where there are media, never without (no medium node to pool).
     EXPECT_EQ(capped["cache"]["medium_bin_pooling"], "off") << capped.dump();
