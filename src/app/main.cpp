@@ -239,8 +239,8 @@ struct CommonOptions {
                "from it (default 40,000, the EARS authors'; a leaf splits at half as many)")
             ->check(integerIn(1, 1LL << 40, "a whole number of samples from 1 to 2^40"));
         app->add_option("--cache-early-use", cacheEarlyUse,
-                        "Fewest samples a statistics-cache bin below the usable count needs "
-                        "to be used before it, once its estimate has predicted its next "
+                        "Fewest samples a statistics-cache bin at surfaces needs to be used "
+                        "below the usable count, once its estimate has predicted its next "
                         "samples better than the coarser node's (default 256; 0: the count "
                         "alone decides, as the EARS authors')")
             ->check(integerIn(0, 1LL << 40, "a whole number of samples from 0 to 2^40"));
