@@ -13,7 +13,7 @@ namespace {
 void appendKind(std::vector<double>& out, const VertexKindCounters& k) {
     out.insert(out.end(),
                {double(k.vertices), k.factorSum, double(k.split), double(k.extraBranches),
-                double(k.killed), k.costSum, double(k.lightSamplesRouletted)});
+                double(k.killed), k.costSum, k.ownCostSum, double(k.lightSamplesRouletted)});
     for (uint64_t v : k.depthVertices) out.push_back(double(v));
     for (double v : k.depthFactorSum) out.push_back(v);
 }
@@ -25,6 +25,7 @@ void readKind(const std::vector<double>& in, size_t& at, VertexKindCounters& k) 
     k.extraBranches = uint64_t(in[at++]);
     k.killed = uint64_t(in[at++]);
     k.costSum = in[at++];
+    k.ownCostSum = in[at++];
     k.lightSamplesRouletted = uint64_t(in[at++]);
     for (uint64_t& v : k.depthVertices) v = uint64_t(in[at++]);
     for (double& v : k.depthFactorSum) v = in[at++];

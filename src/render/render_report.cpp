@@ -51,7 +51,8 @@ nlohmann::json renderStatistics(const Film& film, const RenderRun& run, const Re
 namespace {
 // What the RRS methods did at one kind of vertex; factors and costs are means over the
 // vertices at which a method was consulted (1 and 0 when there were none).
-nlohmann::json kindStatistics(const VertexKindCounters& k, double cameraSamples) {
+// `totalCost`: the render's cost summed over its camera samples.
+nlohmann::json kindStatistics(const VertexKindCounters& k, double cameraSamples, double totalCost) {
     const double n = double(k.vertices);
     nlohmann::json depths = nlohmann::json::array();
     for (int d = 0; d < VertexKindCounters::kDepths; ++d) {
@@ -67,6 +68,8 @@ nlohmann::json kindStatistics(const VertexKindCounters& k, double cameraSamples)
             {"extra_branches", k.extraBranches},
             {"roulette_kills", k.killed},
             {"mean_cost", n > 0 ? k.costSum / n : 0.0},
+            {"own_cost_per_camera_sample", k.ownCostSum / cameraSamples},
+            {"cost_share", totalCost > 0 ? k.ownCostSum / totalCost : 0.0},
             {"light_samples_rouletted_per_camera_sample",
              double(k.lightSamplesRouletted) / cameraSamples},
             {"by_depth", depths}};
@@ -110,8 +113,8 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["roulette_killed_vertices"] = c.killedVertices();
     j["mean_primary_rrs_factor"] =
         c.primaryVertices() ? c.primarySplitSum() / double(c.primaryVertices()) : 1.0;
-    j["rrs_by_kind"] = {{"surface", kindStatistics(c.kinds[0], samples)},
-                        {"medium", kindStatistics(c.kinds[1], samples)}};
+    j["rrs_by_kind"] = {{"surface", kindStatistics(c.kinds[0], samples, run.costSum)},
+                        {"medium", kindStatistics(c.kinds[1], samples, run.costSum)}};
     j["depth_cap_hits"] = c.depthCapHits;
     j["non_finite_samples"] = c.nonFiniteSamples;
     if (c.realScatterEvents || c.nullCollisions || c.majorantSteps || c.workBoundHits) {
@@ -188,8 +191,9 @@ void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
 }
 
 namespace {
-// ", RRS at N surface / M medium vertices: mean factor ..., ... split, ... killed" when the
-// render consulted a method at both kinds of vertex (nothing for surface-only renders).
+// "; per vertex kind: surface ... vertices per camera sample, mean factor ..., ... split,
+// ... killed, ... % of the cost; medium ..." when the render consulted a method at both
+// kinds of vertex (nothing for surface-only renders).
 std::string kindSummary(const nlohmann::json& stats) {
     if (!stats.contains("rrs_by_kind")) return "";
     const auto& kinds = stats["rrs_by_kind"];
@@ -203,7 +207,8 @@ std::string kindSummary(const nlohmann::json& stats) {
         s << sep << kind << " " << k["vertices_per_camera_sample"].get<double>()
           << " vertices per camera sample, mean factor " << k["mean_factor"].get<double>() << ", "
           << k["split_vertices"].get<uint64_t>() << " split, "
-          << k["roulette_kills"].get<uint64_t>() << " killed";
+          << k["roulette_kills"].get<uint64_t>() << " killed, "
+          << 100.0 * k["cost_share"].get<double>() << " % of the cost";
         sep = "; ";
     }
     return s.str();

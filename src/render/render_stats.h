@@ -16,13 +16,19 @@ struct VertexKindCounters {
     uint64_t extraBranches = 0;        // sum of (n - 1) over split vertices: paths added
     uint64_t killed = 0;               // vertices whose path roulette ended (n == 0)
     double costSum = 0;                // sum of the vertices' subtree costs
+    // Sum of the vertices' own costs: their subtree costs less those of the deciding
+    // vertices below them, i.e. the cost of their continuations up to the next deciding
+    // vertex (light samples, the ray to it, delta bounces on the way). Over both kinds,
+    // all a camera sample cost after its first deciding vertex was reached: everything but
+    // the camera ray and any delta bounces before that vertex (render/rrs_vertex.h).
+    double ownCostSum = 0;
     // Light samples from vertices of this kind that the pixel-relative roulette dropped
     // before their shadow rays were traced (render/shadow_roulette.h).
     uint64_t lightSamplesRouletted = 0;
     std::array<uint64_t, kDepths> depthVertices{};
     std::array<double, kDepths> depthFactorSum{};
 
-    void add(int depth, float q, int n, double cost) {
+    void add(int depth, float q, int n, double cost, double ownCost) {
         ++vertices;
         factorSum += q;
         if (n == 0) ++killed;
@@ -31,6 +37,7 @@ struct VertexKindCounters {
             extraBranches += uint64_t(n - 1);
         }
         costSum += cost;
+        ownCostSum += ownCost;
         if (depth >= 1 && depth <= kDepths) {
             ++depthVertices[size_t(depth - 1)];
             depthFactorSum[size_t(depth - 1)] += q;
@@ -43,6 +50,7 @@ struct VertexKindCounters {
         extraBranches += o.extraBranches;
         killed += o.killed;
         costSum += o.costSum;
+        ownCostSum += o.ownCostSum;
         lightSamplesRouletted += o.lightSamplesRouletted;
         for (int d = 0; d < kDepths; ++d) {
             depthVertices[size_t(d)] += o.depthVertices[size_t(d)];

@@ -25,6 +25,9 @@ struct RrsSampleScope {
     double rays = 0;                     // rays traced so far (render_stats.h charges them)
     const TrackingWork* work = nullptr;  // the sample's tracking work, in media
     CostModel model;
+    // The subtree costs of the deciding vertices met so far below the innermost deciding
+    // vertex being traced (rrsVertex's own-cost bookkeeping).
+    double childCost = 0;
 
     // The camera sample's cost so far (render/cost_model.h).
     double cost() const { return work ? model.cost(rays, *work) : rays; }
@@ -55,6 +58,8 @@ inline RrsVertexOutcome rrsVertex(Policy& policy, const VertexContext& ctx, bool
         out.n = out.q == 1.0f ? 1 : stochasticRound(out.q, scope.rng.nextFloat());
     }
     const double costBefore = scope.cost();
+    const double outerChildCost = scope.childCost;
+    if (decides) scope.childCost = 0;
     Rgb sumSq;
     for (int i = 0; i < out.n; ++i) {
         const Rgb c = continuation(out.q);
@@ -63,7 +68,11 @@ inline RrsVertexOutcome rrsVertex(Policy& policy, const VertexContext& ctx, bool
     }
     if (!decides) return out;
     const double cost = scope.cost() - costBefore;
-    scope.counters.kinds[size_t(ctx.kind)].add(ctx.depth, out.q, out.n, cost);
+    // This vertex's own cost is its subtree's less that of the deciding vertices in it; to
+    // the vertex above, the whole subtree is a child's.
+    const double ownCost = cost - scope.childCost;
+    scope.childCost = outerChildCost + cost;
+    scope.counters.kinds[size_t(ctx.kind)].add(ctx.depth, out.q, out.n, cost, ownCost);
     if (scope.factors) scope.factors->add(ctx.depth, out.q);
     if (learns) {
         const Rgb s = toVertexUnits(out.q);

@@ -257,8 +257,9 @@ def scene_section(folder, scene, runs, baseline, index):
     parts.append("<h3>Statistics (means over seeds)</h3><table><tr><th class=l>method</th>"
                  "<th>time (s)</th><th>spp</th><th>Mrays/s</th><th>path length</th>"
                  "<th>paths / camera sample</th><th>primary factor</th>"
-                 "<th>cost / sample</th><th>surface: vertices / factor / split / killed</th>"
-                 "<th>medium: vertices / factor / split / killed</th></tr>")
+                 "<th>cost / sample</th>"
+                 "<th>surface: vertices / factor / split / killed / share of cost</th>"
+                 "<th>medium: vertices / factor / split / killed / share of cost</th></tr>")
     for r in rows:
         rs = r["runs"]
 
@@ -266,10 +267,11 @@ def scene_section(folder, scene, runs, baseline, index):
             return mean((x.get("rrs_by_kind") or {}).get(k, {}).get(field) for x in rs)
 
         def kinds(k):
-            return "%s / %s / %s / %s" % (fmt(kind(k, "vertices_per_camera_sample"), 3),
-                                          fmt(kind(k, "mean_factor"), 3),
-                                          fmt(kind(k, "split_vertices"), 3),
-                                          fmt(kind(k, "roulette_kills"), 3))
+            return "%s / %s / %s / %s / %s" % (fmt(kind(k, "vertices_per_camera_sample"), 3),
+                                               fmt(kind(k, "mean_factor"), 3),
+                                               fmt(kind(k, "split_vertices"), 3),
+                                               fmt(kind(k, "roulette_kills"), 3),
+                                               fmt(kind(k, "cost_share"), 3))
         parts.append("<tr><td class=l>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>"
                      "<td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>" % (
                          esc(r["method"]), fmt(mean(x["seconds"] for x in rs), 4),

@@ -260,9 +260,9 @@ def run_one(suite, scene, scene_path, spec, seed, seconds, reference, ears, out,
 CSV_FIELDS = ["scene", "method", "seed", "budget_seconds", "seconds", "spp", "relmse", "mse",
               "rays_per_second", "rays_per_sample", "mean_cost_per_sample", "mean_path_length",
               "paths_per_camera_sample", "mean_primary_rrs_factor", "surface_vertices",
-              "surface_mean_factor", "surface_split", "surface_killed", "medium_vertices",
-              "medium_mean_factor", "medium_split", "medium_killed", "wall_seconds", "commit",
-              "machine", "date"]
+              "surface_mean_factor", "surface_split", "surface_killed", "surface_cost_share",
+              "medium_vertices", "medium_mean_factor", "medium_split", "medium_killed",
+              "medium_cost_share", "wall_seconds", "commit", "machine", "date"]
 
 
 def flat(result):
@@ -274,6 +274,7 @@ def flat(result):
         row[kind + "_mean_factor"] = k.get("mean_factor")
         row[kind + "_split"] = k.get("split_vertices")
         row[kind + "_killed"] = k.get("roulette_kills")
+        row[kind + "_cost_share"] = k.get("cost_share")
     return row
 
 
