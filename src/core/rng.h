@@ -71,4 +71,10 @@ inline Pcg32 independentSampleRng(uint64_t key, uint64_t index) {
     return Pcg32(mixBits(key ^ indexHash), mixBits(key + 0xd1b54a32d192ed03ULL) ^ indexHash);
 }
 
+// The generator of camera sample `sampleIndex` of pixel `pixelId` (y * film width + x) in a
+// render with `seed`: it depends on nothing else, never on the thread or the tile order.
+inline Pcg32 cameraSampleRng(uint64_t seed, uint64_t pixelId, uint64_t sampleIndex) {
+    return independentSampleRng(mixBits(seed * 0x9e3779b97f4a7c15ULL + pixelId), sampleIndex);
+}
+
 }  // namespace ears

@@ -138,20 +138,12 @@ RenderRun renderPasses(const Scene& scene, const Integrator& integrator, Film& f
                         // never on the thread or the tile order.
                         const uint64_t pixelId =
                             uint64_t(fy) * uint64_t(scene.film.width) + uint64_t(fx);
-                        Pcg32 rng = independentSampleRng(
-                            mixBits(options.seed * 0x9e3779b97f4a7c15ULL + pixelId), sampleIndex);
+                        Pcg32 rng = cameraSampleRng(options.seed, pixelId, sampleIndex);
                         CameraSampleInput in;
                         // Filter importance sampling: the offset comes from the filter
                         // and the sample counts, weighted, for this pixel only.
-                        const Vec2 u = rng.next2D();
-                        FilterSample fs;
-                        Vec2 filmPos(float(fx) + u.x, float(fy) + u.y);
-                        if (!filter.isBox()) {
-                            fs = filter.sample(u);
-                            filmPos = Vec2(float(fx) + 0.5f + fs.offset.x,
-                                           float(fy) + 0.5f + fs.offset.y);
-                        }
-                        in.ray = camera.generateRay(filmPos);
+                        const PixelSample fs = filter.samplePixel(fx, fy, rng.next2D());
+                        in.ray = camera.generateRay(fs.filmPosition);
                         in.wantAuxiliary = options.auxiliary;
                         in.recordFactors = options.recordFactors;
                         const Rgb estimate = options.pixelEstimate ? options.pixelEstimate->at(x, y)

@@ -32,6 +32,12 @@ struct FilterSample {
     float weight = 1.0f;  // f / (pdf * integral of f); negative in negative lobes
 };
 
+// Where a camera sample of a pixel lands on the film, and the weight of its radiance.
+struct PixelSample {
+    Vec2 filmPosition;
+    float weight = 1.0f;
+};
+
 class PixelFilter {
 public:
     // Throws std::invalid_argument on an unknown type or parameters out of range.
@@ -44,6 +50,13 @@ public:
     double eval(double x) const;
     // Draws an offset from two uniform numbers in [0, 1).
     FilterSample sample(Vec2 u) const;
+    // A camera sample of pixel (x, y) from two uniform numbers: uniform over the pixel with
+    // weight 1 for the box filter, else the pixel centre plus an offset from sample().
+    PixelSample samplePixel(int x, int y, Vec2 u) const {
+        if (isBox()) return {Vec2(float(x) + u.x, float(y) + u.y), 1.0f};
+        const FilterSample fs = sample(u);
+        return {Vec2(float(x) + 0.5f + fs.offset.x, float(y) + 0.5f + fs.offset.y), fs.weight};
+    }
     // Density of one axis' offset (what sample() draws from), for tests.
     double axisPdf(double x) const;
 

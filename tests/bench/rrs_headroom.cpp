@@ -163,20 +163,12 @@ int main(int argc, char** argv) {
                         const Rgb scale = relativeErrorScale(reference.at(x, y));
                         double sum[3] = {0, 0, 0}, sumSq[3] = {0, 0, 0}, within = 0;
                         for (int k = 0; k < spp; ++k) {
-                            Pcg32 rng = independentSampleRng(
-                                mixBits(seed * 0x9e3779b97f4a7c15ULL +
-                                        uint64_t(y) * uint64_t(width) + uint64_t(x)),
-                                uint64_t(k));
-                            const Vec2 u = rng.next2D();
-                            FilterSample fs;
-                            Vec2 filmPos(float(x) + u.x, float(y) + u.y);
-                            if (!filter.isBox()) {
-                                fs = filter.sample(u);
-                                filmPos = Vec2(float(x) + 0.5f + fs.offset.x,
-                                               float(y) + 0.5f + fs.offset.y);
-                            }
+                            // The camera samples of a render with this seed.
+                            Pcg32 rng = cameraSampleRng(
+                                seed, uint64_t(y) * uint64_t(width) + uint64_t(x), uint64_t(k));
+                            const PixelSample fs = filter.samplePixel(x, y, rng.next2D());
                             CameraSampleInput in;
-                            in.ray = camera.generateRay(filmPos);
+                            in.ray = camera.generateRay(fs.filmPosition);
                             in.relativeScale = scale;
                             tlsSplit = SplitRecord{};
                             CameraSampleResult s = integrator->sample(in, rng, counters);
