@@ -106,6 +106,7 @@ private:
 struct Totals {
     double cost = 0, subtreeCost = 0;
     uint64_t samples = 0, splitSamples = 0;
+    uint64_t nonFinite = 0;  // camera samples with a NaN or infinite channel, counted as 0
 };
 
 }  // namespace
@@ -173,10 +174,12 @@ int main(int argc, char** argv) {
                             tlsSplit = SplitRecord{};
                             CameraSampleResult s = integrator->sample(in, rng, counters);
                             s.radiance *= fs.weight;
+                            if (!s.radiance.isFinite()) {
+                                ++t.nonFinite;
+                                s.radiance = Rgb(0.0f);
+                            }
                             for (int c = 0; c < 3; ++c) {
-                                const double v = std::isfinite(s.radiance[c])
-                                                     ? double(s.radiance[c]) * scale[c]
-                                                     : 0.0;
+                                const double v = double(s.radiance[c]) * scale[c];
                                 sum[c] += v;
                                 sumSq[c] += v * v;
                             }
@@ -203,6 +206,7 @@ int main(int argc, char** argv) {
             all.subtreeCost += t.subtreeCost;
             all.samples += t.samples;
             all.splitSamples += t.splitSamples;
+            all.nonFinite += t.nonFinite;
         }
         const PrefixVarianceEstimate e =
             estimatePrefixVariance(std::move(pixelVariances), branches);
@@ -221,6 +225,7 @@ int main(int argc, char** argv) {
         out["split_depth"] = splitDepth;
         out["seed"] = seed;
         out["split_samples_fraction"] = double(all.splitSamples) / samples;
+        out["non_finite_samples"] = all.nonFinite;
         out["variance_with_split"] = e.splitVariance;
         out["v1"] = v1;
         out["v1_standard_error"] = e.v1StandardError;
