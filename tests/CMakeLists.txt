@@ -48,6 +48,10 @@ if(EARS_PYTHON3)
            COMMAND ${EARS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_suite.py)
   set_tests_properties(bench.smoke_suite PROPERTIES LABELS bench TIMEOUT 600
                        ENVIRONMENT EARS_BINARY=${PROJECT_BINARY_DIR}/ears)
+  # The arithmetic of tests/bench/headroom_table.py.
+  add_test(NAME bench.headroom_table
+           COMMAND ${EARS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_headroom_table.py)
+  set_tests_properties(bench.headroom_table PROPERTIES LABELS bench TIMEOUT 60)
   # The report in headless Chromium; skipped (exit 77) when Chromium is not installed
   # (scripts/install-deps.sh --with-chromium).
   add_test(NAME bench.report_in_browser
