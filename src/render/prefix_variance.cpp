@@ -11,8 +11,10 @@ double continuationSampleVariance(const Rgb& sum, const Rgb& sumSq, int n, const
     for (int c = 0; c < 3; ++c) {
         const double t = double(weight[c]);
         const double mean = double(sum[c]) / n;
-        // Clamped: rounding can leave a tiny negative for n equal contributions.
-        const double variance = std::max(0.0, (double(sumSq[c]) - n * mean * mean) / (n - 1));
+        // Clamped: rounding can leave a tiny negative for n equal contributions. Written so
+        // that a NaN stays NaN, for the caller to see.
+        const double raw = (double(sumSq[c]) - n * mean * mean) / (n - 1);
+        const double variance = raw < 0 ? 0.0 : raw;
         w += t * t * variance;
     }
     return w / 3.0;

@@ -18,9 +18,10 @@ struct VertexKindCounters {
     double costSum = 0;                // sum of the vertices' subtree costs
     // Sum of the vertices' own costs: their subtree costs less those of the deciding
     // vertices below them, i.e. the cost of their continuations up to the next deciding
-    // vertex (light samples, the ray to it, delta bounces on the way). Over both kinds,
-    // all a camera sample cost after its first deciding vertex was reached: everything but
-    // the camera ray and any delta bounces before that vertex (render/rrs_vertex.h).
+    // vertex (light samples, the ray to it, delta bounces and null-boundary crossings on
+    // the way). Over both kinds, all a camera sample cost after it reached its first
+    // deciding vertex: everything but the camera ray and whatever it traced before that
+    // vertex, or all of it for a sample that met none (render/rrs_vertex.h).
     double ownCostSum = 0;
     // Light samples from vertices of this kind that the pixel-relative roulette dropped
     // before their shadow rays were traced (render/shadow_roulette.h).

@@ -4,17 +4,19 @@
 // Every RRS method here decides first at the first smooth vertex of depth >= 2 (ADRRS, and
 // EARS by default; docs/rrs.md). What the path did before that vertex (the camera ray, the
 // first vertex's light sample and direction, the tracking to the second vertex) is the
-// same whatever the method, and so is the expectation of everything after it given that
-// prefix: each method is unbiased given the prefix. So for every method
+// same whatever the method, but for the rule by which light samples roulette their shadow
+// walks: here the learning methods', relative to the pixel (the reference). And each
+// method is unbiased given that prefix. So for every method with that rule
 //     V >= V1 = Var(E[estimate | prefix])   and   C >= C1 = the prefix's rays,
 // and the efficiency 1 / (V C) of any RRS is at most 1 / (V1 C1) (a loose bound: reaching
 // V1 takes infinitely many continuations).
 //
 // V1 is measured by splitting every camera sample into n continuations at that vertex
-// (classic RR after it, on each continuation's own throughput; render/prefix_variance.h has
-// the estimator). Variances are relative to a reference image, as relMSE (image_error).
-// The tool also reports one continuation's variance E[w] and rays C2, so V1's share of the
-// unsplit variance, V1 + E[w], and the prefix's share of the unsplit rays, C1 + C2.
+// (render/prefix_variance.h has the estimator). After it, classic RR and the shadow-walk
+// roulette read each continuation's own weight, as on an unsplit path. Variances are
+// relative to a reference image, as relMSE (image_error). The tool also reports one
+// continuation's variance E[w] and rays C2, so V1's share of the unsplit variance,
+// V1 + E[w], and the prefix's share of the unsplit rays, C1 + C2.
 //
 //   rrs_headroom scene.xml reference.exr [--spp K] [--branches N] [--split-depth D]
 //                [--seed S] [--threads T]
@@ -55,7 +57,11 @@ namespace {
 struct SplitRecord {
     bool split = false;     // the split vertex has been met
     bool recorded = false;  // its continuations' statistics arrived
+    // The split vertex, to tell its record() from those of the vertices in its subtree
+    // (a pass-through keeps the depth, so a vertex inside may share it).
     int depth = 0;
+    Vec3 position;
+    VertexKind kind = VertexKind::Surface;
     double withinVariance = 0;  // w: one continuation's relative variance, estimated
     double subtreeCost = 0;     // the rays of its n continuations
 };
@@ -72,25 +78,36 @@ public:
     std::string name() const override { return "split-once"; }
     bool learns() const override { return true; }
     // Shadow walks roulette as the learning methods' do after pre-training, relative to the
-    // pixel (here the reference), so that the prefix's light sample is theirs.
+    // pixel (here the reference), so that the prefix's light sample is theirs. After the
+    // split each continuation's weight carries the split's 1 / n, so the edge is divided by
+    // n: a continuation's light samples then roulette as an unsplit path's would.
     bool needsPixelEstimate() const override { return true; }
-    float shadowRouletteEdge(VertexKind) const override { return float(WeightWindow{}.lower); }
+    float shadowRouletteEdge(VertexKind) const override {
+        const float edge = float(WeightWindow{}.lower);
+        return tlsSplit.split ? edge / float(branches_) : edge;
+    }
     float factor(const VertexContext& ctx) const override {
         if (!tlsSplit.split && ctx.depth >= splitDepth_ && ctx.smooth) {
             tlsSplit.split = true;
             tlsSplit.depth = ctx.depth;
+            tlsSplit.position = ctx.position;
+            tlsSplit.kind = ctx.kind;
             return float(branches_);
         }
-        if (!tlsSplit.split || ctx.depth <= tlsSplit.depth) return classic_.factor(ctx);
-        // Classic RR on the continuation's own weight: its throughput carries the split's
-        // 1 / n, which would otherwise make classic roulette every continuation hard.
+        if (!tlsSplit.split) return classic_.factor(ctx);
+        // Before the split the camera sample is one path, so every vertex after it is in
+        // the split's subtree. Classic RR there reads the continuation's own weight: its
+        // throughput carries the split's 1 / n, which would otherwise make classic roulette
+        // every continuation hard.
         VertexContext own = ctx;
         own.throughput = ctx.throughput * float(branches_);
         return classic_.factor(own);
     }
     void record(const VertexContext& ctx, const Rgb& lrSum, const Rgb& lrSumSq, double cost,
                 int n) override {
-        if (!tlsSplit.split || tlsSplit.recorded || ctx.depth != tlsSplit.depth) return;
+        if (!tlsSplit.split || tlsSplit.recorded || ctx.depth != tlsSplit.depth ||
+            ctx.kind != tlsSplit.kind || !(ctx.position == tlsSplit.position))
+            return;
         tlsSplit.recorded = true;
         tlsSplit.subtreeCost = cost;
         // Contributions relative to the reference: relativeWeight x Lr per channel. n < 2:
@@ -106,7 +123,9 @@ private:
 struct Totals {
     double cost = 0, subtreeCost = 0;
     uint64_t samples = 0, splitSamples = 0;
-    uint64_t nonFinite = 0;  // camera samples with a NaN or infinite channel, counted as 0
+    // Camera samples whose estimate the integrator found non-finite (it counts them as 0),
+    // or whose w is: their w is left out.
+    uint64_t nonFinite = 0;
 };
 
 }  // namespace
@@ -172,12 +191,12 @@ int main(int argc, char** argv) {
                             in.ray = camera.generateRay(fs.filmPosition);
                             in.relativeScale = scale;
                             tlsSplit = SplitRecord{};
+                            const uint64_t nonFiniteBefore = counters.nonFiniteSamples;
                             CameraSampleResult s = integrator->sample(in, rng, counters);
                             s.radiance *= fs.weight;
-                            if (!s.radiance.isFinite()) {
-                                ++t.nonFinite;
-                                s.radiance = Rgb(0.0f);
-                            }
+                            const bool finite = counters.nonFiniteSamples == nonFiniteBefore &&
+                                                std::isfinite(tlsSplit.withinVariance);
+                            if (!finite) ++t.nonFinite;
                             for (int c = 0; c < 3; ++c) {
                                 const double v = double(s.radiance[c]) * scale[c];
                                 sum[c] += v;
@@ -190,7 +209,9 @@ int main(int argc, char** argv) {
                                 t.subtreeCost += tlsSplit.subtreeCost;
                                 // The filter weight scales the whole estimate, continuations
                                 // included (1 for a box filter).
-                                within += tlsSplit.withinVariance * double(fs.weight * fs.weight);
+                                if (finite)
+                                    within +=
+                                        tlsSplit.withinVariance * double(fs.weight * fs.weight);
                             }
                         }
                         double var = 0;

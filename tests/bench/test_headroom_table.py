@@ -30,6 +30,22 @@ class HeadroomTableTest(unittest.TestCase):
         t = headroom_table.table(1.0, 1.0, {"a": (2.0, 2.0)}, "a", {"a": 6.0})
         self.assertEqual(t["needed_gain"]["6x a"], math.inf)
 
+    def test_the_range_widens_near_a_goals_limit(self):
+        # 3x of V C = 4 leaves sqrt(4/3) - 1 = 0.155 above sqrt(V1 C1): moving V1 by 0.02
+        # moves the needed product by about 13 %, while the 2x goal moves by about 5 %.
+        t = headroom_table.table(1.0, 1.0, {"a": (2.0, 2.0)}, "a", {"a": 3.0}, 0.01)
+        low, high = t["needed_gain_range"]["3x a"]
+        self.assertLess(low, t["needed_gain"]["3x a"])
+        self.assertGreater(high, t["needed_gain"]["3x a"])
+        self.assertGreater(high / low, 1.2)
+        t2 = headroom_table.table(1.0, 1.0, {"a": (2.0, 2.0)}, "a", {"a": 2.0}, 0.01)
+        low2, high2 = t2["needed_gain_range"]["2x a"]
+        self.assertLess(high2 / low2, high / low)
+
+    def test_a_method_below_the_prefix_is_an_error(self):
+        with self.assertRaises(ValueError):
+            headroom_table.table(1.0, 1.0, {"a": (0.5, 2.0)}, "a", {})
+
     def test_a_method_with_a_better_continuation_shows_its_gain(self):
         t = headroom_table.table(1.0, 1.0, {"a": (3.0, 3.0), "b": (2.0, 3.0)}, "a", {})
         self.assertAlmostEqual(t["methods"]["b"]["continuation_gain_over_baseline"], 2.0)

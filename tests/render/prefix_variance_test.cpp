@@ -21,20 +21,19 @@ TEST(PrefixVariance, ContinuationSampleVarianceIsTheWeightedSampleVarianceMeanOv
     EXPECT_EQ(continuationSampleVariance(sum, sumSq, 1, weight), 0.0);  // no spread to read
 }
 
-// Prefix X = a_p * Exp(1) per camera sample; each of n continuations contributes X / p with
+// Prefix X = a * Exp(1) per camera sample; each of n continuations contributes X / p with
 // probability p and 0 otherwise (rare and bright, mean X). The estimate X + mean(c) has
-// E[estimate | X] = 2 X, so V1 = Var(2 X) = 4 a_p^2 exactly, while the estimate's own
-// variance adds E[X^2] (1 / p - 1) / n = 2 a_p^2 (1 / p - 1) / n.
+// E[estimate | X] = 2 X, so V1 = Var(2 X) = 4 a^2 exactly, while the estimate's own
+// variance adds E[X^2] (1 / p - 1) / n = 2 a^2 (1 / p - 1) / n. One a for every pixel, so
+// that the spread over pixels is the estimator's alone.
 TEST(PrefixVariance, RecoversTheKnownPrefixVarianceFromASyntheticSplit) {
     const int pixels = 4000, samples = 16, n = 4;
-    const double p = 0.2;
+    const double p = 0.2, a = 1.3;
+    const double truth = 4 * a * a, naive = truth + 2 * a * a * (1 / p - 1) / n;
     Pcg32 rng(0x9e11, 3);
     std::vector<PixelSplitVariance> measured(pixels);
-    double truth = 0, naiveExpected = 0;
+    double varianceSum = 0, varianceSquares = 0;
     for (int i = 0; i < pixels; ++i) {
-        const double a = 0.5 + 1.5 * double(i % 7) / 6.0;
-        truth += 4 * a * a;
-        naiveExpected += 4 * a * a + 2 * a * a * (1 / p - 1) / n;
         double sum = 0, sumSq = 0, within = 0;
         for (int k = 0; k < samples; ++k) {
             const double x = -a * std::log(1.0 - double(rng.nextFloat()));
@@ -49,19 +48,24 @@ TEST(PrefixVariance, RecoversTheKnownPrefixVarianceFromASyntheticSplit) {
             sumSq += estimate * estimate;
             within += continuationSampleVariance(cSum, cSumSq, n, Rgb(1.0f));
         }
-        measured[size_t(i)] = {(sumSq - sum * sum / samples) / (samples - 1), within / samples};
+        const double variance = (sumSq - sum * sum / samples) / (samples - 1);
+        measured[size_t(i)] = {variance, within / samples};
+        varianceSum += variance;
+        varianceSquares += variance * variance;
     }
-    truth /= pixels;
-    naiveExpected /= pixels;
     const PrefixVarianceEstimate e = estimatePrefixVariance(measured, n, 0.0);
     ASSERT_EQ(e.pixels, size_t(pixels));
     ASSERT_GT(e.v1StandardError, 0.0);
     // A 4-sigma z-test of V1 against the exact value, with the estimator's own error.
     EXPECT_NEAR(e.v1, truth, 4 * e.v1StandardError);
-    // The correction matters: the estimate's variance alone is off by half the truth here
-    // (2 a_p^2 of 4 a_p^2), many standard errors.
-    EXPECT_GT(e.splitVariance - truth, 8 * e.v1StandardError);
-    EXPECT_NEAR(e.splitVariance, naiveExpected, 4 * e.v1StandardError);
+    // The uncorrected variance, with its own standard error, is the naive value, half the
+    // truth (2 a^2 of 4 a^2) above it: the correction matters by many standard errors.
+    const double meanVariance = varianceSum / pixels;
+    const double varianceError =
+        std::sqrt((varianceSquares / pixels - meanVariance * meanVariance) / (pixels - 1));
+    EXPECT_NEAR(e.splitVariance, meanVariance, 1e-9 * meanVariance);
+    EXPECT_NEAR(e.splitVariance, naive, 4 * varianceError);
+    EXPECT_GT(e.splitVariance - truth, 8 * varianceError);
 }
 
 TEST(PrefixVariance, DiscardsThePixelsOfLargestVariance) {

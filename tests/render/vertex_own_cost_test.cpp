@@ -64,6 +64,49 @@ TEST(VertexOwnCost, OwnCostsCountEveryRayOnceAtTheDecidingVertexAboveIt) {
     EXPECT_DOUBLE_EQ(scope.childCost, 12.0);  // what the sample cost after its prefix
 }
 
+// A deciding vertex reached through a delta vertex: the delta vertex's rays belong to the
+// deciding vertex above it, the inner deciding vertex's to itself.
+TEST(VertexOwnCost, ADecidingVertexBelowADeltaVertexKeepsItsOwnCost) {
+    Pcg32 rng(5, 6);
+    RenderCounters counters;
+    RrsSampleScope scope(rng, counters);
+    FixedFactors policy;
+    VertexContext surface, medium;
+    surface.kind = VertexKind::Surface;
+    medium.kind = VertexKind::Medium;
+    const auto none = [](float) { return Rgb(1.0f); };
+    // Surface vertex split in two; each continuation traces 1 ray to a delta vertex, which
+    // traces 3 to a medium vertex, whose continuation traces 2.
+    rrsVertex(
+        policy, surface, true, false, 1e9, scope,
+        [&](float) {
+            scope.rays += 1;
+            rrsVertex(
+                policy, surface, false, false, 1e9, scope,
+                [&](float) {
+                    scope.rays += 3;
+                    rrsVertex(
+                        policy, medium, true, false, 1e9, scope,
+                        [&](float) {
+                            scope.rays += 2;
+                            return Rgb(0.0f);
+                        },
+                        none);
+                    return Rgb(0.0f);
+                },
+                none);
+            return Rgb(0.0f);
+        },
+        none);
+    const VertexKindCounters& s = counters.kinds[size_t(VertexKind::Surface)];
+    const VertexKindCounters& m = counters.kinds[size_t(VertexKind::Medium)];
+    EXPECT_EQ(s.vertices, 1u);
+    EXPECT_EQ(m.vertices, 2u);
+    EXPECT_DOUBLE_EQ(s.ownCostSum, 8.0);  // (1 + 3) per continuation
+    EXPECT_DOUBLE_EQ(m.ownCostSum, 4.0);
+    EXPECT_DOUBLE_EQ(s.ownCostSum + m.ownCostSum, scope.rays);
+}
+
 // Inside a closed diffuse sphere every camera ray ends at a deciding vertex, so the surface
 // vertices' own costs are everything but the camera rays, with splitting and roulette.
 const char* kClosedSphere = R"(
