@@ -4,6 +4,8 @@
 // the path's first deciding vertex, each ray counted once.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "render/rrs_vertex.h"
 #include "render_test_util.h"
 
@@ -18,42 +20,41 @@ struct FixedFactors {
     void record(const VertexContext&, const Rgb&, const Rgb&, double, int) {}
 };
 
-TEST(VertexOwnCost, OwnCostsCountEveryRayOnceAtTheDecidingVertexAboveIt) {
-    Pcg32 rng(3, 4);
+// A hand-built splitting tree: vertex(ctx, decides, rays, inner) is one vertex whose every
+// continuation traces `rays` rays and then runs `inner` (the vertices below, if any).
+class VertexOwnCostTree : public ::testing::Test {
+protected:
+    VertexOwnCostTree() : scope(rng, counters) {
+        surface.kind = VertexKind::Surface;
+        medium.kind = VertexKind::Medium;
+    }
+    void vertex(const VertexContext& ctx, bool decides, double rays,
+                const std::function<void()>& inner = {}) {
+        rrsVertex(
+            policy, ctx, decides, false, 1e9, scope,
+            [&](float) {
+                scope.rays += rays;
+                if (inner) inner();
+                return Rgb(0.0f);
+            },
+            [](float) { return Rgb(1.0f); });
+    }
+    const VertexKindCounters& kind(VertexKind k) const { return counters.kinds[size_t(k)]; }
+
+    Pcg32 rng{3, 4};
     RenderCounters counters;
-    RrsSampleScope scope(rng, counters);
+    RrsSampleScope scope;
     FixedFactors policy;
     VertexContext surface, medium;
-    surface.kind = VertexKind::Surface;
-    medium.kind = VertexKind::Medium;
-    medium.depth = 2;
-    const auto none = [](float) { return Rgb(1.0f); };
+};
+
+TEST_F(VertexOwnCostTree, OwnCostsCountEveryRayOnceAtTheDecidingVertexAboveIt) {
     scope.rays = 1;  // the camera ray: before any deciding vertex
     // Surface vertex, two continuations of 1 ray each, each reaching a medium vertex whose
     // continuation traces 2 rays and passes a delta vertex (not deciding) that traces 3.
-    rrsVertex(
-        policy, surface, true, false, 1e9, scope,
-        [&](float) {
-            scope.rays += 1;
-            rrsVertex(
-                policy, medium, true, false, 1e9, scope,
-                [&](float) {
-                    scope.rays += 2;
-                    rrsVertex(
-                        policy, medium, false, false, 1e9, scope,
-                        [&](float) {
-                            scope.rays += 3;
-                            return Rgb(0.0f);
-                        },
-                        none);
-                    return Rgb(0.0f);
-                },
-                none);
-            return Rgb(0.0f);
-        },
-        none);
-    const VertexKindCounters& s = counters.kinds[size_t(VertexKind::Surface)];
-    const VertexKindCounters& m = counters.kinds[size_t(VertexKind::Medium)];
+    vertex(surface, true, 1, [&] { vertex(medium, true, 2, [&] { vertex(medium, false, 3); }); });
+    const VertexKindCounters& s = kind(VertexKind::Surface);
+    const VertexKindCounters& m = kind(VertexKind::Medium);
     EXPECT_EQ(s.vertices, 1u);
     EXPECT_EQ(m.vertices, 2u);  // the delta vertex is not counted
     EXPECT_DOUBLE_EQ(s.costSum, 12.0);
@@ -66,40 +67,12 @@ TEST(VertexOwnCost, OwnCostsCountEveryRayOnceAtTheDecidingVertexAboveIt) {
 
 // A deciding vertex reached through a delta vertex: the delta vertex's rays belong to the
 // deciding vertex above it, the inner deciding vertex's to itself.
-TEST(VertexOwnCost, ADecidingVertexBelowADeltaVertexKeepsItsOwnCost) {
-    Pcg32 rng(5, 6);
-    RenderCounters counters;
-    RrsSampleScope scope(rng, counters);
-    FixedFactors policy;
-    VertexContext surface, medium;
-    surface.kind = VertexKind::Surface;
-    medium.kind = VertexKind::Medium;
-    const auto none = [](float) { return Rgb(1.0f); };
+TEST_F(VertexOwnCostTree, ADecidingVertexBelowADeltaVertexKeepsItsOwnCost) {
     // Surface vertex split in two; each continuation traces 1 ray to a delta vertex, which
     // traces 3 to a medium vertex, whose continuation traces 2.
-    rrsVertex(
-        policy, surface, true, false, 1e9, scope,
-        [&](float) {
-            scope.rays += 1;
-            rrsVertex(
-                policy, surface, false, false, 1e9, scope,
-                [&](float) {
-                    scope.rays += 3;
-                    rrsVertex(
-                        policy, medium, true, false, 1e9, scope,
-                        [&](float) {
-                            scope.rays += 2;
-                            return Rgb(0.0f);
-                        },
-                        none);
-                    return Rgb(0.0f);
-                },
-                none);
-            return Rgb(0.0f);
-        },
-        none);
-    const VertexKindCounters& s = counters.kinds[size_t(VertexKind::Surface)];
-    const VertexKindCounters& m = counters.kinds[size_t(VertexKind::Medium)];
+    vertex(surface, true, 1, [&] { vertex(surface, false, 3, [&] { vertex(medium, true, 2); }); });
+    const VertexKindCounters& s = kind(VertexKind::Surface);
+    const VertexKindCounters& m = kind(VertexKind::Medium);
     EXPECT_EQ(s.vertices, 1u);
     EXPECT_EQ(m.vertices, 2u);
     EXPECT_DOUBLE_EQ(s.ownCostSum, 8.0);  // (1 + 3) per continuation
