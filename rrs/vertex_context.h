@@ -12,6 +12,11 @@ namespace ears {
 
 enum class VertexKind { Surface, Medium };
 
+// "surface" or "medium": the kind's name in the JSON and in file names.
+inline const char* vertexKindName(VertexKind kind) {
+    return kind == VertexKind::Surface ? "surface" : "medium";
+}
+
 // A cache slot belongs to one vertex: a copy of a VertexContext is usually made to describe
 // another vertex (a changed position or kind), so copies start without a slot and look
 // theirs up again.

@@ -30,26 +30,33 @@ void Film::addAuxiliary(int x, int y, const Rgb& albedo, const Vec3& normal) {
     }
 }
 
+namespace {
+constexpr size_t kFactorsPerPixel = DepthFactorSums::kKinds * DepthFactorSums::kDepths;
+}
+
 void Film::enableFactorMaps() {
-    const size_t n = size_t(width_) * size_t(height_) * DepthFactorSums::kDepths;
+    const size_t n = size_t(width_) * size_t(height_) * kFactorsPerPixel;
     factorSum_.assign(n, 0.0f);
     factorCount_.assign(n, 0.0f);
 }
 
 void Film::addFactors(int x, int y, const DepthFactorSums& f) {
-    const size_t base = index(x, y) * DepthFactorSums::kDepths;
-    for (int d = 0; d < DepthFactorSums::kDepths; ++d) {
-        factorSum_[base + d] += f.sum[d];
-        factorCount_[base + d] += f.count[d];
-    }
+    float* sum = &factorSum_[index(x, y) * kFactorsPerPixel];
+    float* count = &factorCount_[index(x, y) * kFactorsPerPixel];
+    for (int k = 0; k < DepthFactorSums::kKinds; ++k)
+        for (int d = 0; d < DepthFactorSums::kDepths; ++d) {
+            *sum++ += f.sum[k][d];
+            *count++ += f.count[k][d];
+        }
 }
 
-Image Film::factorMap(int depth) const {
+Image Film::factorMap(VertexKind kind, int depth) const {
     Image img(width_, height_);
     for (auto& p : img.pixels()) p = Rgb(1.0f);
     if (factorSum_.empty() || depth < 1 || depth > DepthFactorSums::kDepths) return img;
+    const size_t offset = size_t(kind) * DepthFactorSums::kDepths + size_t(depth - 1);
     for (size_t i = 0; i < count_.size(); ++i) {
-        const size_t k = i * DepthFactorSums::kDepths + size_t(depth - 1);
+        const size_t k = i * kFactorsPerPixel + offset;
         if (factorCount_[k] > 0) img.pixels()[i] = Rgb(factorSum_[k] / factorCount_[k]);
     }
     return img;

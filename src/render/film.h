@@ -26,12 +26,14 @@ public:
 
     void addSample(int x, int y, const Rgb& L);
     void addAuxiliary(int x, int y, const Rgb& albedo, const Vec3& normal);
-    // Per-pixel mean RRS factor at depths 1..3 (the paper's Fig. 1 maps); off by default.
+    // Per-pixel mean RRS factor at depths 1..3 per vertex kind (the paper's Fig. 1 maps);
+    // off by default.
     void enableFactorMaps();
     bool hasFactorMaps() const { return !factorSum_.empty(); }
     void addFactors(int x, int y, const DepthFactorSums& f);
-    // Mean factor at `depth` (1..3) per pixel; 1 where no vertex of that depth was seen.
-    Image factorMap(int depth) const;
+    // Mean factor of the `kind` vertices at `depth` (1..3) per pixel; 1 where the pixel saw
+    // no such vertex.
+    Image factorMap(VertexKind kind, int depth) const;
 
     uint64_t sampleCount(int x, int y) const { return count_[index(x, y)]; }
     Image mean() const;
@@ -53,7 +55,7 @@ private:
     std::vector<double> sum_, sumSq_;  // 3 per pixel (sumSq_ empty without variance)
     std::vector<uint64_t> count_;
     std::vector<float> albedo_, normal_;          // 3 per pixel, summed
-    std::vector<float> factorSum_, factorCount_;  // DepthFactorSums::kDepths per pixel
+    std::vector<float> factorSum_, factorCount_;  // kKinds x kDepths per pixel
 };
 
 }  // namespace ears

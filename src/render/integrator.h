@@ -11,6 +11,7 @@
 #include "render/cost_model.h"
 #include "render/light_sampling.h"
 #include "render/render_stats.h"
+#include "rrs/vertex_context.h"
 
 namespace ears {
 
@@ -27,15 +28,18 @@ struct CameraSampleInput {
     bool recordFactors = false;  // sum the RRS factors of depth-1..3 vertices (false-colour maps)
 };
 
-// Per camera sample sums of the RRS factors q met at depths 1, 2 and 3.
+// Per camera sample sums of the RRS factors q met at depths 1, 2 and 3, per vertex kind
+// (surface and medium vertices get maps of their own).
 struct DepthFactorSums {
     static constexpr int kDepths = 3;
-    float sum[kDepths] = {0, 0, 0};
-    float count[kDepths] = {0, 0, 0};
-    void add(int depth, float q) {
+    static constexpr int kKinds = 2;  // indexed by VertexKind
+    // [kind][depth - 1]
+    float sum[kKinds][kDepths] = {};
+    float count[kKinds][kDepths] = {};
+    void add(VertexKind kind, int depth, float q) {
         if (depth >= 1 && depth <= kDepths) {
-            sum[depth - 1] += q;
-            count[depth - 1] += 1;
+            sum[size_t(kind)][depth - 1] += q;
+            count[size_t(kind)][depth - 1] += 1;
         }
     }
 };

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/log.h"
 #include "render/image_metrics.h"
 #include "rrs/policy_factory.h"
@@ -10,9 +11,36 @@
 
 namespace ears {
 
+std::string comparedMethodName(const ComparisonOptions& options, const std::string& method) {
+    SessionOptions session = options.session;
+    session.rrs = method;
+    return canonicalRrsName(sessionRrsName(session, method));
+}
+
+void checkComparedMethods(const ComparisonOptions& options) {
+    // --rrs-surface and --rrs-medium apply to every method: with both, or with one that
+    // makes two methods the same pair, two rows would render the same thing, and the
+    // second's files would replace the first's.
+    std::vector<std::pair<std::string, std::string>> seen;  // (method, what it renders)
+    for (const std::string& method : options.methods) {
+        const std::string name = comparedMethodName(options, method);
+        for (const auto& [other, otherName] : seen)
+            if (otherName == name)
+                throw InputError("compare: --methods " + other + " and " + method +
+                                 " would both render " + name +
+                                 (options.session.rrsSurface || options.session.rrsMedium
+                                      ? " (--rrs-surface and --rrs-medium apply to every "
+                                        "method; give per-kind pairs in --methods instead)"
+                                      : "") +
+                                 "; name each method once");
+        seen.emplace_back(method, name);
+    }
+}
+
 std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& reference,
                                           const ComparisonOptions& options,
                                           const std::atomic<bool>* cancel) {
+    checkComparedMethods(options);
     std::vector<ComparisonRow> rows;
     for (const std::string& method : options.methods) {
         if (cancel && cancel->load()) break;
@@ -50,9 +78,7 @@ std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& refer
                      falseColorError(relativeErrorImage(r.images.color, reference)));
         }
     }
-    SessionOptions baseSession = options.session;
-    baseSession.rrs = options.baseline;
-    const std::string baseline = canonicalRrsName(sessionRrsName(baseSession, options.baseline));
+    const std::string baseline = comparedMethodName(options, options.baseline);
     const ComparisonRow* base = rows.empty() ? nullptr : &rows.front();
     for (const ComparisonRow& r : rows)
         if (r.method == baseline) base = &r;

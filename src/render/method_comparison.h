@@ -39,7 +39,14 @@ struct ComparisonOptions {
     std::vector<double> checkpoints;   // seconds: relMSE over time
 };
 
-// Renders the scene once per method and measures relMSE against `reference`. Speed-up is
+// What `method` renders in the comparison: the method with the session's --rrs-surface and
+// --rrs-medium applied, canonical.
+std::string comparedMethodName(const ComparisonOptions& options, const std::string& method);
+// Throws InputError if two of the methods would render the same thing.
+void checkComparedMethods(const ComparisonOptions& options);
+
+// Renders the scene once per method (after checkComparedMethods) and measures relMSE
+// against `reference`. Speed-up is
 // the inverse ratio of relMSE x seconds (so equal-time and equal-spp runs are both fair).
 std::vector<ComparisonRow> compareMethods(const Scene& scene, const Image& reference,
                                           const ComparisonOptions& options,

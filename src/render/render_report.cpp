@@ -113,8 +113,9 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
     j["roulette_killed_vertices"] = c.killedVertices();
     j["mean_primary_rrs_factor"] =
         c.primaryVertices() ? c.primarySplitSum() / double(c.primaryVertices()) : 1.0;
-    j["rrs_by_kind"] = {{"surface", kindStatistics(c.kinds[0], samples, run.costSum)},
-                        {"medium", kindStatistics(c.kinds[1], samples, run.costSum)}};
+    j["rrs_by_kind"] = {
+        {vertexKindName(VertexKind::Surface), kindStatistics(c.kinds[0], samples, run.costSum)},
+        {vertexKindName(VertexKind::Medium), kindStatistics(c.kinds[1], samples, run.costSum)}};
     j["depth_cap_hits"] = c.depthCapHits;
     j["non_finite_samples"] = c.nonFiniteSamples;
     if (c.realScatterEvents || c.nullCollisions || c.majorantSteps || c.workBoundHits) {
@@ -126,6 +127,14 @@ nlohmann::json renderStatistics(int width, int height, double minSpp, double max
                       {"work_bound_hits", c.workBoundHits}};
     }
     return j;
+}
+
+std::string FactorMap::name() const {
+    return std::string(vertexKindName(kind)) + "_d" + std::to_string(depth);
+}
+
+std::string FactorMap::layerName() const {
+    return std::string("rrs_factor_") + vertexKindName(kind) + "_depth" + std::to_string(depth);
 }
 
 Image falseColorFactors(const Image& factors) {
@@ -172,10 +181,9 @@ void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
     if (!images.normal.empty()) layers.push_back({"normal", &images.normal});
     if (!images.variance.empty()) layers.push_back({"variance", &images.variance});
     std::vector<std::string> factorNames;
-    for (size_t d = 0; d < images.factorMaps.size(); ++d)
-        factorNames.push_back("rrs_factor_depth" + std::to_string(d + 1));
-    for (size_t d = 0; d < images.factorMaps.size(); ++d)
-        layers.push_back({factorNames[d], &images.factorMaps[d]});
+    for (const FactorMap& map : images.factorMaps) factorNames.push_back(map.layerName());
+    for (size_t i = 0; i < images.factorMaps.size(); ++i)
+        layers.push_back({factorNames[i], &images.factorMaps[i].image});
     // All files under temporary names first, then renamed together: a failure (a full
     // disk) is reported and leaves the previous set of files as it was.
     OutputFileSet files;
@@ -183,9 +191,9 @@ void writeRenderOutputs(const OutputPaths& paths, const RenderImages& images,
         writeExr(temporary, images.color, layers);
     });
     files.write(paths.png, encodePng(images.color));
-    for (size_t d = 0; d < images.factorMaps.size(); ++d)
-        files.write(paths.stem + "_rrs_d" + std::to_string(d + 1) + ".png",
-                    encodePng(falseColorFactors(images.factorMaps[d])));
+    for (const FactorMap& map : images.factorMaps)
+        files.write(paths.stem + "_rrs_" + map.name() + ".png",
+                    encodePng(falseColorFactors(map.image)));
     files.write(paths.json, stats.dump(2) + "\n");
     files.commit();
 }

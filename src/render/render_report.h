@@ -23,15 +23,28 @@ struct ReportContext {
 
 struct OutputPaths {
     std::string exr, png, json;
-    std::string stem;  // for extra files: <stem>_rrs_d1.png ...
+    std::string stem;  // for extra files: <stem>_rrs_surface_d1.png ...
+};
+
+// The mean RRS factor per pixel of one vertex kind at one depth (--rrs-maps).
+struct FactorMap {
+    VertexKind kind;
+    int depth;  // 1, 2 or 3
+    Image image;
+    // "surface_d1", "medium_d3": <stem>_rrs_<name>.png
+    std::string name() const;
+    // "rrs_factor_surface_depth1": the EXR layer
+    std::string layerName() const;
 };
 
 // What a render produced, ready to be written.
 struct RenderImages {
     Image color;
-    Image albedo, normal;           // empty unless requested
-    Image variance;                 // per-pixel variance of one sample; empty unless requested
-    std::vector<Image> factorMaps;  // mean RRS factor at depths 1, 2, 3; empty unless requested
+    Image albedo, normal;  // empty unless requested
+    Image variance;        // per-pixel variance of one sample; empty unless requested
+    // Mean RRS factor at depths 1, 2, 3 of surface vertices, then (scenes with media) of
+    // medium vertices; empty unless requested.
+    std::vector<FactorMap> factorMaps;
 };
 
 // False colour of an RRS factor map: roulette (q < 1) towards red, splitting (q > 1)

@@ -177,6 +177,19 @@ void checkSessionOptions(const Scene& scene, const SessionOptions& options) {
     if (options.seconds && *options.seconds < 0) throw InputError("--time must be positive");
 }
 
+namespace {
+// The surface maps, and the medium maps when the scene has media.
+std::vector<FactorMap> factorMapsOf(const Film& film, bool media) {
+    std::vector<FactorMap> maps;
+    for (const VertexKind kind : {VertexKind::Surface, VertexKind::Medium}) {
+        if (kind == VertexKind::Medium && !media) continue;
+        for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
+            maps.push_back({kind, d, film.factorMap(kind, d)});
+    }
+    return maps;
+}
+}  // namespace
+
 SessionResult runRenderSession(const Scene& scene, const SessionOptions& options,
                                const std::atomic<bool>* cancel) {
     checkSessionOptions(scene, options);
@@ -298,8 +311,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
                 "--variance is not written for learning methods: their image is a "
                 "weighted merge of iterations, not a mean of equal samples");
         if (options.factorMaps && lr.factorFilm)
-            for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
-                result.images.factorMaps.push_back(lr.factorFilm->factorMap(d));
+            result.images.factorMaps = factorMapsOf(*lr.factorFilm, scene.hasMedia());
         const double spp = lr.totalSpp;
         result.stats = renderStatistics(width, height, spp, spp + 1, spp, result.run, ctx);
         result.stats["spp"]["max"] = spp;  // per-pixel counts differ by at most one pass
@@ -402,8 +414,7 @@ SessionResult runRenderSession(const Scene& scene, const SessionOptions& options
         }
         if (options.varianceLayer) result.images.variance = result.film->sampleVariance();
         if (options.factorMaps)
-            for (int d = 1; d <= DepthFactorSums::kDepths; ++d)
-                result.images.factorMaps.push_back(result.film->factorMap(d));
+            result.images.factorMaps = factorMapsOf(*result.film, scene.hasMedia());
         result.stats = renderStatistics(*result.film, result.run, ctx);
         if (group.distributed()) result.stats["processes"] = processes;
     }

@@ -73,7 +73,7 @@ inline RrsVertexOutcome rrsVertex(Policy& policy, const VertexContext& ctx, bool
     const double ownCost = cost - scope.childCost;
     scope.childCost = outerChildCost + cost;
     scope.counters.kinds[size_t(ctx.kind)].add(ctx.depth, out.q, out.n, cost, ownCost);
-    if (scope.factors) scope.factors->add(ctx.depth, out.q);
+    if (scope.factors) scope.factors->add(ctx.kind, ctx.depth, out.q);
     if (learns) {
         const Rgb s = toVertexUnits(out.q);
         policy.record(ctx, out.sum * s, sumSq * s * s, cost, out.n);

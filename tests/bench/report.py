@@ -238,17 +238,19 @@ def scene_section(folder, scene, runs, baseline, index):
     maps = []
     for m, run in first.items():
         stem = run["image"][:-4]
-        found = [stem + "_rrs_d%d.png" % d for d in (1, 2, 3)
-                 if os.path.exists(os.path.join(folder, stem + "_rrs_d%d.png" % d))]
+        found = [(kind, d, "%s_rrs_%s_d%d.png" % (stem, kind, d))
+                 for kind in ("surface", "medium") for d in (1, 2, 3)]
+        found = [f for f in found if os.path.exists(os.path.join(folder, f[2]))]
         if found:
             maps.append((m, found))
     if maps:
-        parts.append("<h3>RRS factor maps (depths 1-3; red: roulette, blue: splitting)</h3>"
+        parts.append("<h3>RRS factor maps (surface and medium vertices, depths 1-3; "
+                     "red: roulette, blue: splitting)</h3>"
                      '<div class="strip">')
         for m, found in maps:
-            for d, src in enumerate(found):
-                parts.append('<figure><img src="%s" alt=""><figcaption>%s, depth %d'
-                             '</figcaption></figure>' % (esc(src), esc(m), d + 1))
+            for kind, d, src in found:
+                parts.append('<figure><img src="%s" alt=""><figcaption>%s, %s, depth %d'
+                             '</figcaption></figure>' % (esc(src), esc(m), kind, d))
         parts.append("</div>")
     svg = svg_error_over_time(runs)
     if svg:

@@ -47,7 +47,7 @@ class SmokeSuite(unittest.TestCase):
             path = report.build(out)
             files = report.referenced_files(path)
             self.assertTrue(any(f.endswith("_error.png") for f in files))
-            self.assertTrue(any("_rrs_d1.png" in f for f in files))
+            self.assertTrue(any("_rrs_surface_d1.png" in f for f in files))
             missing = [f for f in files if not os.path.exists(os.path.join(out, f))]
             self.assertEqual(missing, [])
             # A second run reuses the references and every finished run.

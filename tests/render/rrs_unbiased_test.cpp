@@ -238,10 +238,10 @@ TEST(RrsUnbiased, VolumetricPathsAgreeWithTheReference) {
     auto scene = test::sceneFromXml(kFoggyBox);
     ASSERT_TRUE(scene->hasMedia());
     // Chromatic sigma_t; every method, and one per kind each way.
-    const std::vector<Variant> variants = {{"classic", false},          {"adrrs", false},
-                                           {"ears-rr", false},          {"ears-rrs", false},
-                                           {"classic/ears-rrs", false}, {"ears-rrs/classic", false},
-                                           {"adrrs/ears-rrs", false},   {"ears-rrs/none", false}};
+    const std::vector<Variant> variants = {
+        {"classic", false},          {"adrr", false},           {"adrrs", false},
+        {"ears-rr", false},          {"ears-rrs", false},       {"classic/ears-rrs", false},
+        {"ears-rrs/classic", false}, {"adrrs/ears-rrs", false}, {"ears-rrs/none", false}};
     std::vector<KindActivity> activity;
     expectAgreesWithReference(*scene, 20000, variants, 16, 256, &activity);
     expectMediumVerticesWereDecided(variants, activity);
@@ -283,7 +283,12 @@ TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
     // The last variant makes bins usable at 50 samples: at this budget the grid's medium
     // nodes then choose between their bins and all directions pooled
     // (rrs/direction_pooling.h), and most of them pool, so its images test pooled decisions.
-    const std::vector<Variant> variants = {{"ears-rrs", false},
+    // Every method, the two pairs that mix classic RR and EARS-RRS, and (last) pooling.
+    const std::vector<Variant> variants = {{"classic", false},
+                                           {"adrr", false},
+                                           {"adrrs", false},
+                                           {"ears-rr", false},
+                                           {"ears-rrs", false},
                                            {"classic/ears-rrs", false},
                                            {"ears-rrs/classic", false},
                                            {"ears-rrs", true, nullptr, false, 50}};
@@ -295,7 +300,7 @@ TEST(RrsUnbiased, GridAndEmissiveMediaAgreeWithTheReference) {
         expectMediumVerticesWereDecided(variants, activity);
         // No node of these small renders has a usable pooled estimate at the default
         // threshold; the isotropic glow has one bin, which pooling would not change.
-        EXPECT_EQ(activity.front().pooledBinFraction, 0);
+        EXPECT_EQ(activity[4].pooledBinFraction, 0);  // ears-rrs at the default threshold
         if (xml == grid) {
             EXPECT_GT(activity.back().pooledBinFraction / 16, 0.1) << "mean over the runs";
         }
