@@ -30,6 +30,15 @@ HeterogeneousMedium::HeterogeneousMedium(HeterogeneousMediumDesc desc)
         throw std::invalid_argument("density grid has negative values");
     if (!desc_.density.maxValue().isFinite())
         throw std::invalid_argument("density grid has non-finite values");
+    // Each is finite, but their product (the extinction) may not be.
+    if (!(desc_.density.maxValue() * desc_.scale).isFinite()) {
+        char message[160];
+        std::snprintf(message, sizeof message,
+                      "the extinction, scale %g x the density grid's largest value %g, "
+                      "overflows; expected a finite product (below 3.4e38)",
+                      double(desc_.scale), double(desc_.density.maxValue().maxValue()));
+        throw std::invalid_argument(message);
+    }
     scaleRgb_ = Rgb(desc_.scale);
     const Rgb e = desc_.emission.maxValue();
     emissive_ = desc_.emissionScale > 0 && (e.r > 0 || e.g > 0 || e.b > 0);

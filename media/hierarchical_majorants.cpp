@@ -38,11 +38,24 @@ HierarchicalMajorants::HierarchicalMajorants(const SparseGrid& grid, int cellVox
                     if (grid.hasBrick(bx, by, bz)) return true;
         return false;
     };
+    // The grid's blocks are these blocks (kBlockVoxelsLog2 is the brick and block size):
+    // a block's slack region reaches one voxel into its neighbours only, so a block whose
+    // neighbourhood holds no stored block is skipped at once. Without that, two voxels
+    // 30,000 apart meant 13 million blocks scanned brick by brick.
+    static_assert(kBlockVoxelsLog2 == SparseGrid::kBrickLog2 + SparseGrid::kBlockLog2);
+    const auto neighbourhoodStored = [&](int x, int y, int z) {
+        for (int k = std::max(z - 1, 0); k <= std::min(z + 1, grid.blocks(2) - 1); ++k)
+            for (int j = std::max(y - 1, 0); j <= std::min(y + 1, grid.blocks(1) - 1); ++j)
+                for (int i = std::max(x - 1, 0); i <= std::min(x + 1, grid.blocks(0) - 1); ++i)
+                    if (grid.hasBlock(i, j, k)) return true;
+        return false;
+    };
     // Blocks that need a table: those whose slack region reaches a stored brick.
     std::vector<size_t> occupied;
     for (int z = 0; z < blocks_[2]; ++z)
         for (int y = 0; y < blocks_[1]; ++y)
             for (int x = 0; x < blocks_[0]; ++x) {
+                if (!neighbourhoodStored(x, y, z)) continue;
                 const int block[3] = {x, y, z};
                 int lo[3], hi[3];
                 for (int a = 0; a < 3; ++a) {

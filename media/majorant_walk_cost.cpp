@@ -22,6 +22,10 @@ MajorantWalkCost estimateMajorantWalkCost(const HeterogeneousMedium& medium, int
         const Vec3 d = squareToUniformSphere(rng.next2D());
         const Ray ray{box.lo + extent * u - d * reach, d};
         TrackingWork work;
+        // A line's walk stops here: in a medium this dense every walk costs at least this
+        // much whatever the cells, and the estimate (two of them at start-up) must stay
+        // short; without it an extinction of 1e8 took minutes before the render began.
+        work.limit = kMaxCollisionsPerLine;
         uint64_t nulls = 0;
         sampleMajorantWalk(
             medium, ray, 0.0f, 2.0f * reach, 0, rng, work,

@@ -20,6 +20,9 @@ struct MajorantWalkCost {
     double steps(double nullInSegments) const { return segments + nullInSegments * nullCollisions; }
 };
 
+// Tentative collisions after which a line's walk is cut (and counted as that many).
+inline constexpr uint64_t kMaxCollisionsPerLine = 4096;
+
 // `lines` random lines (a uniform point of the bounds, a uniform direction, the whole
 // chord), from the random sequence `seed`: the same medium gives the same estimate.
 MajorantWalkCost estimateMajorantWalkCost(const HeterogeneousMedium& medium, int lines,

@@ -73,6 +73,12 @@ public:
 
     // Whether brick `b` has storage (its values may be non-zero).
     bool hasBrick(int bx, int by, int bz) const { return brickIndex(bx, by, bz) != 0; }
+    // Blocks of kBlock^3 bricks per axis, and whether a block holds any brick with storage
+    // (one read: what lets a scan over a mostly empty grid skip its empty blocks).
+    int blocks(int axis) const { return blocks_[axis]; }
+    bool hasBlock(int x, int y, int z) const {
+        return blockTable_[(size_t(z) * blocks_[1] + size_t(y)) * blocks_[0] + size_t(x)] != 0;
+    }
 
     float voxel(int x, int y, int z) const {
         const float* b = brickValues(x >> kBrickLog2, y >> kBrickLog2, z >> kBrickLog2);

@@ -19,7 +19,8 @@ public:
         : CachedLearningPolicy(params, allowSplitting, std::move(shared), rebuilds) {}
 
     std::string name() const override { return allowSplitting_ ? "ears-rrs" : "ears-rr"; }
-    // From earsStartDepth, at smooth vertices; 1 where the bin holds no samples yet.
+    // From earsStartDepth, at smooth vertices. Where the bin holds too few samples to
+    // decide from, classic RR's factor, as in pre-training.
     // Inline (below) so that integrators specialised on this class inline it.
     float factor(const VertexContext& ctx) const override;
     // Rebuilds the cache and takes the image factor sqrt(C / V) of the finished iteration,
@@ -29,6 +30,13 @@ public:
     double imageFactor() const { return imageFactor_; }
 
 private:
+    // Classic RR's factor for a vertex whose bin is too thin to decide from. After
+    // pre-training the integrators leave a surface vertex's albedo out (evaluating it cost
+    // 6 % of the rays per second on a surface scene), so there the survival is the prefix
+    // throughput alone, as in pbrt: it still ends a path, since every bounce's weight
+    // carries the BSDF's albedo. Medium vertices always know theirs.
+    float thinBinFactor(const VertexContext& ctx) const;
+
     double imageFactor_ = 1.0;
 };
 
@@ -37,10 +45,19 @@ inline float EarsPolicy::factor(const VertexContext& ctx) const {
     if (ctx.depth < params_.earsStartDepth || !ctx.smooth) return 1.0f;
     const BinDecision& d = lookupDecision(ctx);
     // No sample, or too few to trust (RrsParams::minDecisionSamples), has reached this
-    // region yet: nothing to decide from.
-    if (!d.valid) return 1.0f;
+    // region yet: nothing to decide from, so the region keeps pre-training's classic RR.
+    // Factor 1 there would bound nothing: in a bright, high-albedo medium the unlearned
+    // paths of a small image ran 25 times longer than under classic RR.
+    if (!d.valid) return thinBinFactor(ctx);
     return earsFactor(ctx.relativeWeight, d.rouletteFactor(), d.splittingFactor(), imageFactor_,
                       allowSplitting_, clamp_, params_.splitRounding);
+}
+
+inline float EarsPolicy::thinBinFactor(const VertexContext& ctx) const {
+    if (ctx.kind == VertexKind::Medium) return classic_.factor(ctx);
+    VertexContext unknownAlbedo = ctx;
+    unknownAlbedo.albedo = Rgb(1.0f);
+    return classic_.factor(unknownAlbedo);
 }
 
 }  // namespace ears

@@ -50,8 +50,8 @@ struct RrsParams {
     // 0: off.
     uint64_t earlyUseMinSamples = 256;
     // EARS decides at a vertex only from a bin of at least this many samples; a thinner
-    // bin (even the coarsest, which is used whatever its count) gives factor 1, as a bin
-    // with no samples does. A second moment from a few hundred heavy-tailed samples can be
+    // bin (even the coarsest, which is used whatever its count) gives classic RR's factor,
+    // as a bin with no samples does. A second moment from a few hundred heavy-tailed samples can be
     // off by a large factor, and the roulette it drives then adds variance, not efficiency
     // (issue 12, heavy tails). --ears-min-samples.
     uint64_t minDecisionSamples = 256;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -40,9 +41,23 @@ namespace {
 
 std::atomic<bool> gCancel{false};
 
-extern "C" void onInterrupt(int) {
-    // First Ctrl-C: finish the tiles in flight and write the image; second: quit now.
-    if (gCancel.exchange(true)) std::_Exit(130);
+// When the first interrupt arrived (CLOCK_MONOTONIC nanoseconds).
+std::atomic<int64_t> gFirstInterruptNs{0};
+
+extern "C" void onInterrupt(int signal) {
+    // The first signal finishes the tiles in flight and writes the image. A second Ctrl-C
+    // quits at once, but only a SIGINT at least half a second after the first: `timeout`,
+    // batch schedulers and `mpirun` send one request to the process and then to its process
+    // group, so it arrives twice, and it must still write the image.
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);  // async-signal-safe
+    const int64_t ns = int64_t(now.tv_sec) * 1000000000 + int64_t(now.tv_nsec);
+    int64_t first = 0;
+    if (gFirstInterruptNs.compare_exchange_strong(first, ns)) {
+        gCancel.store(true);
+        return;
+    }
+    if (signal == SIGINT && ns - first >= 500000000) std::_Exit(130);
 }
 
 std::map<std::string, std::string> parseDefines(const std::vector<std::string>& defines) {
@@ -54,6 +69,15 @@ std::map<std::string, std::string> parseDefines(const std::vector<std::string>& 
         out[d.substr(0, eq)] = d.substr(eq + 1);
     }
     return out;
+}
+
+// Any text but the empty one (which would otherwise read as "not given").
+CLI::Validator nonEmpty(const std::string& words) {
+    return CLI::Validator(
+        [words](const std::string& v) {
+            return v.empty() ? "expected " + words + ", got an empty value" : std::string();
+        },
+        words);
 }
 
 // A number in [lo, hi] (NaN and infinities fail: CLI11's Range lets NaN through), with
@@ -140,15 +164,18 @@ struct CommonOptions {
         app->add_option(
                "--time", seconds,
                "Time budget in seconds (default: the scene's recursive_path budget, if any)")
-            ->check(finiteIn(1e-9, 1e9, "a finite positive number of seconds"));
+            ->check(finiteIn(1e-9, 1e9, "a number of seconds from 1e-9 to 1e9"));
         app->add_option("--rrs", rrs,
                         "Russian roulette / splitting method: " + ears::rrsNamesHelp() +
                             "; a pair surface/medium (e.g. classic/ears-rrs) sets one per "
-                            "vertex kind");
+                            "vertex kind")
+            ->check(nonEmpty("a method name"));
         app->add_option("--rrs-surface", rrsSurface,
-                        "Method at surface vertices (default: the --rrs method)");
+                        "Method at surface vertices (default: the --rrs method)")
+            ->check(nonEmpty("a method name"));
         app->add_option("--rrs-medium", rrsMedium,
-                        "Method at medium vertices (default: the --rrs method)");
+                        "Method at medium vertices (default: the --rrs method)")
+            ->check(nonEmpty("a method name"));
         app->add_option(
                "--rr-depth", rrDepth,
                "First depth of classic RR, also during pre-training (default: scene's, or 5)")
@@ -196,9 +223,10 @@ struct CommonOptions {
                         "for sensitivity studies (default 1, the paper's fixed point)")
             ->check(finiteIn(1e-3, 1e3, "a factor from 0.001 to 1000"));
         app->add_option(
-            "--integrator", integrator,
-            "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
-            "the scene: with media the volumetric one, without media the surface one)");
+               "--integrator", integrator,
+               "path, volpath, volpathmis or recursive_path (checked; the integrator follows "
+               "the scene: with media the volumetric one, without media the surface one)")
+            ->check(nonEmpty("an integrator name"));
         app->add_option("--factor-control", factorControl,
                         "Image factor of the learning methods: 'guarded' (damped, and back to "
                         "the best iteration's factor after a measurably less efficient "
@@ -230,8 +258,8 @@ struct CommonOptions {
             ->check(integerIn(1, 1 << 20, "a depth from 1 to 2^20"));
         app->add_option("--ears-min-samples", earsMinSamples,
                         "Fewest samples a statistics-cache bin needs before EARS decides from it "
-                        "(default 256; a thinner bin gives factor 1, as an empty one does; 0 "
-                        "decides from any bin with samples)")
+                        "(default 256; a thinner bin gives classic RR's factor, as an empty one "
+                        "does; 0 decides from any bin with samples)")
             ->check(integerIn(0, 1LL << 40, "a whole number of samples from 0 to 2^40"));
         app->add_option(
                "--cache-usable-samples", cacheUsableSamples,
@@ -504,10 +532,15 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
                                "meaningless (render it again)");
     ears::ComparisonOptions options;
     std::stringstream list(methods);
-    for (std::string m; std::getline(list, m, ',');)
-        if (!m.empty())
-            options.methods.push_back(ears::canonicalRrsName(m));  // fails before any render
-    if (options.methods.empty()) throw ears::InputError("--methods names no method");
+    for (std::string m; std::getline(list, m, ',');) {
+        if (m.empty())
+            throw ears::InputError("--methods '" + methods +
+                                   "': expected method names separated by single commas");
+        options.methods.push_back(ears::canonicalRrsName(m));  // fails before any render
+    }
+    if (options.methods.empty() || methods.back() == ',')
+        throw ears::InputError("--methods '" + methods +
+                               "': expected method names separated by single commas");
     options.baseline = ears::canonicalRrsName(baseline);
     if (reference.width() != scene->film.regionWidth() ||
         reference.height() != scene->film.regionHeight())
@@ -517,6 +550,11 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
             std::to_string(scene->film.regionWidth()) + "x" +
             std::to_string(scene->film.regionHeight()) + " (use the same --res)");
     options.session = common.session();
+    // Each row renders its method from --methods; a --rrs would be silently overridden.
+    if (options.session.rrs)
+        throw ears::InputError("compare: --rrs '" + *options.session.rrs +
+                               "' is not used; name the methods in --methods (per-kind pairs "
+                               "such as classic/ears-rrs included)");
     options.session.progress = false;
     options.session.factorMaps = factorMaps;
     warnIfReferenceSharesSeed(referencePath, options.session.seed.value_or(scene->sampler.seed));

@@ -157,6 +157,14 @@ std::string iterationTable(const std::vector<IterationRecord>& iterations) {
 
 void checkSessionOptions(const Scene& scene, const SessionOptions& options) {
     const IntegratorSettings& is = scene.integrator;
+    if (!options.rrs && !is.rrsStrategyLocation.empty()) {
+        // The scene's own method: its error names the scene file and line.
+        try {
+            (void)canonicalRrsName(is.rrsStrategy);
+        } catch (const InputError& e) {
+            throw InputError(is.rrsStrategyLocation + ": rrsStrategy: " + e.what());
+        }
+    }
     (void)canonicalRrsName(sessionRrsName(options, is.rrsStrategy));
     (void)rrsParamsFor(scene, options);
     if (options.lightSampling) (void)parseLightSampling(*options.lightSampling);

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -35,6 +36,13 @@ bool endsWith(const std::string& s, const std::string& suffix) {
         if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i])
             return false;
     return true;
+}
+
+// "[lo, hi]" in the shortest form that keeps the values.
+std::string formatRange(float lo, float hi) {
+    char text[64];
+    std::snprintf(text, sizeof text, "[%g, %g]", double(lo), double(hi));
+    return text;
 }
 
 PhaseRef phaseOrIsotropic(const Properties& props) {
@@ -138,6 +146,23 @@ std::shared_ptr<const Medium> createHeterogeneous(const Properties& props) {
     desc.phase = phaseOrIsotropic(props);
     desc.majorantResolution = props.getInt({"majorant_resolution"}, 0);
     if (!(desc.scale >= 0) || !std::isfinite(desc.scale)) props.failParam("scale", "must be >= 0");
+    // The checks a homogeneous medium makes, over the whole field (the medium clamped an
+    // albedo outside [0, 1] and read a negative radiance as 0).
+    const Rgb albedoLo = desc.albedo.minValue(), albedoHi = desc.albedo.maxValue();
+    for (int c = 0; c < 3; ++c)
+        if (!(albedoLo[c] >= 0) || !(albedoHi[c] <= 1))
+            props.failParam("albedo", "must lie in [0, 1] everywhere (its values span " +
+                                          formatRange(albedoLo.minValue(), albedoHi.maxValue()) +
+                                          ")");
+    if (!(desc.emissionScale >= 0) || !std::isfinite(desc.emissionScale))
+        props.failParam("emission_scale", "must be finite and >= 0");
+    const Rgb emissionLo = desc.emission.minValue(), emissionHi = desc.emission.maxValue();
+    for (int c = 0; c < 3; ++c)
+        if (!(emissionLo[c] >= 0) || !std::isfinite(emissionHi[c] * desc.emissionScale))
+            props.failParam("radiance",
+                            "must be non-negative everywhere, and finite times emission_scale "
+                            "(its values span " +
+                                formatRange(emissionLo.minValue(), emissionHi.maxValue()) + ")");
     if (desc.majorantResolution < 0 || desc.majorantResolution > 256)
         props.failParam("majorant_resolution", "must lie in [0, 256] (0 = adaptive)");
     try {
@@ -156,19 +181,24 @@ std::shared_ptr<VolumeGrid> loadGridFile(const Properties& props, const std::str
             VdbGrid g = loadVdbGrid(path, name);
             return VolumeGrid::makeVdb(g.grid, g.unitToWorld, path);
         }
-        VolFile f = readVolFile(path);
-        // Mitsuba 0.5/0.6: `min` and `max` together replace the box stored in the file.
-        if (props.has({"min"}) && props.has({"max"})) {
-            f.bounds.lo = props.getPoint({"min"}, f.bounds.lo);
-            f.bounds.hi = props.getPoint({"max"}, f.bounds.hi);
-            if (!(f.bounds.hi.x > f.bounds.lo.x && f.bounds.hi.y > f.bounds.lo.y &&
-                  f.bounds.hi.z > f.bounds.lo.z))
-                props.fail("gridvolume: 'max' must exceed 'min' on every axis");
-        }
-        return VolumeGrid::makeVol(f.grid, f.bounds, path);
+    } catch (const InputError& e) {
+        props.fail(e.what());  // the reader's error, at the element's line
+    }
+    VolFile f;
+    try {
+        f = readVolFile(path);
     } catch (const InputError& e) {
         props.fail(e.what());
     }
+    // Mitsuba 0.5/0.6: `min` and `max` together replace the box stored in the file.
+    if (props.has({"min"}) && props.has({"max"})) {
+        f.bounds.lo = props.getPoint({"min"}, f.bounds.lo);
+        f.bounds.hi = props.getPoint({"max"}, f.bounds.hi);
+        if (!(f.bounds.hi.x > f.bounds.lo.x && f.bounds.hi.y > f.bounds.lo.y &&
+              f.bounds.hi.z > f.bounds.lo.z))
+            props.fail("gridvolume: 'max' must exceed 'min' on every axis");
+    }
+    return VolumeGrid::makeVol(f.grid, f.bounds, path);
 }
 
 PhaseRef createTabulatedPhase(const Properties& props) {

@@ -37,6 +37,8 @@ struct IntegratorSettings {
     int maxDepth = -1;          // Mitsuba semantics: -1 unlimited, 1 = directly visible emitters
     int rrDepth = 5;            // first depth at which classic RR may terminate paths
     std::string rrsStrategy = "classic";
+    // "scene.xml:12" where the scene named rrsStrategy (empty: not named), for its error.
+    std::string rrsStrategyLocation;
     float budgetSeconds = 0;  // recursive_path's `budget`; 0 = not given
     float splittingMin = 0.05f, splittingMax = 20.0f;
     int outlierRejection = -1;  // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)

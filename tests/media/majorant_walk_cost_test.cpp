@@ -158,5 +158,17 @@ TEST(MajorantWalkCost, ThinMediaTakeCoarseCellsAndThickMediaFineOnes) {
               estimateMajorantWalkCost(thin, 500, 3).segments);
 }
 
+// An extinction of 1e8 (a cloud scaled by mistake): each line's walk is cut at
+// kMaxCollisionsPerLine collisions, so that building the medium, which runs the estimate
+// for both cell sizes, takes moments rather than minutes.
+TEST(MajorantWalkCost, AVeryDenseMediumCutsEachLinesWalk) {
+    const HeterogeneousMedium dense = blobMedium(blobGrid(32), 1e8f);
+    const MajorantWalkCost c = estimateMajorantWalkCost(dense, 200, 5);
+    EXPECT_LE(c.nullCollisions, double(kMaxCollisionsPerLine));
+    // Real collisions come early where the density nears its cell's bound, null ones pile
+    // up to the cut where it does not: the mean sits well above the thin blob's.
+    EXPECT_GT(c.nullCollisions, 10.0);
+}
+
 }  // namespace
 }  // namespace ears

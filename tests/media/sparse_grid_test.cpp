@@ -76,6 +76,27 @@ TEST(SparseGrid, MemoryFollowsTheOccupiedBricks) {
     EXPECT_EQ(majorants.blockMax(3, 3, 3), 61.0f + 7.0f);
 }
 
+// Two bricks 22,000 voxels apart: 5.7 million blocks, nearly all empty, which the majorants
+// skip unscanned (scanning each block brick by brick took minutes before the render
+// started). The blocks at both ends, and the one across a block edge from a brick (its
+// one voxel of slack), still get their bounds.
+TEST(HierarchicalMajorants, AVastEmptyGridIsBuiltWithoutScanningItsEmptyBlocks) {
+    const int n = 22000, last = n / 8 - 1;  // bricks per axis: 2750
+    const SparseGrid grid(n, n, n, {{0, 0, 0}, {last, last, last}, {15, 0, 0}},
+                          [](const SparseGrid::BrickCoord& b, float* v) {
+                              for (int i = 0; i < 512; ++i) v[i] = 1.0f + float(b.x > 0);
+                          });
+    const HierarchicalMajorants majorants(grid);
+    const int end = majorants.blocks(0) - 1;
+    ASSERT_EQ(end, (n + 127) / 128 - 1);
+    EXPECT_EQ(majorants.blockMax(0, 0, 0), 2.0f);  // brick 15 is the block's last
+    EXPECT_EQ(majorants.blockMax(end, end, end), 2.0f);
+    EXPECT_EQ(majorants.blockMax(end / 2, end / 2, end / 2), 0.0f);
+    // Block 1's slack voxel reaches brick 15's last voxel column: not zero.
+    EXPECT_GT(majorants.blockMax(1, 0, 0), 0.0f);
+    EXPECT_EQ(majorants.blockMax(2, 0, 0), 0.0f);
+}
+
 // A cell's maximum is exactly the one over the voxels [s c, s c + s] its trilinear lookups
 // read, maximum plus excess the one over [s c - 1, s c + s + 1] (one voxel of slack for
 // rounding), and its minimum the one over the latter, for cells of s = 4 and 8 voxels;

@@ -59,13 +59,20 @@ std::string readText(const fs::path& path) {
     return text.str();
 }
 
-// SIGINT (Ctrl-C) and SIGTERM (what cluster schedulers and `timeout` send) alike.
-class InterruptSignal : public ::testing::TestWithParam<int> {};
+// SIGINT (Ctrl-C) and SIGTERM (what cluster schedulers and `timeout` send) alike, sent
+// once, or twice within a millisecond as `timeout` does (to the process, then to its
+// process group): one request, which must still write the image.
+struct Interrupt {
+    int signal;
+    int times;
+};
+class InterruptSignal : public ::testing::TestWithParam<Interrupt> {};
 
 TEST_P(InterruptSignal, WritesThePartialImage) {
-    const int signal = GetParam();
+    const int signal = GetParam().signal;
     const fs::path out =
-        fs::temp_directory_path() / ("ears_interrupt_test_" + std::to_string(signal));
+        fs::temp_directory_path() /
+        ("ears_interrupt_test_" + std::to_string(signal) + "_" + std::to_string(GetParam().times));
     fs::remove_all(out);
     fs::create_directories(out);
     const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
@@ -90,7 +97,7 @@ TEST_P(InterruptSignal, WritesThePartialImage) {
         FAIL() << "no 'rendering' line within 60 s: " << readText(log);
     }
     std::this_thread::sleep_for(std::chrono::seconds(1));
-    kill(pid, signal);
+    for (int i = 0; i < GetParam().times; ++i) kill(pid, signal);
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of writing the image";
     EXPECT_EQ(WEXITSTATUS(status), 130);
@@ -109,7 +116,13 @@ TEST_P(InterruptSignal, WritesThePartialImage) {
     fs::remove_all(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(CommandLine, InterruptSignal, ::testing::Values(SIGINT, SIGTERM));
+INSTANTIATE_TEST_SUITE_P(CommandLine, InterruptSignal,
+                         ::testing::Values(Interrupt{SIGINT, 1}, Interrupt{SIGTERM, 1},
+                                           Interrupt{SIGINT, 2}, Interrupt{SIGTERM, 2}),
+                         [](const ::testing::TestParamInfo<Interrupt>& param) {
+                             return std::string(param.param.signal == SIGINT ? "Int" : "Term") +
+                                    (param.param.times == 1 ? "Once" : "Twice");
+                         });
 
 // The output location is checked before rendering (an unwritable folder used to lose the
 // finished image), folders and devices are refused with a message, and a render leaves no
@@ -272,7 +285,11 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         std::string args, expected;
     };
     const std::vector<Case> cases = {
-        {scene + " --time nan", "finite positive number of seconds"},
+        {scene + " --time nan", "number of seconds from 1e-9 to 1e9"},
+        {scene + " --time 2e9", "number of seconds from 1e-9 to 1e9"},
+        {scene + " --rrs ''", "expected a method name, got an empty value"},
+        {scene + " --rrs-medium ''", "expected a method name, got an empty value"},
+        {scene + " --integrator ''", "expected an integrator name, got an empty value"},
         {scene + " --memory-cap nan", "MiB"},
         {scene + " --rrs ears-rrs --memory-cap 0.01", "below the statistics cache's minimum of"},
         {scene + " --splitting-max nan", "factor from 1 to 1e6"},
@@ -358,6 +375,36 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
               2)
         << readText(log);
     EXPECT_NE(readText(log).find("1 pixels with NaN"), std::string::npos) << readText(log);
+    // compare renders its --methods: a --rrs, an empty method or two methods that would
+    // render the same are errors before any render.
+    writeExr((dir / "ref.exr").string(), Image(8, 8));
+    const std::string compare =
+        "compare " + scene + " --res 8x8 --spp 1 --reference " + (dir / "ref.exr").string() + " ";
+    for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+             {"--methods classic --rrs bogus", "--rrs 'bogus' is not used"},
+             {"--methods classic,", "separated by single commas"},
+             {"--methods classic,,adrrs", "separated by single commas"},
+             {"--methods classic,classicRR", "would both render classic"},
+             {"--methods classic,adrrs --rrs-surface none --rrs-medium none",
+              "would both render none"}}) {
+        EXPECT_EQ(run(compare + args), 2) << args << ": " << readText(log);
+        EXPECT_NE(readText(log).find(expected), std::string::npos) << args << ": " << readText(log);
+        EXPECT_FALSE(fs::exists(dir / "x_classic.exr")) << args;
+    }
+    // A scene's own unknown method is an error at its line.
+    {
+        std::ofstream bad(dir / "bad_method.xml");
+        bad << "<scene version=\"3.0.0\">\n"
+               "  <integrator type=\"recursive_path\">\n"
+               "    <string name=\"rrsStrategy\" value=\"bogus\"/>\n"
+               "  </integrator>\n"
+               "  <shape type=\"sphere\"><bsdf type=\"diffuse\"/></shape>\n"
+               "</scene>\n";
+    }
+    EXPECT_EQ(run((dir / "bad_method.xml").string() + " --res 8x8 --spp 1"), 2) << readText(log);
+    EXPECT_NE(readText(log).find("bad_method.xml:2: rrsStrategy: unknown RRS method 'bogus'"),
+              std::string::npos)
+        << readText(log);
     EXPECT_EQ(run(scene + " --res 8x8 --spp 1 -D sppp=4"), 0) << readText(log);
     EXPECT_NE(readText(log).find("-D sppp=4"), std::string::npos) << readText(log);
     EXPECT_NE(readText(log).find("ignored"), std::string::npos) << readText(log);

@@ -37,6 +37,9 @@ TEST(MediumStability, DenseWhiteMediumWithUnlimitedDepthAndSplittingStaysBounded
     options.spp = 48;
     options.rrs = "ears-rrs";
     options.splittingMax = 20.0f;
+    // Decide from every bin, however few its samples, so that the learned factors drive
+    // the trees everywhere rather than the thin bins' classic RR.
+    options.earsMinSamples = 0;
     options.seed = 5;
     const SessionResult r = runRenderSession(*scene, options, nullptr);
     const nlohmann::json& s = r.stats;

@@ -236,8 +236,9 @@ TEST(EarsPolicy, PreparedSlotGivesTheSameDecisionsAndSplats) {
     EXPECT_GT(prepared.factor(a), 1.0f);
     VertexContext copy = a;
     EXPECT_EQ(int64_t(copy.cacheSlot), -1);
-    copy.kind = VertexKind::Medium;  // nothing recorded in the medium tree
-    EXPECT_EQ(prepared.factor(copy), 1.0f);
+    copy.kind = VertexKind::Medium;  // nothing recorded in the medium tree: classic RR
+    EXPECT_EQ(prepared.factor(copy),
+              ClassicRrPolicy(params.rrDepth, params.classicMaxSurvival).factor(copy));
     // Policies without a cache have no slot to prepare.
     EXPECT_EQ(ClassicRrPolicy().prepareVertex(VertexKind::Surface, p, d, 4), -1);
 }
@@ -326,7 +327,7 @@ TEST(EarsPolicy, ImageFactorScaleMultipliesTheMeasuredFactor) {
 // factor 1, as an empty one does, and the learned factor once it has enough (issue 12,
 // heavy tails). The bin is the one of PretrainsWithClassicThenUsesTheCache below:
 // Lr in {0, 10}, cost 2, so the learned factor splits (sqrt(12.5) * 0.5).
-TEST(EarsPolicy, ThinBinsFallBackToFactorOne) {
+TEST(EarsPolicy, ThinBinsFallBackToClassicRr) {
     // 150 and 300 samples over the three pre-training iterations: one each side of 256.
     for (const uint64_t samplesPerIteration : {50u, 100u}) {
         RrsParams params = testParams();
@@ -334,6 +335,8 @@ TEST(EarsPolicy, ThinBinsFallBackToFactorOne) {
         EarsPolicy policy(params, true);
         const VertexContext ctx = vertex(Vec3(0.3f), 6, Rgb(1.0f));
         const VertexContext dim = vertex(Vec3(0.3f), 6, Rgb(0.01f));
+        // Below classic RR's start depth classic RR keeps every path, and so does a thin bin.
+        const VertexContext shallow = vertex(Vec3(0.3f), params.rrDepth - 1, Rgb(0.01f));
         for (int iteration = 0; iteration < params.pretrainIterations; ++iteration) {
             policy.beginIteration(iteration);
             for (uint64_t i = 0; i < samplesPerIteration / 2; ++i) {
@@ -348,8 +351,11 @@ TEST(EarsPolicy, ThinBinsFallBackToFactorOne) {
                   double(samples));
         ASSERT_TRUE(samples == 150 || samples == 300) << samples;
         if (samples < params.minDecisionSamples) {
-            EXPECT_EQ(policy.factor(ctx), 1.0f) << samples;
-            EXPECT_EQ(policy.factor(dim), 1.0f) << samples;  // no roulette either
+            // A surface vertex past pre-training has no albedo: classic's survival is the
+            // throughput 0.5, whatever the weight.
+            EXPECT_FLOAT_EQ(policy.factor(ctx), 0.5f) << samples;
+            EXPECT_FLOAT_EQ(policy.factor(dim), 0.5f) << samples;
+            EXPECT_EQ(policy.factor(shallow), 1.0f) << samples;
         } else {
             EXPECT_NEAR(policy.factor(ctx), std::sqrt(12.5) * 0.5, 1e-5) << samples;
             EXPECT_FLOAT_EQ(policy.factor(dim), 0.05f) << samples;
@@ -385,15 +391,18 @@ TEST(EarsPolicy, PretrainsWithClassicThenUsesTheCache) {
     EXPECT_NEAR(policy.factor(ctx), std::sqrt(12.5) * 0.5, 1e-5);
     // Tiny relative weight: roulette with qR = sqrt(25 * 1e-4) * 0.5 = 0.025 -> clamp 0.05.
     EXPECT_FLOAT_EQ(policy.factor(vertex(Vec3(0.3f), 6, Rgb(0.01f))), 0.05f);
-    // Delta vertices and empty bins are left alone.
+    // Delta vertices are left alone; empty bins keep classic RR, on the throughput alone
+    // at surfaces (whose albedo is no longer evaluated), times the albedo in media.
     VertexContext delta = ctx;
     delta.smooth = false;
     EXPECT_EQ(policy.factor(delta), 1.0f);
-    EXPECT_EQ(policy.factor(vertex(Vec3(0.9f), 6, Rgb(1.0f))), 1.0f);
+    const VertexContext empty = vertex(Vec3(0.9f), 6, Rgb(1.0f));
+    EXPECT_FLOAT_EQ(policy.factor(empty), 0.5f);  // throughput 0.5
     // Medium statistics are separate: nothing recorded for media yet.
     VertexContext medium = ctx;
     medium.kind = VertexKind::Medium;
-    EXPECT_EQ(policy.factor(medium), 1.0f);
+    EXPECT_FLOAT_EQ(policy.factor(medium), classic.factor(medium));
+    EXPECT_FLOAT_EQ(classic.factor(medium), 0.4f);  // x albedo 0.8
 
     EarsPolicy rr(params, false);
     rr.beginIteration(params.pretrainIterations);

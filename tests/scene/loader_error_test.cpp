@@ -1,5 +1,7 @@
 // Each kind of input error names the file, the line, the element and what was expected.
 #include "loader_fixture.h"
+#include "media/dense_grid.h"
+#include "media/vol_grid.h"
 #include "scene/factories.h"
 
 namespace ears::test {
@@ -215,6 +217,77 @@ TEST_F(LoaderTest, StructuralErrors) {
     EXPECT_TRUE(has(loadError(R"(<scene version="3.0.0"><sensor type="orthographic"/></scene>)"),
                     "perspective"));
     EXPECT_THROW(loadScene(path("does_not_exist.xml")), InputError);
+}
+
+// Integrator values out of the command line's ranges are errors naming the parameter.
+TEST_F(LoaderTest, IntegratorValuesOutOfRangeNameTheParameter) {
+    struct Case {
+        std::string element, expected;
+    };
+    const std::vector<Case> cases = {
+        {R"(<float name="splittingMax" value="0"/>)", "splittingMax"},
+        {R"(<float name="splittingMin" value="2"/>)", "splittingMin"},
+        {R"(<float name="budget" value="-1"/>)", "budget"},
+        {R"(<float name="budget" value="1e30"/>)", "budget"},
+        {R"(<integer name="max_depth" value="100000"/>)", "max_depth"},
+        {R"(<integer name="outlierRejection" value="-5"/>)", "outlierRejection"},
+    };
+    for (const Case& c : cases) {
+        const std::string e =
+            loadError("<scene version=\"3.0.0\">\n<integrator type=\"path\">\n  " + c.element +
+                      "\n</integrator>\n</scene>\n");
+        EXPECT_TRUE(has(e, "scene.xml:3:")) << c.element << ": " << e;  // the parameter's line
+        EXPECT_TRUE(has(e, c.expected)) << c.element << ": " << e;
+        EXPECT_TRUE(has(e, "expected")) << c.element << ": " << e;
+    }
+}
+
+// A grid medium gets a homogeneous medium's checks over its whole field: an albedo outside
+// [0, 1] or a negative radiance was clamped or read as 0, an extinction that overflows hung
+// the start-up.
+TEST_F(LoaderTest, GridMediumValuesOutOfRangeAreErrors) {
+    struct Case {
+        std::string parameters, expected;
+    };
+    const std::vector<Case> cases = {
+        {R"(<rgb name="albedo" value="1.5"/>)", "'albedo'"},
+        {R"(<volume name="albedo" type="constvolume"><rgb name="value" value="1.2"/></volume>)",
+         "'albedo'"},
+        {R"(<rgb name="radiance" value="-2"/>)", "'radiance'"},
+        {R"(<rgb name="radiance" value="3e38"/><float name="emission_scale" value="10"/>)",
+         "'radiance'"},
+        {R"(<volume name="sigma_t" type="constvolume"><float name="value" value="3e38"/></volume>
+            <float name="scale" value="10"/>)",
+         "overflows"},
+    };
+    for (const Case& c : cases) {
+        const std::string e =
+            loadError("<scene version=\"3.0.0\">\n<medium type=\"heterogeneous\" id=\"m\">\n  " +
+                      c.parameters + "\n</medium>\n</scene>\n");
+        // The parameter's line, or the medium's for a nested <volume>.
+        EXPECT_TRUE(has(e, "scene.xml:3:") || has(e, "scene.xml:2:")) << c.parameters << ": " << e;
+        EXPECT_TRUE(has(e, c.expected)) << c.parameters << ": " << e;
+    }
+}
+
+// A gridvolume's error says where once.
+TEST_F(LoaderTest, GridVolumeErrorsNameTheLocationOnce) {
+    const std::string vol = path("one.vol");
+    writeVolFile(vol, DenseGrid(1, 1, 1, 1, std::vector<float>{1.0f}),
+                 Bounds3{Vec3(0.0f), Vec3(1.0f)});
+    const std::string e = loadError(
+        "<scene version=\"3.0.0\">\n<medium type=\"heterogeneous\" id=\"m\">\n"
+        "<volume name=\"density\" type=\"gridvolume\">\n"
+        "  <string name=\"filename\" value=\"" +
+        vol +
+        "\"/>\n"
+        "  <point name=\"min\" x=\"1\" y=\"0\" z=\"0\"/><point name=\"max\" x=\"0\" y=\"1\" "
+        "z=\"1\"/>\n"
+        "</volume>\n</medium>\n</scene>\n");
+    EXPECT_TRUE(has(e, "'max' must exceed 'min'")) << e;
+    const std::string where = path("scene.xml") + ":3:";
+    ASSERT_TRUE(has(e, where)) << e;
+    EXPECT_EQ(e.find(where), e.rfind(where)) << "the location twice: " << e;
 }
 
 }  // namespace ears::test
