@@ -24,7 +24,9 @@ MajorantWalkCost estimateMajorantWalkCost(const HeterogeneousMedium& medium, int
         TrackingWork work;
         // A line's walk stops here: in a medium this dense every walk costs at least this
         // much whatever the cells, and the estimate (two of them at start-up) must stay
-        // short; without it an extinction of 1e8 took minutes before the render began.
+        // short; without it an extinction of 1e8 took minutes before the render began. Cut
+        // walks cover different distances under the two cell sizes, so where many lines
+        // are cut the comparison of the sizes is rough; only speed depends on it.
         work.limit = kMaxCollisionsPerLine;
         uint64_t nulls = 0;
         sampleMajorantWalk(

@@ -31,10 +31,12 @@ public:
 
 private:
     // Classic RR's factor for a vertex whose bin is too thin to decide from. After
-    // pre-training the integrators leave a surface vertex's albedo out (evaluating it cost
-    // 6 % of the rays per second on a surface scene), so there the survival is the prefix
-    // throughput alone, as in pbrt: it still ends a path, since every bounce's weight
-    // carries the BSDF's albedo. Medium vertices always know theirs.
+    // pre-training the integrators leave a surface vertex's albedo out (evaluating it costs
+    // speed: docs/performance.md, "Classic RR at thin bins"), so there the survival is the prefix
+    // throughput alone (the mean over the channels, before this bounce's weight, with no
+    // index-of-refraction term, so inside glass it is lower than pbrt's rule): it still
+    // ends a path, since every earlier bounce's weight carries its BSDF's albedo. Medium
+    // vertices always know theirs.
     float thinBinFactor(const VertexContext& ctx) const;
 
     double imageFactor_ = 1.0;
@@ -47,7 +49,7 @@ inline float EarsPolicy::factor(const VertexContext& ctx) const {
     // No sample, or too few to trust (RrsParams::minDecisionSamples), has reached this
     // region yet: nothing to decide from, so the region keeps pre-training's classic RR.
     // Factor 1 there would bound nothing: in a bright, high-albedo medium the unlearned
-    // paths of a small image ran 25 times longer than under classic RR.
+    // paths of a small image ran far longer than under classic RR.
     if (!d.valid) return thinBinFactor(ctx);
     return earsFactor(ctx.relativeWeight, d.rouletteFactor(), d.splittingFactor(), imageFactor_,
                       allowSplitting_, clamp_, params_.splitRounding);

@@ -43,6 +43,8 @@ std::atomic<bool> gCancel{false};
 
 // When the first interrupt arrived (CLOCK_MONOTONIC nanoseconds).
 std::atomic<int64_t> gFirstInterruptNs{0};
+static_assert(std::atomic<int64_t>::is_always_lock_free && std::atomic<bool>::is_always_lock_free,
+              "the signal handler needs lock-free atomics");
 
 extern "C" void onInterrupt(int signal) {
     // The first signal finishes the tiles in flight and writes the image. A second Ctrl-C
@@ -486,10 +488,9 @@ int renderCommand(const CommonOptions& common, std::string output, ears::Session
             files.commit();
         };
     }
+    // The handlers stay while the outputs are written: a signal then (one request sent
+    // twice, or a late one) must not kill the process before the image is on disk.
     ears::SessionResult result = ears::runRenderSession(*scene, options, &gCancel);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    std::signal(SIGUSR1, SIG_DFL);
     // Every rank holds the whole image now; rank 0 writes it.
     if (!group.isRoot()) return result.run.interrupted ? 130 : 0;
     ears::writeRenderOutputs(paths, result.images, result.stats);
@@ -569,10 +570,7 @@ int compareCommand(const CommonOptions& common, const std::string& referencePath
     // What `mpirun` forwards to every rank without killing them (docs/mpi.md).
     std::signal(SIGUSR1, onInterrupt);
     const std::vector<ears::ComparisonRow> rows =
-        ears::compareMethods(*scene, reference, options, &gCancel);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    std::signal(SIGUSR1, SIG_DFL);
+        ears::compareMethods(*scene, reference, options, &gCancel);  // handlers kept, as above
     std::cout << ears::comparisonTable(rows);
     const std::filesystem::path dir = std::filesystem::path(output).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -633,7 +631,8 @@ int main(int argc, char** argv) {
     render->add_flag("--variance", variance, "Add a per-pixel sample-variance layer to the EXR");
     render->add_flag(
         "--rrs-maps", factorMaps,
-        "Write false-colour maps of the mean RRS factor at depths 1-3 (<stem>_rrs_d1.png ...)");
+        "Write false-colour maps of the mean RRS factor at depths 1-3, surface and medium "
+        "vertices apart (<stem>_rrs_surface_d1.png, <stem>_rrs_medium_d1.png ...)");
 
     CLI::App* reference = app.add_subcommand(
         "reference", "Render a long, low-noise reference image (default 4096 spp, classic RR)");
@@ -657,7 +656,7 @@ int main(int argc, char** argv) {
                         ".png, .json and a false-colour relative-error map _error.png)");
     compare->add_flag("--rrs-maps", compareFactorMaps,
                       "Also write each method's RRS factor maps at depths 1-3 "
-                      "(<stem>_<method>_rrs_d1.png ...)");
+                      "(<stem>_<method>_rrs_surface_d1.png ...)");
 
     std::string cloudPath;
     ears::CloudParams cloud;

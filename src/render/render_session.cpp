@@ -75,10 +75,15 @@ RrsParams rrsParamsFor(const Scene& scene, const SessionOptions& options) {
     p.mediaBounds = scene.mediaBounds();
     // Invalid exactly when no medium is ever entered: no medium vertex can occur.
     p.mediumVertices = p.mediaBounds.valid();
-    if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1)
-        throw InputError("splitting limits must satisfy 0 < min <= 1 <= max (got " +
-                         std::to_string(p.splittingMin) + ", " + std::to_string(p.splittingMax) +
-                         ")");
+    if (!(p.splittingMin > 0) || !(p.splittingMax >= 1) || p.splittingMin > 1) {
+        // Say where the failing limits came from: the command line, or the scene's line.
+        const bool fromScene =
+            (!options.splittingMin || !options.splittingMax) && !is.splittingLocation.empty();
+        throw InputError((fromScene ? is.splittingLocation + ": splittingMin, splittingMax"
+                                    : std::string("--splitting-min, --splitting-max")) +
+                         ": expected 0 < min <= 1 <= max, got " + std::to_string(p.splittingMin) +
+                         ", " + std::to_string(p.splittingMax));
+    }
     return p;
 }
 
@@ -157,7 +162,9 @@ std::string iterationTable(const std::vector<IterationRecord>& iterations) {
 
 void checkSessionOptions(const Scene& scene, const SessionOptions& options) {
     const IntegratorSettings& is = scene.integrator;
-    if (!options.rrs && !is.rrsStrategyLocation.empty()) {
+    // Unless the command line replaces it (--rrs, or both per-kind methods).
+    if (!options.rrs && !(options.rrsSurface && options.rrsMedium) &&
+        !is.rrsStrategyLocation.empty()) {
         // The scene's own method: its error names the scene file and line.
         try {
             (void)canonicalRrsName(is.rrsStrategy);

@@ -148,12 +148,16 @@ std::shared_ptr<const Medium> createHeterogeneous(const Properties& props) {
     if (!(desc.scale >= 0) || !std::isfinite(desc.scale)) props.failParam("scale", "must be >= 0");
     // The checks a homogeneous medium makes, over the whole field (the medium clamped an
     // albedo outside [0, 1] and read a negative radiance as 0).
+    // An albedo grid computed as sigma_s / sigma_t may overshoot 1 by rounding: up to 1 %
+    // over is clamped with a warning, as slightly negative densities are.
     const Rgb albedoLo = desc.albedo.minValue(), albedoHi = desc.albedo.maxValue();
+    const std::string span = formatRange(albedoLo.minValue(), albedoHi.maxValue());
     for (int c = 0; c < 3; ++c)
-        if (!(albedoLo[c] >= 0) || !(albedoHi[c] <= 1))
-            props.failParam("albedo", "must lie in [0, 1] everywhere (its values span " +
-                                          formatRange(albedoLo.minValue(), albedoHi.maxValue()) +
-                                          ")");
+        if (!(albedoLo[c] >= 0) || !(albedoHi[c] <= 1.01f))
+            props.failParam("albedo",
+                            "must lie in [0, 1] everywhere (its values span " + span + ")");
+    if (albedoHi.maxValue() > 1)
+        props.warn("albedo values span " + span + "; those above 1 are clamped to 1");
     if (!(desc.emissionScale >= 0) || !std::isfinite(desc.emissionScale))
         props.failParam("emission_scale", "must be finite and >= 0");
     const Rgb emissionLo = desc.emission.minValue(), emissionHi = desc.emission.maxValue();

@@ -41,7 +41,8 @@ struct IntegratorSettings {
     std::string rrsStrategyLocation;
     float budgetSeconds = 0;  // recursive_path's `budget`; 0 = not given
     float splittingMin = 0.05f, splittingMax = 20.0f;
-    int outlierRejection = -1;  // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)
+    std::string splittingLocation;  // where the scene set either (empty: not set)
+    int outlierRejection = -1;      // -1: 0.001 % of the pixels per pass (10 at 1 Mpx, the paper's)
     bool hideEmitters = false;
     // Mitsuba 0.5's strictNormals: reject light and BSDF directions on which the geometric
     // and the shading normal disagree (no light leaks through smooth-shaded meshes, at the

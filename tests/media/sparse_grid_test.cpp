@@ -76,7 +76,7 @@ TEST(SparseGrid, MemoryFollowsTheOccupiedBricks) {
     EXPECT_EQ(majorants.blockMax(3, 3, 3), 61.0f + 7.0f);
 }
 
-// Two bricks 22,000 voxels apart: 5.7 million blocks, nearly all empty, which the majorants
+// Two bricks 22,000 voxels apart: 5.1 million blocks, nearly all empty, which the majorants
 // skip unscanned (scanning each block brick by brick took minutes before the render
 // started). The blocks at both ends, and the one across a block edge from a brick (its
 // one voxel of slack), still get their bounds.

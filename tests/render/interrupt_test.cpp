@@ -60,7 +60,7 @@ std::string readText(const fs::path& path) {
 }
 
 // SIGINT (Ctrl-C) and SIGTERM (what cluster schedulers and `timeout` send) alike, sent
-// once, or twice within a millisecond as `timeout` does (to the process, then to its
+// once, or twice in quick succession as `timeout` does (to the process, then to its
 // process group): one request, which must still write the image.
 struct Interrupt {
     int signal;
@@ -77,9 +77,13 @@ TEST_P(InterruptSignal, WritesThePartialImage) {
     fs::create_directories(out);
     const std::string scene = std::string(EARS_SOURCE_DIR) + "/scenes/cornell-spheres.xml";
     const fs::path log = out / "log.txt";
-    const pid_t pid = spawnRender({EARS_BINARY, scene, "--time", "120", "--res", "64x64", "-o",
-                                   (out / "partial.exr").string()},
-                                  log);
+    // Twice: an image large enough that finishing the tiles and writing the files outlast
+    // the gap between the signals (at 64 x 64 the process is gone before the second).
+    const int size = GetParam().times == 2 ? 1024 : 64;
+    const std::string res = std::to_string(size) + "x" + std::to_string(size);
+    const pid_t pid = spawnRender(
+        {EARS_BINARY, scene, "--time", "120", "--res", res, "-o", (out / "partial.exr").string()},
+        log);
     ASSERT_GT(pid, 0);
     // SIGINT once the renderer says it is rendering (scene loading on a loaded machine can take
     // seconds, and an interrupt then rightly writes nothing), plus a second of samples.
@@ -97,7 +101,14 @@ TEST_P(InterruptSignal, WritesThePartialImage) {
         FAIL() << "no 'rendering' line within 60 s: " << readText(log);
     }
     std::this_thread::sleep_for(std::chrono::seconds(1));
-    for (int i = 0; i < GetParam().times; ++i) kill(pid, signal);
+    kill(pid, signal);
+    if (GetParam().times == 2) {
+        // As `timeout` does, once the first has been handled (two signals sent back to back
+        // merge into one pending signal) and well within the half second after which a
+        // SIGINT counts as a second Ctrl-C.
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        kill(pid, signal);
+    }
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of writing the image";
     EXPECT_EQ(WEXITSTATUS(status), 130);
@@ -105,7 +116,7 @@ TEST_P(InterruptSignal, WritesThePartialImage) {
     ASSERT_TRUE(fs::exists(out / "partial.png"));
     ASSERT_TRUE(fs::exists(out / "partial.json"));
     const Image img = readImage((out / "partial.exr").string());
-    EXPECT_EQ(img.width(), 64);
+    EXPECT_EQ(img.width(), size);
     double sum = 0;
     for (const Rgb& p : img.pixels()) sum += p.average();
     EXPECT_GT(sum, 0.0);
@@ -380,6 +391,12 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
     writeExr((dir / "ref.exr").string(), Image(8, 8));
     const std::string compare =
         "compare " + scene + " --res 8x8 --spp 1 --reference " + (dir / "ref.exr").string() + " ";
+    // run() appends "-o <dir>/x.exr", compare's stem (its rows would be x.exr_<method>.*):
+    // nothing new may appear in the folder.
+    const auto filesInDir = [&] {
+        return std::distance(fs::directory_iterator(dir), fs::directory_iterator());
+    };
+    const auto before = filesInDir();
     for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
              {"--methods classic --rrs bogus", "--rrs 'bogus' is not used"},
              {"--methods classic,", "separated by single commas"},
@@ -389,7 +406,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
               "would both render none"}}) {
         EXPECT_EQ(run(compare + args), 2) << args << ": " << readText(log);
         EXPECT_NE(readText(log).find(expected), std::string::npos) << args << ": " << readText(log);
-        EXPECT_FALSE(fs::exists(dir / "x_classic.exr")) << args;
+        EXPECT_EQ(filesInDir(), before) << args << ": wrote something";
     }
     // A scene's own unknown method is an error at its line.
     {

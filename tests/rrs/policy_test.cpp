@@ -324,8 +324,8 @@ TEST(EarsPolicy, ImageFactorScaleMultipliesTheMeasuredFactor) {
 }
 
 // Statistics too thin to trust: a bin with fewer than minDecisionSamples samples gives
-// factor 1, as an empty one does, and the learned factor once it has enough (issue 12,
-// heavy tails). The bin is the one of PretrainsWithClassicThenUsesTheCache below:
+// classic RR's factor, as an empty one does, and the learned factor once it has enough
+// (issue 12, heavy tails). The bin is the one of PretrainsWithClassicThenUsesTheCache below:
 // Lr in {0, 10}, cost 2, so the learned factor splits (sqrt(12.5) * 0.5).
 TEST(EarsPolicy, ThinBinsFallBackToClassicRr) {
     // 150 and 300 samples over the three pre-training iterations: one each side of 256.

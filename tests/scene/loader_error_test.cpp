@@ -219,17 +219,15 @@ TEST_F(LoaderTest, StructuralErrors) {
     EXPECT_THROW(loadScene(path("does_not_exist.xml")), InputError);
 }
 
-// Integrator values out of the command line's ranges are errors naming the parameter.
+// Integrator values that no command line option mends are errors naming the parameter;
+// the limits of the range are accepted.
 TEST_F(LoaderTest, IntegratorValuesOutOfRangeNameTheParameter) {
     struct Case {
         std::string element, expected;
     };
     const std::vector<Case> cases = {
-        {R"(<float name="splittingMax" value="0"/>)", "splittingMax"},
-        {R"(<float name="splittingMin" value="2"/>)", "splittingMin"},
         {R"(<float name="budget" value="-1"/>)", "budget"},
         {R"(<float name="budget" value="1e30"/>)", "budget"},
-        {R"(<integer name="max_depth" value="100000"/>)", "max_depth"},
         {R"(<integer name="outlierRejection" value="-5"/>)", "outlierRejection"},
     };
     for (const Case& c : cases) {
@@ -239,6 +237,14 @@ TEST_F(LoaderTest, IntegratorValuesOutOfRangeNameTheParameter) {
         EXPECT_TRUE(has(e, "scene.xml:3:")) << c.element << ": " << e;  // the parameter's line
         EXPECT_TRUE(has(e, c.expected)) << c.element << ": " << e;
         EXPECT_TRUE(has(e, "expected")) << c.element << ": " << e;
+    }
+    for (const std::string element :
+         {R"(<float name="budget" value="0"/>)", R"(<float name="budget" value="1e9"/>)",
+          R"(<integer name="outlierRejection" value="-1"/>)",
+          R"(<integer name="max_depth" value="100000"/>)"}) {
+        const std::string xml = "<scene version=\"3.0.0\">\n<integrator type=\"path\">\n  " +
+                                element + "\n</integrator>\n</scene>\n";
+        EXPECT_NO_THROW(loadScene(write("ok.xml", xml))) << element;
     }
 }
 

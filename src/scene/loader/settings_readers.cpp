@@ -155,9 +155,6 @@ bool isIntegratorWrapper(const std::string& type) {
     return type == "moment" || type == "adaptive" || type == "aov";
 }
 
-// The command line's --max-depth limit.
-constexpr int kMaxSceneDepth = 65536;
-
 void readIntegrator(const Properties& integrator, IntegratorSettings& out) {
     std::string type = integrator.pluginType();
     int defaultMaxDepth = -1;
@@ -178,25 +175,26 @@ void readIntegrator(const Properties& integrator, IntegratorSettings& out) {
     out.type = type;
     out.typeWasDefaulted = false;
     out.maxDepth = integrator.getInt({"max_depth", "maxDepth"}, defaultMaxDepth);
-    if (out.maxDepth < -1 || out.maxDepth == 0 || out.maxDepth > kMaxSceneDepth)
-        integrator.failParam("max_depth", "expected -1 (unlimited) or a depth from 1 to 65536");
+    if (out.maxDepth < -1 || out.maxDepth == 0)
+        integrator.failParam("max_depth", "expected -1 (unlimited) or a positive depth");
     out.rrDepth = integrator.getInt({"rr_depth", "rrDepth"}, 5);
     if (out.rrDepth < 1) integrator.failParam("rr_depth", "expected a depth >= 1");
     if (integrator.has({"rrsStrategy", "rrs_strategy"}))
         out.rrsStrategyLocation =
             integrator.location().file + ":" + std::to_string(integrator.location().line);
     out.rrsStrategy = integrator.getString({"rrsStrategy", "rrs_strategy"}, out.rrsStrategy);
-    // The ranges of the command line's --time, --splitting-min/-max and
-    // --outlier-rejection (-1 there, as here, is the automatic default).
+    // A negative or absurd budget, or a negative rejection count other than the automatic
+    // -1, is wrong whatever the command line says. The splitting limits are checked once
+    // the command line's have replaced them (rrsParamsFor), since --splitting-min and
+    // --splitting-max may mend a scene's.
     out.budgetSeconds = integrator.getFloat({"budget"}, 0.0f);
     if (!(out.budgetSeconds >= 0) || !(out.budgetSeconds <= 1e9f))
         integrator.failParam("budget", "expected seconds from 0 (none) to 1e9");
     out.splittingMin = integrator.getFloat({"splittingMin", "splitting_min"}, out.splittingMin);
-    if (!(out.splittingMin >= 1e-6f) || !(out.splittingMin <= 1))
-        integrator.failParam("splittingMin", "expected a factor from 1e-6 to 1");
     out.splittingMax = integrator.getFloat({"splittingMax", "splitting_max"}, out.splittingMax);
-    if (!(out.splittingMax >= 1) || !(out.splittingMax <= 1e6f))
-        integrator.failParam("splittingMax", "expected a factor from 1 to 1e6");
+    if (integrator.has({"splittingMin", "splitting_min", "splittingMax", "splitting_max"}))
+        out.splittingLocation =
+            integrator.location().file + ":" + std::to_string(integrator.location().line);
     out.outlierRejection =
         integrator.getInt({"outlierRejection", "outlier_rejection"}, out.outlierRejection);
     if (out.outlierRejection < -1)
