@@ -146,10 +146,10 @@ std::shared_ptr<const Medium> createHeterogeneous(const Properties& props) {
     desc.phase = phaseOrIsotropic(props);
     desc.majorantResolution = props.getInt({"majorant_resolution"}, 0);
     if (!(desc.scale >= 0) || !std::isfinite(desc.scale)) props.failParam("scale", "must be >= 0");
-    // The checks a homogeneous medium makes, over the whole field (the medium clamped an
-    // albedo outside [0, 1] and read a negative radiance as 0).
-    // An albedo grid computed as sigma_s / sigma_t may overshoot 1 by rounding: up to 1 %
-    // over is clamped with a warning, as slightly negative densities are.
+    // The checks a homogeneous medium makes, over the whole field (the medium used to clamp
+    // an albedo outside [0, 1] and read a negative radiance as 0). An albedo grid computed
+    // as sigma_s / sigma_t may overshoot 1 by rounding: up to 1 % over is clamped with a
+    // warning, as slightly negative densities are.
     const Rgb albedoLo = desc.albedo.minValue(), albedoHi = desc.albedo.maxValue();
     const std::string span = formatRange(albedoLo.minValue(), albedoHi.maxValue());
     for (int c = 0; c < 3; ++c)
