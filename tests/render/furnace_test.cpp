@@ -134,5 +134,35 @@ TEST(Furnace, DiffuseSphereUnderConstantEnvironment) {
     test::expectPixelsMatch(*r.film, Rgb(1.4f, 0.8f, 0.4f));
 }
 
+// The back of a two-sided plane whose front is black and back white (0.8), under a sky of
+// radiance 1: every pixel sees 0.8. Classic RR from the first vertex survives on
+// throughput x albedo, and with the front's albedo alone it killed every path there.
+TEST(Furnace, TheWhiteBackOfABlackFrontedTwoSidedPlaneWithClassicRoulette) {
+    auto scene = test::sceneFromXml(R"(
+<scene version="3.0.0">
+  <integrator type="path"><integer name="max_depth" value="-1"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0, 0, -4" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/></film>
+  </sensor>
+  <shape type="rectangle">
+    <transform name="to_world"><scale value="3"/></transform>
+    <bsdf type="twosided">
+      <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+      <bsdf type="diffuse"><rgb name="reflectance" value="0.8"/></bsdf>
+    </bsdf>
+  </shape>
+  <emitter type="constant"><rgb name="radiance" value="1"/></emitter>
+</scene>)");
+    SessionOptions options;
+    options.spp = 256;
+    options.rrs = "classic";
+    options.rrDepth = 1;
+    options.seed = 11;
+    const SessionResult r = runRenderSession(*scene, options, nullptr);
+    test::expectPixelsMatch(*r.film, Rgb(0.8f));
+}
+
 }  // namespace
 }  // namespace ears

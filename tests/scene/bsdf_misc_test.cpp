@@ -62,7 +62,12 @@ TEST(BsdfTwoSided, BackSideMirrorsToTheFrontModel) {
     ASSERT_TRUE(s);
     EXPECT_LT(s->wi.z, 0.0f);
     EXPECT_NEAR(s->weight.b, 0.9f, 1e-6f);
-    EXPECT_EQ(both.albedo({}), front->albedo({}));
+    // Either side may be seen: the larger albedo per channel, for classic RR's survival.
+    EXPECT_EQ(both.albedo({}), Rgb(0.8f, 0.3f, 0.9f));
+    EXPECT_EQ(same.albedo({}), front->albedo({}));
+    // A black front must not make a white back's paths die under classic RR.
+    const TwoSidedBsdf blackFront(std::make_shared<DiffuseBsdf>(constantTexture(Rgb(0.0f))), back);
+    EXPECT_EQ(blackFront.albedo({}), back->albedo({}));
 }
 
 TEST(BsdfTwoSided, SamplingFromBelowIsConsistent) {

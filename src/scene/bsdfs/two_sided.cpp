@@ -1,5 +1,6 @@
 #include "scene/bsdfs/two_sided.h"
 
+#include <cmath>
 #include <utility>
 
 namespace ears {
@@ -16,6 +17,13 @@ TwoSidedBsdf::TwoSidedBsdf(BsdfRef front, BsdfRef back)
         lobes_ |= back_->lobes();
         anisotropic_ = anisotropic_ || back_->isAnisotropic();
     }
+}
+
+Rgb TwoSidedBsdf::albedo(const BsdfQuery& q) const {
+    const Rgb front = front_->albedo(q);
+    if (back_ == front_) return front;
+    const Rgb back = back_->albedo(q);
+    return Rgb(std::fmax(front.r, back.r), std::fmax(front.g, back.g), std::fmax(front.b, back.b));
 }
 
 Rgb TwoSidedBsdf::eval(const BsdfQuery& q, const Vec3& wo, const Vec3& wi) const {

@@ -18,7 +18,10 @@ public:
                                      Vec2 u) const override;
     bool isAnisotropic() const override { return anisotropic_; }
     uint32_t lobes() const override { return lobes_; }
-    Rgb albedo(const BsdfQuery& q) const override { return front_->albedo(q); }
+    // The query does not say which side is seen, so the larger of the two per channel:
+    // classic RR survives on throughput x albedo, and the front's alone killed every path
+    // on a reflecting back side behind a black front (a survival of 0, a biased image).
+    Rgb albedo(const BsdfQuery& q) const override;
 
 private:
     BsdfRef front_, back_;
