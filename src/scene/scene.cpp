@@ -1,17 +1,25 @@
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "media/heterogeneous_medium.h"
 #include "media/medium.h"
+#include "scene/interaction.h"
 
 namespace ears {
 
 namespace {
+// Optical depth a boundary crossing may skip before the load warns (a 5 % darkening of
+// what passes straight through).
+constexpr double kMaxSkippedOpticalDepth = 0.05;
+
 void embreeErrorHandler(void*, RTCError code, const char* message) {
     logWarning(std::string("Embree error ") + std::to_string(int(code)) + ": " +
                (message ? message : ""));
@@ -212,6 +220,36 @@ bool Scene::boundaryIsBox(const Medium* medium, const Bounds3& box, float tolera
     return !first;
 }
 
+namespace {
+// A ray that crosses a medium's boundary starts again rayOffsetScale past it, so each
+// crossing skips that much of the medium. Where the medium is so dense that the skipped
+// layer has a noticeable optical depth, the medium renders darker than it is, whatever
+// its albedo: said once, at load.
+void warnIfBoundaryOffsetSkipsMedium(const Medium& m, const Bounds3& region) {
+    float sigmaMax = 0;
+    if (m.kind() == MediumKind::Homogeneous) {
+        sigmaMax = m.at(region.center()).sigmaT().maxValue();
+    } else {
+        const auto& desc = static_cast<const HeterogeneousMedium&>(m).desc();
+        sigmaMax = desc.density.maxValue().maxValue() * desc.scale;
+    }
+    const float reach =
+        std::max({std::fabs(region.lo.x), std::fabs(region.lo.y), std::fabs(region.lo.z),
+                  std::fabs(region.hi.x), std::fabs(region.hi.y), std::fabs(region.hi.z)});
+    const double skipped = double(sigmaMax) * double(rayOffsetScale(Vec3(reach)));
+    if (!(skipped > kMaxSkippedOpticalDepth)) return;
+    char message[320];
+    std::snprintf(message, sizeof message,
+                  "a %s medium with an extinction of up to %g: each ray entering it starts "
+                  "%g past its boundary, an optical depth of %.2g skipped, so it renders "
+                  "darker than it is (scale the scene or lower the extinction so that the "
+                  "mean free path is well above %g)",
+                  m.typeName().c_str(), double(sigmaMax), double(rayOffsetScale(Vec3(reach))),
+                  skipped, double(rayOffsetScale(Vec3(reach))) / kMaxSkippedOpticalDepth);
+    logWarning(message);
+}
+}  // namespace
+
 Bounds3 Scene::computeMediaBounds(const Bounds3& withCamera) const {
     Bounds3 all;
     for (const auto& medium : media) {
@@ -224,6 +262,7 @@ Bounds3 Scene::computeMediaBounds(const Bounds3& withCamera) const {
         }
         if (unbounded) region = withCamera;
         if (!region.valid()) continue;  // declared but never entered
+        if (!unbounded) warnIfBoundaryOffsetSkipsMedium(*m, region);
         // A grid medium is zero outside its own bounds.
         const Bounds3 own = m->bounds();
         region.lo = maxVec(region.lo, own.lo);

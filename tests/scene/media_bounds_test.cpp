@@ -4,7 +4,11 @@
 // bounds where they are tighter than its boundary shape.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
+
+#include "core/log.h"
 
 #include "scene/loader.h"
 #include "scene/scene.h"
@@ -87,6 +91,27 @@ TEST(MediaBounds, AreEmptyWhenNoMediumIsEntered) {
     auto scene = load("");
     EXPECT_TRUE(scene->hasMedia());
     EXPECT_FALSE(scene->mediaBounds().valid());
+}
+
+// A medium so dense that the offset a ray takes past its boundary skips a noticeable
+// optical depth (it would render darker than it is) is warned about at load; a thinner one
+// is not.
+TEST(MediaBounds, AMediumDenserThanTheBoundaryOffsetIsWarnedAbout) {
+    std::vector<std::string> warnings;
+    setLogSink([&](const std::string& level, const std::string& message) {
+        if (level == "warning") warnings.push_back(message);
+    });
+    for (const char* sigma : {"1e6", "100"}) {
+        warnings.clear();
+        auto scene = load(R"(
+  <medium type="homogeneous" id="thick"><rgb name="sigma_t" value=")" +
+                          std::string(sigma) + R"("/></medium>)" + fogSphere(0.0f, "thick"));
+        const bool warned = std::any_of(warnings.begin(), warnings.end(), [](const auto& w) {
+            return w.find("optical depth") != std::string::npos;
+        });
+        EXPECT_EQ(warned, std::string(sigma) == "1e6") << sigma;
+    }
+    setLogSink(nullptr);
 }
 
 }  // namespace
