@@ -1,5 +1,6 @@
 #include "media/majorant_walk_cost.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/rng.h"
@@ -39,6 +40,7 @@ MajorantWalkCost estimateMajorantWalkCost(const HeterogeneousMedium& medium, int
             });
         cost.segments += double(work.segments);
         cost.nullCollisions += double(nulls);
+        cost.mostCollisions = std::max(cost.mostCollisions, work.collisions);
     }
     cost.segments /= lines;
     cost.nullCollisions /= lines;

@@ -14,8 +14,9 @@ namespace ears {
 class HeterogeneousMedium;
 
 struct MajorantWalkCost {
-    double segments = 0;        // mean per line
-    double nullCollisions = 0;  // mean per line
+    double segments = 0;          // mean per line
+    double nullCollisions = 0;    // mean per line
+    uint64_t mostCollisions = 0;  // tentative collisions of the costliest line
     // In segment steps, a null collision counting `nullInSegments` of them.
     double steps(double nullInSegments) const { return segments + nullInSegments * nullCollisions; }
 };

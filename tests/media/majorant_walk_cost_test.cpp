@@ -164,10 +164,10 @@ TEST(MajorantWalkCost, ThinMediaTakeCoarseCellsAndThickMediaFineOnes) {
 TEST(MajorantWalkCost, AVeryDenseMediumCutsEachLinesWalk) {
     const HeterogeneousMedium dense = blobMedium(blobGrid(32), 1e8f);
     const MajorantWalkCost c = estimateMajorantWalkCost(dense, 200, 5);
-    EXPECT_LE(c.nullCollisions, double(kMaxCollisionsPerLine));
-    // Real collisions come early where the density nears its cell's bound, null ones pile
-    // up to the cut where it does not: the mean sits well above the thin blob's.
-    EXPECT_GT(c.nullCollisions, 10.0);
+    // No line walks further than the cut; with a path's work bound of 1e6 instead, some
+    // line reaches it and the 200 lines take about 50 s.
+    EXPECT_LE(c.mostCollisions, kMaxCollisionsPerLine);
+    EXPECT_GT(c.mostCollisions, 100u);  // the medium is dense enough to test the cut
 }
 
 }  // namespace
