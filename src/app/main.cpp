@@ -114,6 +114,25 @@ CLI::Validator integerIn(long long lo, long long hi, const std::string& words) {
         words);
 }
 
+// A 64-bit unsigned seed: digits only (stoull would wrap "-1" around).
+CLI::Validator unsignedSeed() {
+    return CLI::Validator(
+        [](const std::string& v) {
+            bool ok = !v.empty() && v.size() <= 20 &&
+                      v.find_first_not_of("0123456789") == std::string::npos;
+            if (ok) {
+                try {
+                    (void)std::stoull(v);
+                } catch (...) {
+                    ok = false;
+                }
+            }
+            return ok ? std::string()
+                      : "expected a whole number from 0 to 2^64 - 1, got '" + v + "'";
+        },
+        "0..2^64-1");
+}
+
 // Deepest path a user may ask for by number; -1 asks for unlimited depth.
 constexpr long long kMaxFiniteDepth = 1 << 16;
 
@@ -277,7 +296,8 @@ struct CommonOptions {
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
                         "stopped then would output is written as <stem>_t<time>.exr (render) or "
-                        "its relMSE recorded (compare), so one render gives error over time");
+                        "its relMSE recorded (compare), so one render gives error over time")
+            ->check(nonEmpty("times in seconds such as 5,10,20"));
         app->add_option("--medium-bins", mediumBins,
                         "Direction bins of the statistics cache at medium vertices: 1, 4 or 16 "
                         "(default: by the medium's phase function, 1 for |g| <= 0.2, 4 up to "
@@ -297,22 +317,7 @@ struct CommonOptions {
         app->add_option("--seed", seed,
                         "Random seed (default: the sampler's seed in the scene; the image depends "
                         "only on it)")
-            ->check(CLI::Validator(
-                [](const std::string& v) {
-                    // Unsigned 64-bit: digits only (stoull would wrap "-1" around).
-                    bool ok = !v.empty() && v.size() <= 20 &&
-                              v.find_first_not_of("0123456789") == std::string::npos;
-                    if (ok) {
-                        try {
-                            (void)std::stoull(v);
-                        } catch (...) {
-                            ok = false;
-                        }
-                    }
-                    return ok ? std::string()
-                              : "expected a whole number from 0 to 2^64 - 1, got '" + v + "'";
-                },
-                "0..2^64-1"));
+            ->check(unsignedSeed());
         app->add_option("--threads", threads, "Worker threads (default: all cores)")
             ->check(integerIn(0, 4096, "a thread count from 0 (all cores) to 4096"));
         app->add_option("--res", resolution,
@@ -325,7 +330,6 @@ struct CommonOptions {
         std::vector<double> out;
         std::stringstream list(checkpoints);
         for (std::string item; std::getline(list, item, ',');) {
-            if (item.empty()) continue;
             size_t used = 0;
             double t = 0;
             try {
@@ -667,7 +671,8 @@ int main(int argc, char** argv) {
     generateCloud
         ->add_option("--resolution", cloud.resolution, "Voxels along the longest axis (default 96)")
         ->check(CLI::Range(8, 8192));
-    generateCloud->add_option("--seed", cloud.seed, "Noise seed (default 7)");
+    generateCloud->add_option("--seed", cloud.seed, "Noise seed (default 7)")
+        ->check(unsignedSeed());
     generateCloud
         ->add_option("--clouds", cloud.clouds,
                      "A sparse cloudscape of this many smaller clouds (default 1: the single "

@@ -122,11 +122,38 @@ public:
                 logWarning("-D " + name + "=" + value + ": " + source.name +
                            " neither declares <default name=\"" + name + "\"> nor uses $" + name +
                            "; the value is ignored");
+        warnAboutUnusedMedia();
         scene_->build();
         return std::move(scene_);
     }
 
 private:
+    // A <medium> that neither the camera nor any shape's interior or exterior names is
+    // never entered: the scene renders as if it were absent, most likely not what was meant
+    // (a misspelt reference, or a shape that lost its medium).
+    void warnAboutUnusedMedia() const {
+        for (const DeclaredMedium& declared : declaredMedia_) {
+            bool used = declared.medium == scene_->cameraMedium;
+            for (const ShapeRef& shape : scene_->shapes)
+                used = used || shape->interior == declared.medium ||
+                       shape->exterior == declared.medium;
+            if (!used)
+                logWarning(formatLocation(
+                    declared.file, declared.line,
+                    "medium" + (declared.id.empty() ? std::string() : " '" + declared.id + "'") +
+                        " is never entered: neither the sensor nor any shape's interior or "
+                        "exterior refers to it, so it has no effect"));
+        }
+    }
+
+    struct DeclaredMedium {
+        const Medium* medium;
+        std::string file;
+        int line;
+        std::string id;
+    };
+    std::vector<DeclaredMedium> declaredMedia_;
+
     std::unique_ptr<Scene> scene_;
     LoadOptions options_;
     std::map<std::string, std::string> variables_;
@@ -639,7 +666,10 @@ private:
             c.emitter = callFactory(props, [&] { return createEmitter(props); });
         } else if (c.tag == "medium") {
             c.medium = callFactory(props, [&] { return createMedium(props); });
-            if (c.medium) scene_->media.push_back(c.medium);
+            if (c.medium) {
+                scene_->media.push_back(c.medium);
+                declaredMedia_.push_back({c.medium.get(), src.name, c.line, c.id});
+            }
         } else if (c.tag == "phase") {
             c.phase = callFactory(props, [&] { return createPhase(props); });
         } else if (c.tag == "volume") {

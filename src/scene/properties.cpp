@@ -173,8 +173,10 @@ int Properties::getInt(Names names, int def) const {
         default:
             failParam(p->name, "expected an integer, got a " + kindLabel(*p));
     }
-    if (v != std::floor(v) || std::fabs(v) > 2147483647.0)
-        failParam(p->name, "expected an integer, got '" + p->text + "'");
+    if (v != std::floor(v)) failParam(p->name, "expected an integer, got '" + p->text + "'");
+    if (std::fabs(v) > 2147483647.0)
+        failParam(p->name,
+                  "expected an integer from -2147483647 to 2147483647, got '" + p->text + "'");
     return int(v);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "core/rng.h"
 #include "core/warp.h"
 #include "media/heterogeneous_medium.h"
@@ -475,6 +477,31 @@ TEST(VdbGrid, MemoryFollowsTheActiveVoxelsNotTheirBox) {
     EXPECT_FLOAT_EQ(f.eval(Vec3(-0.07f, 0.0f, 0.03f)).r, 1.5f);
     EXPECT_FLOAT_EQ(f.eval(Vec3(39.93f, 40.0f, 40.03f)).r, 2.5f);
     EXPECT_FLOAT_EQ(f.eval(Vec3(20.0f, 20.0f, 20.0f)).r, 0.0f);
+}
+
+// A grid with no active voxel, or whose active voxels are all zero, describes no medium:
+// it loads (an empty medium is valid) but is warned about; a grid with density is not.
+TEST(VdbGrid, AnEmptyGridIsWarnedAbout) {
+    openvdb::initialize();
+    std::vector<std::string> warnings;
+    setLogSink([&](const std::string& level, const std::string& message) {
+        if (level == "warning") warnings.push_back(message);
+    });
+    const std::string path = tempPath("empty.vdb");
+    for (const float value : {-1.0f, 0.0f, 0.5f}) {  // -1: no active voxel at all
+        auto grid = openvdb::FloatGrid::create(0.0f);
+        grid->setName("density");
+        if (value >= 0) grid->getAccessor().setValue(openvdb::Coord(1, 2, 3), value);
+        openvdb::io::File(path).write({grid});
+        warnings.clear();
+        const VdbGrid g = loadVdbGrid(path);
+        const bool warned = std::any_of(warnings.begin(), warnings.end(), [&](const auto& w) {
+            return w.find(path) != std::string::npos && w.find("empty") != std::string::npos;
+        });
+        EXPECT_EQ(warned, value <= 0.0f) << "value " << value;
+    }
+    setLogSink(nullptr);
+    std::remove(path.c_str());
 }
 
 TEST(VdbGrid, BadInputGivesClearErrors) {

@@ -318,6 +318,11 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --cache-early-use -1", "whole number of samples from 0 to 2^40"},
         {scene + " --cache-usable-samples 0", "whole number of samples from 1 to 2^40"},
         {scene + " --res 100000x100000", "2^28"},
+        {scene + " --checkpoints ,", "--checkpoints expects increasing positive seconds"},
+        {scene + " --checkpoints 5,,10", "--checkpoints expects increasing positive seconds"},
+        {scene + " --checkpoints ''", "expected times in seconds such as 5,10,20"},
+        {"generate-cloud " + (dir / "c.vdb").string() + " --seed -1",
+         "whole number from 0 to 2^64 - 1"},
         {"/dev/zero", "not a regular file"},
         {dir.string(), "directory"},
     };

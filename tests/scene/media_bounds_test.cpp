@@ -93,6 +93,33 @@ TEST(MediaBounds, AreEmptyWhenNoMediumIsEntered) {
     EXPECT_FALSE(scene->mediaBounds().valid());
 }
 
+// A declared medium that neither the sensor nor any shape refers to has no effect: the load
+// warns about it, naming its line; a medium that is used is not warned about.
+TEST(MediaBounds, AMediumNothingEntersIsWarnedAbout) {
+    std::vector<std::string> warnings;
+    setLogSink([&](const std::string& level, const std::string& message) {
+        if (level == "warning") warnings.push_back(message);
+    });
+    const auto warnedAbout = [&](const std::string& id) {
+        return std::any_of(warnings.begin(), warnings.end(), [&](const auto& w) {
+            return w.find("'" + id + "' is never entered") != std::string::npos;
+        });
+    };
+    auto unused = load("");  // "fog", line 3 of every scene here
+    EXPECT_TRUE(warnedAbout("fog"));
+    EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const auto& w) {
+        return w.find("<test scene>:3") != std::string::npos;
+    }));
+    warnings.clear();
+    auto inside = load(fogSphere(0.0f));
+    EXPECT_FALSE(warnedAbout("fog"));
+    warnings.clear();
+    auto camera = load("", R"(
+    <ref name="medium" id="fog"/>)");
+    EXPECT_FALSE(warnedAbout("fog"));
+    setLogSink(nullptr);
+}
+
 // A medium so dense that the offset a ray takes past its boundary skips a noticeable
 // optical depth (it would render darker than it is) is warned about at load; a thinner one
 // is not.
