@@ -32,7 +32,10 @@ std::string kindLabel(const Param& p) { return p.tag.empty() ? std::string("valu
 const Param* Properties::Impl::find(Names names) const {
     for (std::string_view n : names)
         for (const Param& p : params)
-            if (p.name == n) return &p;
+            if (p.name == n) {
+                if (n != *names.begin()) spelledAs[std::string(*names.begin())] = p.name;
+                return &p;
+            }
     return nullptr;
 }
 
@@ -93,7 +96,13 @@ void Properties::fail(const std::string& message) const {
         formatLocation(where_.file, where_.line, elementLabel(tag_, type_, id_) + ": " + message));
 }
 
-void Properties::failParam(std::string_view name, const std::string& message) const {
+void Properties::failParam(std::string_view canonical, const std::string& message) const {
+    std::string_view name = canonical;
+    const bool written = std::any_of(impl_->params.begin(), impl_->params.end(),
+                                     [&](const Param& p) { return p.name == canonical; });
+    if (const auto alias = impl_->spelledAs.find(canonical);
+        !written && alias != impl_->spelledAs.end())
+        name = alias->second;
     int line = where_.line;
     for (const Param& p : impl_->params)
         if (p.name == name) line = p.line;

@@ -282,6 +282,29 @@ TEST_F(LoaderTest, GridMediumValuesOutOfRangeAreErrors) {
     }
 }
 
+// An error about a parameter the scene wrote under another dialect's name (Mitsuba 0.5's
+// `densityMultiplier` for `scale`, `sigmaT` for `sigma_t`, `Le` for `radiance`) names it as
+// written, at its line.
+TEST_F(LoaderTest, ErrorsNameAParameterAsTheSceneSpeltIt) {
+    struct Case {
+        std::string medium, parameter, expected;
+    };
+    const std::vector<Case> cases = {
+        {"homogeneous", R"(<float name="densityMultiplier" value="-1"/>)", "'densityMultiplier'"},
+        {"homogeneous", R"(<rgb name="sigmaT" value="-1"/>)", "'sigmaT'"},
+        {"homogeneous", R"(<rgb name="Le" value="-1"/>)", "'Le'"},
+        {"heterogeneous", R"(<float name="densityMultiplier" value="-1"/>)", "'densityMultiplier'"},
+        {"heterogeneous", R"(<rgb name="Le" value="-1"/>)", "'Le'"},
+    };
+    for (const Case& c : cases) {
+        const std::string e =
+            loadError("<scene version=\"3.0.0\">\n<medium type=\"" + c.medium + "\" id=\"m\">\n  " +
+                      c.parameter + "\n</medium>\n</scene>\n");
+        EXPECT_TRUE(has(e, "scene.xml:3:")) << c.parameter << ": " << e;
+        EXPECT_TRUE(has(e, "parameter " + c.expected)) << c.parameter << ": " << e;
+    }
+}
+
 // A gridvolume's error says where once.
 TEST_F(LoaderTest, GridVolumeErrorsNameTheLocationOnce) {
     const std::string vol = path("one.vol");

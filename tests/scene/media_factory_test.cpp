@@ -142,7 +142,7 @@ TEST_F(MediaFactoryTest, ErrorsNameTheFile) {
     EXPECT_NE(e.find("not both"), std::string::npos) << e;
     e = loadError(scene("0.5.0", R"(<medium type="homogeneous" id="m">
         <rgb name="sigmaS" value="-1"/></medium>)"));
-    EXPECT_NE(e.find("sigma_s"), std::string::npos) << e;
+    EXPECT_NE(e.find("parameter 'sigmaS'"), std::string::npos) << e;  // as the scene spelt it
 }
 
 TEST_F(MediaFactoryTest, Mitsuba3PhaseFunctionsRayleighTabulatedAndBlended) {

@@ -3,6 +3,8 @@
 // src/scene (shape and texture factories) look inside.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,6 +59,11 @@ struct Properties::Impl {
     std::vector<std::string> searchPaths;
     // The <scene version> major number: 0 for Mitsuba 0.x files, 2 or 3 for Mitsuba 3.
     int sceneMajorVersion = 0;
+
+    // The name each looked-up parameter was written under, by the first (canonical) name of
+    // its lookup, so that a message about `scale` says `densityMultiplier` when the scene
+    // wrote that.
+    mutable std::map<std::string, std::string, std::less<>> spelledAs;
 
     const Param* find(Names names) const;
     Param* find(Names names);
