@@ -12,6 +12,7 @@
 #include "media/heterogeneous_medium.h"
 #include "media/medium.h"
 #include "scene/interaction.h"
+#include "scene/medium_closure.h"
 
 namespace ears {
 
@@ -80,6 +81,7 @@ void Scene::build() {
     lightDistribution_ = Distribution1D(std::vector<float>(lights_.size(), 1.0f));
 
     warnAboutOverlappingMedia();
+    warnAboutOpenMediumBoundaries();
     findSurfaceFreeBoxes();
 
     hasNullSurfaces_ = false;
@@ -120,6 +122,45 @@ void Scene::warnAboutOverlappingMedia() const {
                                           "overlap; where the interiors overlap, the medium is "
                                           "the one of the boundary crossed last"));
         }
+}
+
+void Scene::warnAboutOpenMediumBoundaries() const {
+    for (const auto& medium : media) {
+        const Medium* m = medium.get();
+        // A medium on the outside of some surface, or around the camera, has no closed
+        // region to leak from; one on both sides of a surface does not switch there.
+        bool unbounded = m == cameraMedium;
+        std::vector<const Shape*> boundary;
+        for (const ShapeRef& s : shapes) {
+            if (s->exterior == m) unbounded = true;
+            if (s->interior == m) boundary.push_back(s.get());
+        }
+        if (unbounded || boundary.empty()) continue;
+        const MediumClosure closure = findMediumClosure(boundary);
+        if (!closure.checked) {
+            logInfo(formatLocation(sourceFile, 0,
+                                   "the boundary of the interior medium of '" + boundary[0]->name +
+                                       "' has too many triangles to check that it closes"));
+            continue;
+        }
+        if (closure.openEdges == 0 && closure.openShapes == 0) continue;
+        std::string names = "'" + boundary[0]->name + "'";
+        if (boundary.size() > 1) names += " and " + std::to_string(boundary.size() - 1) + " more";
+        char where[160];
+        std::snprintf(where, sizeof where, "%zu open edges, one at (%g, %g, %g)", closure.openEdges,
+                      double(closure.openEdgeExample.x), double(closure.openEdgeExample.y),
+                      double(closure.openEdgeExample.z));
+        const std::string what = closure.openEdges > 0 ? std::string(where)
+                                                       : std::to_string(closure.openShapes) +
+                                                             " disk(s), which never close";
+        logWarning(formatLocation(
+            sourceFile, 0,
+            "the surfaces that give a medium as their interior (" + names +
+                ") do not close around it (" + what +
+                "): a ray that passes an open edge enters or leaves the medium without crossing "
+                "its boundary, so the medium leaks (close the surface, or give the medium as "
+                "the exterior of the surfaces around it)"));
+    }
 }
 
 void Scene::useSurfaceFreeBoxes(bool use) {

@@ -105,6 +105,7 @@ public:
 
 private:
     void warnAboutOverlappingMedia() const;
+    void warnAboutOpenMediumBoundaries() const;
     Bounds3 computeMediaBounds(const Bounds3& withCamera) const;
     void findSurfaceFreeBoxes();
     bool boundaryIsBox(const Medium* medium, const Bounds3& box, float tolerance,

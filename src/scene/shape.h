@@ -15,6 +15,7 @@
 #include "scene/bsdf.h"
 #include "scene/emitter.h"
 #include "scene/interaction.h"
+#include "scene/mesh_data.h"
 
 namespace ears {
 
@@ -48,6 +49,12 @@ public:
     // tell, as this default. What Scene::build asks to find media bounded by their box.
     virtual bool addAreaOnBoxFaces(const Bounds3& box, float tolerance,
                                    std::array<double, 6>& areaOnFace) const;
+    // For the check that a medium's boundary closes (scene/medium_closure.h): an analytic
+    // shape says whether it closes; a mesh answers Triangles and gives its world-space
+    // mesh. A shape that cannot tell, as this default, claims to close (no warning).
+    enum class Closure { Closed, Open, Triangles };
+    virtual Closure closure() const { return Closure::Closed; }
+    virtual const MeshData* worldMesh() const { return nullptr; }
     // Called once by Scene::build after the BSDF is bound (shapes may specialise on it).
     virtual void prepare() {}
     virtual float surfaceArea() const = 0;

@@ -62,6 +62,7 @@ public:
 
     Bounds3 bounds() const override { return bounds_; }
     float surfaceArea() const override { return area_; }
+    Closure closure() const override { return Closure::Open; }
 
     std::optional<ShapeSample> sampleFrom(const Vec3& ref, Vec2 u) const override {
         const Vec2 d2 = squareToUniformDiskConcentric(u);

@@ -80,6 +80,7 @@ public:
         return b;
     }
     float surfaceArea() const override { return 4.0f * kPi * radius_ * radius_; }
+    Closure closure() const override { return Closure::Closed; }
 
     std::optional<ShapeSample> sampleFrom(const Vec3& ref, Vec2 u) const override {
         const Vec3 toCenter = center_ - ref;

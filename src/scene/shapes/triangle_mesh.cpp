@@ -112,6 +112,8 @@ public:
 
     Bounds3 bounds() const override { return bounds_; }
     float surfaceArea() const override { return totalArea_; }
+    Closure closure() const override { return Closure::Triangles; }
+    const MeshData* worldMesh() const override { return &mesh_; }
 
     bool mayEnterBox(const Bounds3& box, float planeTolerance) const override {
         if (!Shape::mayEnterBox(box, planeTolerance)) return false;

@@ -1,0 +1,28 @@
+// Whether the surfaces that give a medium as their interior close around it. Media switch
+// where a ray crosses a boundary (Mitsuba's rule), so an interior bounded by an open surface
+// (a disk, a mesh with a hole, a box missing a face) is entered or left by every ray that
+// passes its open edge without crossing: the medium leaks, silently. Scene::build warns.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace ears {
+
+class Shape;
+
+struct MediumClosure {
+    size_t openEdges = 0;   // triangle edges used by one triangle only, after welding
+    size_t openShapes = 0;  // analytic shapes that do not close (disks)
+    Vec3 openEdgeExample;   // the midpoint of one open edge, for the message
+    bool checked = true;    // false: too many triangles to check at load
+};
+
+// The closure of the union of `shapes` (the boundary pieces of one medium). Vertices of
+// different pieces that lie within a millionth of the pieces' diagonal of each other are
+// one vertex, so a box drawn as six separate rectangles is closed.
+MediumClosure findMediumClosure(const std::vector<const Shape*>& shapes);
+
+}  // namespace ears
