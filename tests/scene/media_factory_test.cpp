@@ -22,15 +22,13 @@ namespace {
 
 class MediaFactoryTest : public test::LoaderTest {
 protected:
-    // A scene with a triangle whose interior is medium "m", plus `body` at top level.
+    // A scene with a cube whose interior is medium "m", plus `body` at top level.
     std::string scene(const std::string& version, const std::string& body) const {
         return "<scene version=\"" + version + "\"><sensor type=\"perspective\"/>" + body +
-               "<shape type=\"obj\"><string name=\"filename\" value=\"tri.obj\"/>"
-               "<ref name=\"interior\" id=\"m\"/></shape></scene>";
+               "<shape type=\"cube\"><ref name=\"interior\" id=\"m\"/></shape></scene>";
     }
     void SetUp() override {
         LoaderTest::SetUp();
-        write("tri.obj", test::kTriangleObj);
         // 3 x 2 x 2 grid, value = x index + 1, box [0, 2] x [0, 1] x [0, 1].
         std::vector<float> data;
         for (int z = 0; z < 2; ++z)
