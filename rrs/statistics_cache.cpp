@@ -389,7 +389,7 @@ BinEstimate StatisticsCache::lookup(VertexKind kind, const Vec3& position, const
 void StatisticsCache::resolve(
     int node, std::array<const BinEstimate*, kBinCount> best,
     const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived, bool choosePooling,
-    bool earlyUse, uint32_t pooledBins) {
+    bool earlyUse, uint32_t pooledBins, const std::array<double, kBinCount>& familyScore) {
     const Node& n = nodes_[node];
     const double usable = double(params_.usableThreshold);
     // The root itself is never used; its children are the coarsest level used, whatever
@@ -401,13 +401,20 @@ void StatisticsCache::resolve(
             bool use = n.depth == 1 || (e.valid && e.count >= usable);
             if (!use && earlyUse) {
                 // Below the count: its own estimate against the coarser one, scored by the
-                // next iteration's samples (rebuild()); used once its own predicted better.
+                // next iteration's samples (rebuild()); used once the estimates of its
+                // family (it and its siblings, which read the same coarser one) predicted
+                // better than the coarser one. One bin's own score alone is fooled by a
+                // heavy tail: light that reaches a region by rare paths (a caustic of a
+                // small light) is missed by most of its bins for most of a render, and
+                // each of them scores its dark estimate the better predictor of its next
+                // samples, which miss it too; the family's pooled samples meet the tail
+                // eight times as often (docs/performance.md, "A smaller light").
                 EarlyUseState& state = earlyUse_[slot];
                 const bool candidate =
                     e.valid && e.count >= double(params_.earlyUseMinSamples) && best[b];
                 state.own = candidate ? secondMomentOf(e) : NAN;
                 state.fallback = candidate ? secondMomentOf(*best[b]) : NAN;
-                use = candidate && state.score > 0;
+                use = candidate && familyScore[size_t(b)] > 0;
             }
             if (use) {
                 best[b] = &e;
@@ -439,8 +446,14 @@ void StatisticsCache::resolve(
         pooledLeafBins_ += size_t(std::popcount(pooledBins));
         return;
     }
+    std::array<double, kBinCount> childrenScore{};
+    if (earlyUse)
+        for (int i = 0; i < 8; ++i)
+            for (int b = 0; b < kBinCount; ++b)
+                childrenScore[size_t(b)] +=
+                    earlyUse_[size_t(first + i) * kBinCount + size_t(b)].score;
     for (int i = 0; i < 8; ++i)
-        resolve(first + i, best, derived, choosePooling, earlyUse, pooledBins);
+        resolve(first + i, best, derived, choosePooling, earlyUse, pooledBins, childrenScore);
 }
 
 void StatisticsCache::accumulate(int node) {
@@ -588,7 +601,7 @@ void StatisticsCache::rebuild() {
     pooledLeafBins_ = 0;
     for (int k = 0; k < kKindCount; ++k)
         resolve(k, {}, derived_, pooling && k == root(VertexKind::Medium),
-                earlyUse && k == root(VertexKind::Surface), 0);
+                earlyUse && k == root(VertexKind::Surface), 0, {});
     if (pooling)
         pooledMediumBinFraction_ =
             double(pooledLeafBins_) / double(leafCount(VertexKind::Medium) * kBinCount);
@@ -607,6 +620,12 @@ BinTotals StatisticsCache::totals(VertexKind kind, const Vec3& position, const V
     while (tree_[node].firstChild >= 0 && nodes_[node].depth < depth)
         node = tree_[node].firstChild + childIndex(node, position);
     return nodes_[node].totals[size_t(directionBin(direction, resolution))];
+}
+
+double StatisticsCache::earlyUseScore(const Vec3& position, const Vec3& direction) const {
+    const size_t slot = size_t(findLeaf(VertexKind::Surface, position)) * kBinCount +
+                        size_t(directionBin(direction, kDirectionResolution));
+    return slot < earlyUse_.size() ? earlyUse_[slot].score : 0.0;
 }
 
 int StatisticsCache::leafDepth(VertexKind kind, const Vec3& position) const {

@@ -255,6 +255,9 @@ public:
     // depth (or the leaf if the path is shallower); totals are as of the last rebuild().
     BinTotals totals(VertexKind kind, const Vec3& position, const Vec3& direction, int depth,
                      int resolution = kDirectionResolution) const;
+    // The early-use score of the surface leaf bin at (position, direction): > 0 when its own
+    // estimate has predicted its samples better than the coarser one (0 without early use).
+    double earlyUseScore(const Vec3& position, const Vec3& direction) const;
     // The bounds of a kind's root.
     const Bounds3& rootBounds(VertexKind kind) const { return kindBounds_[size_t(root(kind))]; }
     int leafDepth(VertexKind kind, const Vec3& position) const;
@@ -348,9 +351,12 @@ private:
     void accumulate(int node);
     // `pooledBins`: a bit per bin whose `best` is a pooled estimate (for the fraction the
     // JSON reports).
+    // `familyScore`: per bin, the early-use score summed over the node and its seven
+    // siblings (what decides early use, see resolve()); unused at the roots.
     void resolve(int node, std::array<const BinEstimate*, kBinCount> best,
                  const std::vector<BinEstimate, HugePageAllocator<BinEstimate>>& derived,
-                 bool choosePooling, bool earlyUse, uint32_t pooledBins);
+                 bool choosePooling, bool earlyUse, uint32_t pooledBins,
+                 const std::array<double, kBinCount>& familyScore);
     void collectLeaves(int node, std::vector<int>& leaves) const;
     void collectSubtree(int node, std::vector<int>& nodes) const;
     // adaptiveMediumPooling: adds the iteration's samples of the medium nodes `nodes`

@@ -7,6 +7,10 @@
     <default name="spp" value="64"/>
     <default name="res" value="384"/>
     <default name="fog" value="0.15"/>
+    <!-- The light's radius and radiance: a smaller, brighter light of the same power makes
+         the caustic's paths rarer and brighter (docs/performance.md, "A smaller light"). -->
+    <default name="light_radius" value="0.3"/>
+    <default name="light_radiance" value="14, 12, 9"/>
 
     <integrator type="volpath">
         <integer name="max_depth" value="-1"/>
@@ -72,9 +76,9 @@
          into a caustic on the floor and a bright cone in the fog -->
     <shape type="disk">
         <transform name="to_world">
-            <scale value="0.3"/><rotate x="1" angle="90"/><translate y="0.98"/>
+            <scale value="$light_radius"/><rotate x="1" angle="90"/><translate y="0.98"/>
         </transform>
         <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
-        <emitter type="area"><rgb name="radiance" value="14, 12, 9"/></emitter>
+        <emitter type="area"><rgb name="radiance" value="$light_radiance"/></emitter>
     </shape>
 </scene>

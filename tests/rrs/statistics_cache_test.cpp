@@ -829,6 +829,42 @@ TEST(StatisticsCache, EarlyUseKeepsTheCoarserNodeWhereTheBinAddsNothing) {
     EXPECT_NEAR(a.factorR.r, 9.0, 1e-4);
 }
 
+// A heavy tail in a family: the eight leaves of one depth-2 node share the same radiance,
+// 50 samples of Lr = 1 a bin and iteration plus, now and then, one of Lr = 20 (a rare path
+// to a bright light). Each iteration one leaf meets it, in turn, so after six iterations
+// two leaves have never met it: alone, each of them scored its dark estimate (E[Lr^2] = 1)
+// the better predictor of its next samples, and would decide from it. Early use pools the
+// score over the family (StatisticsCache::resolve), whose samples meet the tail every
+// iteration: the coarser estimate, which holds it, keeps deciding for every leaf.
+TEST(StatisticsCache, EarlyUseIsNotFooledByATailEachBinMissesAlone) {
+    const Vec3 cell = kBounds.extent() / 8.0f;
+    std::vector<Vec3> leaves;
+    for (int i = 0; i < 8; ++i)
+        leaves.push_back(kBounds.lo + cell * Vec3(0.5f + float(i & 1), 0.5f + float((i >> 1) & 1),
+                                                  0.5f + float((i >> 2) & 1)));
+    const Vec3 d(0, 0, 1);
+    StatisticsCache cache(earlyUseParams());
+    for (int iteration = 0; iteration < 6; ++iteration) {
+        for (int leaf = 0; leaf < 8; ++leaf) {
+            for (int i = 0; i < 50; ++i)
+                cache.splat(VertexKind::Surface, leaves[leaf], d, Rgb(1), Rgb(1), 1.0, 1);
+            if (leaf == iteration)
+                cache.splat(VertexKind::Surface, leaves[leaf], d, Rgb(20), Rgb(400), 1.0, 1);
+        }
+        cache.rebuild();
+    }
+    // Alone, the two leaves that never met the tail score their own estimate better (what
+    // a per-bin rule would follow), and the one that met it last scores the coarser one.
+    EXPECT_GT(cache.earlyUseScore(leaves[6], d), 0.0);
+    EXPECT_GT(cache.earlyUseScore(leaves[7], d), 0.0);
+    EXPECT_LT(cache.earlyUseScore(leaves[5], d), 0.0);
+    for (int leaf = 0; leaf < 8; ++leaf) {
+        const BinEstimate e = cache.lookup(VertexKind::Surface, leaves[leaf], d);
+        EXPECT_EQ(e.depth, 1) << "leaf " << leaf;
+        EXPECT_GT(e.factorR.r, 1.5) << "leaf " << leaf;  // (2400 + 6 x 400) / 2406 = 2.0
+    }
+}
+
 // The memory the cache reports counts the render threads' splat bins once they exist.
 TEST(StatisticsCache, MemoryCountsTheThreadsSplatBins) {
     StatisticsCache cache(noSplitParams());
