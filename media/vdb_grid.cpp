@@ -167,14 +167,16 @@ VdbGrid loadVdbGrid(const std::string& path, const std::string& gridName,
          << dims[0] << "x" << dims[1] << "x" << dims[2] << " would take "
          << denseBytes / double(1 << 20) << " MiB)";
     logInfo(info.str());
-    // An empty grid (or one whose active voxels are all zero) is no medium at all: the
-    // scene renders as if it were absent, most likely a wrong grid name or an unbaked file.
+    // An empty grid (or one whose active voxels are all zero) is most likely a wrong grid
+    // name or an unbaked file: as a density, the medium renders as if it were absent.
     if (out.activeVoxels == 0)
         logWarning(path + ": OpenVDB grid '" + gridName +
-                   "' has no active voxels: the medium it describes is empty");
+                   "' has no active voxels: it is zero everywhere (as a density, an empty "
+                   "medium)");
     else if (!(sparse.maxValue() > 0.0f))
         logWarning(path + ": OpenVDB grid '" + gridName +
-                   "' holds no value above 0: the medium it describes is empty");
+                   "' holds no value above 0: it is zero everywhere (as a density, an empty "
+                   "medium)");
     out.grid = std::make_shared<const SparseGrid>(std::move(sparse));
 
     // OpenVDB's matrices act on row vectors (p' = p * M); ours act on column vectors.

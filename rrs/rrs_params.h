@@ -45,9 +45,9 @@ struct RrsParams {
     size_t memoryCapBytes = size_t(24) << 20;
     uint64_t usableThreshold = 40000;
     uint64_t splitThreshold = 20000;
-    // A surface bin below usableThreshold is used once it holds this many samples and
-    // predicted its samples better than the coarser node (CacheParams::earlyUseMinSamples);
-    // 0: off.
+    // A surface bin below usableThreshold is used once it holds this many samples and its
+    // family (it and its siblings) predicted their samples better than the coarser node
+    // (CacheParams::earlyUseMinSamples); 0: off.
     uint64_t earlyUseMinSamples = 256;
     // EARS decides at a vertex only from a bin of at least this many samples; a thinner
     // bin (even the coarsest, which is used whatever its count) gives classic RR's factor,

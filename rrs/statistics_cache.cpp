@@ -399,6 +399,9 @@ void StatisticsCache::resolve(
             const size_t slot = size_t(node) * kBinCount + b;
             const BinEstimate& e = derived[slot];
             bool use = n.depth == 1 || (e.valid && e.count >= usable);
+            // Decided by the count: no longer scored, and no part of its siblings' family
+            // score (its last estimates, frozen below the count, would go on scoring).
+            if (use && earlyUse) earlyUse_[slot] = EarlyUseState{};
             if (!use && earlyUse) {
                 // Below the count: its own estimate against the coarser one, scored by the
                 // next iteration's samples (rebuild()); used once the estimates of its
@@ -408,7 +411,7 @@ void StatisticsCache::resolve(
                 // small light) is missed by most of its bins for most of a render, and
                 // each of them scores its dark estimate the better predictor of its next
                 // samples, which miss it too; the family's pooled samples meet the tail
-                // eight times as often (docs/performance.md, "A smaller light").
+                // up to eight times as often (docs/performance.md, "A smaller light").
                 EarlyUseState& state = earlyUse_[slot];
                 const bool candidate =
                     e.valid && e.count >= double(params_.earlyUseMinSamples) && best[b];

@@ -50,9 +50,11 @@ struct CacheParams {
     Bounds3 mediumBounds;              // the medium root's; invalid -> `bounds`
     uint64_t usableThreshold = 40000;  // samples before a bin is used for decisions
     // A surface bin of fewer than usableThreshold samples is used all the same once it
-    // holds this many and its estimate has predicted its next samples better than the
-    // coarser estimate its vertices read instead (the score of rrs/direction_pooling.h,
-    // per bin). 0: the count alone decides, as the authors'. Their count suits their sample
+    // holds this many and the estimates of its family (it and its seven siblings) have
+    // predicted their next samples better than the coarser estimate their vertices read
+    // instead (the score of rrs/direction_pooling.h, summed over the family: one bin's own
+    // score is fooled by a tail it has not met, resolve() says how). 0: the count alone
+    // decides, as the authors'. Their count suits their sample
     // rate; on a small or short render the bins pass it late and decide from coarse nodes.
     // Medium bins keep the count: their second moments are heavy-tailed where light
     // scatters many times, and a thin estimate that misses the tail scores as the better

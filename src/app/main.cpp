@@ -289,9 +289,10 @@ struct CommonOptions {
             ->check(integerIn(1, 1LL << 40, "a whole number of samples from 1 to 2^40"));
         app->add_option("--cache-early-use", cacheEarlyUse,
                         "Fewest samples a statistics-cache bin at surfaces needs to be used "
-                        "below the usable count, once its estimate has predicted its next "
-                        "samples better than the coarser node's (default 256; 0: the count "
-                        "alone decides, as the EARS authors')")
+                        "below the usable count, once the estimates of it and its seven "
+                        "siblings have predicted their next samples better than the coarser "
+                        "node's (default 256; 0: the count alone decides, as the EARS "
+                        "authors')")
             ->check(integerIn(0, 1LL << 40, "a whole number of samples from 0 to 2^40"));
         app->add_option("--checkpoints", checkpoints,
                         "Comma-separated times in seconds (e.g. 5,10,20,40): the image a render "
@@ -329,6 +330,11 @@ struct CommonOptions {
     std::vector<double> checkpointTimes() const {
         std::vector<double> out;
         std::stringstream list(checkpoints);
+        // getline yields no empty last item: a trailing comma is checked apart.
+        if (!checkpoints.empty() && checkpoints.back() == ',')
+            throw ears::InputError(
+                "--checkpoints expects increasing positive seconds such as 5,10,20, got '" +
+                checkpoints + "'");
         for (std::string item; std::getline(list, item, ',');) {
             size_t used = 0;
             double t = 0;

@@ -1,6 +1,7 @@
 #include "scene/medium_closure.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -89,10 +90,16 @@ MediumClosure findMediumClosure(const std::vector<const Shape*>& shapes) {
         out.checked = false;
         return out;
     }
+    // A millionth of the boundary's diagonal, and at least a few float steps at the largest
+    // coordinate: pieces exported apart far from the origin differ by rounding there.
     const float diagonal = length(bounds.extent());
+    const float reach =
+        std::max({std::fabs(bounds.lo.x), std::fabs(bounds.lo.y), std::fabs(bounds.lo.z),
+                  std::fabs(bounds.hi.x), std::fabs(bounds.hi.y), std::fabs(bounds.hi.z)});
+    const float tolerance = std::max({diagonal * 1e-6f, 8.0f * FLT_EPSILON * reach, FLT_MIN});
     size_t vertices = 0;
     for (const MeshData* mesh : meshes) vertices += mesh->positions.size();
-    VertexWelder welder(std::max(diagonal * 1e-6f, 1e-30f), vertices);
+    VertexWelder welder(tolerance, vertices);
     // Each edge as (smaller id, larger id); sorted, an edge used once is an open one.
     std::vector<uint64_t> edges;
     edges.reserve(triangles * 3);
@@ -105,10 +112,13 @@ MediumClosure findMediumClosure(const std::vector<const Shape*>& shapes) {
         for (size_t t = 0; t < mesh->triangleCount(); ++t) {
             const uint32_t v[3] = {welded[mesh->indices[3 * t]], welded[mesh->indices[3 * t + 1]],
                                    welded[mesh->indices[3 * t + 2]]};
+            // A triangle with two corners welded together has no area and closes nothing
+            // (its two other edges are one edge twice, which would hide an open one).
+            if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) continue;
             for (int k = 0; k < 3; ++k) {
                 const uint32_t a = std::min(v[k], v[(k + 1) % 3]);
                 const uint32_t b = std::max(v[k], v[(k + 1) % 3]);
-                if (a != b) edges.push_back((uint64_t(a) << 32) | b);  // a != b: not collapsed
+                edges.push_back((uint64_t(a) << 32) | b);
             }
         }
     }

@@ -184,8 +184,10 @@ int Properties::getInt(Names names, int def) const {
     }
     if (v != std::floor(v)) failParam(p->name, "expected an integer, got '" + p->text + "'");
     if (std::fabs(v) > 2147483647.0)
-        failParam(p->name,
-                  "expected an integer from -2147483647 to 2147483647, got '" + p->text + "'");
+        failParam(
+            p->name,
+            "expected an integer from -2147483647 to 2147483647 (too large for an integer), got '" +
+                p->text + "'");
     return int(v);
 }
 

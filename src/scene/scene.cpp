@@ -127,39 +127,49 @@ void Scene::warnAboutOverlappingMedia() const {
 void Scene::warnAboutOpenMediumBoundaries() const {
     for (const auto& medium : media) {
         const Medium* m = medium.get();
-        // A medium on the outside of some surface, or around the camera, has no closed
-        // region to leak from; one on both sides of a surface does not switch there.
-        bool unbounded = m == cameraMedium;
+        // The camera's medium fills the region around the camera, which need not be closed
+        // (a room open to the sky). Any other medium is entered only through its boundary:
+        // every surface with the medium on exactly one side (a fog box, and the objects in
+        // it that give the fog as their exterior). A surface with it on both sides is no
+        // boundary; one with it on neither is none of its business.
+        if (m == cameraMedium) continue;
         std::vector<const Shape*> boundary;
+        bool anyInterior = false;
         for (const ShapeRef& s : shapes) {
-            if (s->exterior == m) unbounded = true;
-            if (s->interior == m) boundary.push_back(s.get());
+            anyInterior = anyInterior || s->interior == m;
+            if ((s->interior == m) != (s->exterior == m)) boundary.push_back(s.get());
         }
-        if (unbounded || boundary.empty()) continue;
+        // A medium no surface has inside it is outside them all: unbounded.
+        if (!anyInterior || boundary.empty()) continue;
         const MediumClosure closure = findMediumClosure(boundary);
         if (!closure.checked) {
             logInfo(formatLocation(sourceFile, 0,
-                                   "the boundary of the interior medium of '" + boundary[0]->name +
+                                   "the boundary of the medium inside '" + boundary[0]->name +
                                        "' has too many triangles to check that it closes"));
             continue;
         }
         if (closure.openEdges == 0 && closure.openShapes == 0) continue;
         std::string names = "'" + boundary[0]->name + "'";
         if (boundary.size() > 1) names += " and " + std::to_string(boundary.size() - 1) + " more";
-        char where[160];
-        std::snprintf(where, sizeof where, "%zu open edges, one at (%g, %g, %g)", closure.openEdges,
-                      double(closure.openEdgeExample.x), double(closure.openEdgeExample.y),
-                      double(closure.openEdgeExample.z));
-        const std::string what = closure.openEdges > 0 ? std::string(where)
-                                                       : std::to_string(closure.openShapes) +
-                                                             " disk(s), which never close";
+        std::string what;
+        if (closure.openEdges > 0) {
+            char where[160];
+            std::snprintf(where, sizeof where, "%zu open edge%s, one at (%g, %g, %g)",
+                          closure.openEdges, closure.openEdges == 1 ? "" : "s",
+                          double(closure.openEdgeExample.x), double(closure.openEdgeExample.y),
+                          double(closure.openEdgeExample.z));
+            what = where;
+        }
+        if (closure.openShapes > 0)
+            what += (what.empty() ? "" : "; ") + std::to_string(closure.openShapes) +
+                    (closure.openShapes == 1 ? " disk" : " disks") +
+                    ", whose rims this check does not match against other surfaces";
         logWarning(formatLocation(
             sourceFile, 0,
-            "the surfaces that give a medium as their interior (" + names +
-                ") do not close around it (" + what +
-                "): a ray that passes an open edge enters or leaves the medium without crossing "
-                "its boundary, so the medium leaks (close the surface, or give the medium as "
-                "the exterior of the surfaces around it)"));
+            "the surfaces that bound a medium (" + names +
+                ", with it on one side) do not close around it (" + what +
+                "): a ray that passes an open edge enters or leaves the medium without "
+                "crossing its boundary, so the medium leaks; close the surface"));
     }
 }
 

@@ -496,7 +496,8 @@ TEST(VdbGrid, AnEmptyGridIsWarnedAbout) {
         warnings.clear();
         const VdbGrid g = loadVdbGrid(path);
         const bool warned = std::any_of(warnings.begin(), warnings.end(), [&](const auto& w) {
-            return w.find(path) != std::string::npos && w.find("empty") != std::string::npos;
+            return w.find(path) != std::string::npos &&
+                   w.find("zero everywhere") != std::string::npos;
         });
         EXPECT_EQ(warned, value <= 0.0f) << "value " << value;
     }

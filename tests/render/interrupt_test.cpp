@@ -320,6 +320,7 @@ TEST(CommandLine, BadOptionValuesAreInputErrorsInWords) {
         {scene + " --res 100000x100000", "2^28"},
         {scene + " --checkpoints ,", "--checkpoints expects increasing positive seconds"},
         {scene + " --checkpoints 5,,10", "--checkpoints expects increasing positive seconds"},
+        {scene + " --checkpoints 5,10,", "--checkpoints expects increasing positive seconds"},
         {scene + " --checkpoints ''", "expected times in seconds such as 5,10,20"},
         {"generate-cloud " + (dir / "c.vdb").string() + " --seed -1",
          "whole number from 0 to 2^64 - 1"},

@@ -89,11 +89,14 @@ TEST_F(LoaderTest, MalformedNumbersNameTheParameter) {
         <sampler type="independent"><integer name="sample_count" value="1.5"/></sampler>
         </sensor><shape type="cube"/></scene>)");
     EXPECT_TRUE(has(i, "sample_count")) << i;
-    // An integer too large for the parameter says so, not that it is no integer.
+    // An integer too large for an integer says so, not that it is no integer.
     const std::string big = loadError(R"(<scene version="3.0.0"><sensor type="perspective">
         <sampler type="independent"><integer name="sample_count" value="99999999999"/></sampler>
         </sensor><shape type="cube"/></scene>)");
-    EXPECT_TRUE(has(big, "expected an integer from -2147483647 to 2147483647, got '99999999999'"))
+    EXPECT_TRUE(
+        has(big,
+            "expected an integer from -2147483647 to 2147483647 (too large for an integer), got "
+            "'99999999999'"))
         << big;
 
     const std::string r =

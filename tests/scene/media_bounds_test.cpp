@@ -106,9 +106,9 @@ TEST(MediaBounds, AMediumNothingEntersIsWarnedAbout) {
         });
     };
     auto unused = load("");  // "fog", line 3 of every scene here
-    EXPECT_TRUE(warnedAbout("fog"));
     EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const auto& w) {
-        return w.find("<test scene>:3") != std::string::npos;
+        return w.find("<test scene>:3") != std::string::npos &&
+               w.find("'fog' is never entered") != std::string::npos;
     }));
     warnings.clear();
     auto inside = load(fogSphere(0.0f));

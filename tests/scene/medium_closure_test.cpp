@@ -1,8 +1,8 @@
 // The load's warning that a medium's interior is bounded by surfaces that do not close
 // (Scene::build, scene/medium_closure.h): a box missing a face, a lone rectangle and a disk
 // leak; a cube, a sphere and a box drawn as six separate rectangles do not, nor does a
-// triangle soup whose corner copies differ by rounding; a medium that is also some
-// surface's exterior is not checked.
+// triangle soup whose corner copies differ by rounding; the objects inside a medium are
+// part of its boundary; the camera's medium and unbounded media are not checked.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,7 +22,8 @@ namespace {
 
 // Loads a scene whose body is `shapes` with a medium "fog", and returns the warnings that
 // say a medium leaks.
-std::vector<std::string> leakWarnings(const std::string& shapes) {
+std::vector<std::string> leakWarnings(const std::string& shapes,
+                                      const std::string& sensorExtra = "") {
     std::vector<std::string> warnings;
     setLogSink([&](const std::string& level, const std::string& message) {
         if (level == "warning" && message.find("leaks") != std::string::npos)
@@ -33,7 +34,8 @@ std::vector<std::string> leakWarnings(const std::string& shapes) {
   <medium type="homogeneous" id="fog"><rgb name="sigma_t" value="1"/></medium>
   <sensor type="perspective">
     <transform name="to_world"><lookat origin="0, 0, 30" target="0, 0, 0" up="0, 1, 0"/></transform>
-    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>
+    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>)" +
+                            sensorExtra + R"(
   </sensor>)" + shapes + "\n</scene>";
     (void)loadSceneFromString(xml, ".", LoadOptions{}, "<test scene>");
     setLogSink(nullptr);
@@ -87,12 +89,39 @@ TEST(MediumClosure, OpenBoundariesAreWarnedAbout) {
     EXPECT_NE(disk[0].find("disk"), std::string::npos) << disk[0];
 }
 
-// A medium that some surface has outside it fills an unbounded region (here the open
-// rectangle separates fog from fog): there is no closed interior to check.
-TEST(MediumClosure, AMediumThatIsAlsoAnExteriorIsNotChecked) {
+// The objects in a fog box give the fog as their exterior: they bound it too. Closed ones
+// inside a closed box draw no warning; a box missing a face draws one though something is
+// inside it; an open object in the fog (its back face has no fog) draws one.
+TEST(MediumClosure, ObjectsInsideAMediumArePartOfItsBoundary) {
+    std::string sixFaces, fiveFaces;
+    for (size_t i = 0; i < kFaceRotations.size(); ++i) {
+        sixFaces += boxFace(kFaceRotations[i]);
+        if (i + 1 < kFaceRotations.size()) fiveFaces += boxFace(kFaceRotations[i]);
+    }
+    const std::string ballInside = R"(
+  <shape type="sphere"><float name="radius" value="0.5"/><bsdf type="diffuse"/>
+    <ref name="exterior" id="fog"/></shape>)";
+    const std::string sheetInside = R"(
+  <shape type="rectangle"><transform name="to_world"><scale value="0.5"/></transform>
+    <bsdf type="diffuse"/><ref name="exterior" id="fog"/></shape>)";
+    EXPECT_TRUE(leakWarnings(sixFaces + ballInside).empty());
+    EXPECT_EQ(leakWarnings(fiveFaces + ballInside).size(), 1u);
+    EXPECT_EQ(leakWarnings(sixFaces + sheetInside).size(), 1u);
+}
+
+// Media with no closed region to leak from are not checked: the camera's medium, a medium
+// that no surface has inside it (outside every surface that names it), and surfaces with the
+// medium on both sides, which are no boundary.
+TEST(MediumClosure, MediaWithoutABoundedRegionAreNotChecked) {
     EXPECT_TRUE(leakWarnings(R"(
   <shape type="rectangle"><bsdf type="null"/><ref name="interior" id="fog"/>
     <ref name="exterior" id="fog"/></shape>)")
+                    .empty());
+    EXPECT_TRUE(leakWarnings(R"(
+  <shape type="rectangle"><bsdf type="diffuse"/><ref name="exterior" id="fog"/></shape>)")
+                    .empty());
+    EXPECT_TRUE(leakWarnings(boxFace(""), R"(
+    <ref name="medium" id="fog"/>)")
                     .empty());
 }
 
