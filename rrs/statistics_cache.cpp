@@ -449,12 +449,16 @@ void StatisticsCache::resolve(
         pooledLeafBins_ += size_t(std::popcount(pooledBins));
         return;
     }
+    // The children's family score, of the children still below the count (one that reached
+    // it is decided by the count, and its score is reset in its own resolve()).
     std::array<double, kBinCount> childrenScore{};
     if (earlyUse)
         for (int i = 0; i < 8; ++i)
-            for (int b = 0; b < kBinCount; ++b)
-                childrenScore[size_t(b)] +=
-                    earlyUse_[size_t(first + i) * kBinCount + size_t(b)].score;
+            for (int b = 0; b < kBinCount; ++b) {
+                const size_t slot = size_t(first + i) * kBinCount + size_t(b);
+                if (!(derived[slot].valid && derived[slot].count >= usable))
+                    childrenScore[size_t(b)] += earlyUse_[slot].score;
+            }
     for (int i = 0; i < 8; ++i)
         resolve(first + i, best, derived, choosePooling, earlyUse, pooledBins, childrenScore);
 }
