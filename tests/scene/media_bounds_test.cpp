@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/log.h"
+#include "fog_scene.h"
 
 #include "scene/loader.h"
 #include "scene/scene.h"
@@ -17,17 +18,10 @@ namespace ears {
 namespace {
 
 std::unique_ptr<Scene> load(const std::string& body, const std::string& sensorExtra = "") {
-    const std::string xml = R"(<scene version="3.0.0">
-  <integrator type="volpath"/>
-  <medium type="homogeneous" id="fog"><rgb name="sigma_t" value="1"/></medium>
-  <sensor type="perspective">
-    <transform name="to_world"><lookat origin="0, 0, 30" target="0, 0, 0" up="0, 1, 0"/></transform>
-    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>)" +
-                            sensorExtra + R"(
-  </sensor>
+    const std::string xml = test::fogSceneXml(R"(
   <shape type="rectangle"><transform name="to_world"><scale value="20"/><translate z="-10"/></transform>
-    <bsdf type="diffuse"/></shape>)" +
-                            body + "\n</scene>";
+    <bsdf type="diffuse"/></shape>)" + body,
+                                              sensorExtra);
     return loadSceneFromString(xml, ".", LoadOptions{}, "<test scene>");
 }
 

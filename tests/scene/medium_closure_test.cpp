@@ -13,6 +13,7 @@
 
 #include "core/log.h"
 #include "core/rng.h"
+#include "fog_scene.h"
 #include "scene/loader.h"
 #include "scene/medium_closure.h"
 #include "scene/scene.h"
@@ -29,14 +30,7 @@ std::vector<std::string> leakWarnings(const std::string& shapes,
         if (level == "warning" && message.find("leaks") != std::string::npos)
             warnings.push_back(message);
     });
-    const std::string xml = R"(<scene version="3.0.0">
-  <integrator type="volpath"/>
-  <medium type="homogeneous" id="fog"><rgb name="sigma_t" value="1"/></medium>
-  <sensor type="perspective">
-    <transform name="to_world"><lookat origin="0, 0, 30" target="0, 0, 0" up="0, 1, 0"/></transform>
-    <film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film>)" +
-                            sensorExtra + R"(
-  </sensor>)" + shapes + "\n</scene>";
+    const std::string xml = test::fogSceneXml(shapes, sensorExtra);
     (void)loadSceneFromString(xml, ".", LoadOptions{}, "<test scene>");
     setLogSink(nullptr);
     return warnings;
